@@ -1,0 +1,198 @@
+"""Safe numeric expressions: ``"1/3"``, ``"1/sqrt(2)"``, ``"log(4)/log(3)"``, ``"4^n"``.
+
+An expression is parsed with :mod:`ast` and checked against a whitelist of node types, names
+and functions; nothing is ever passed to ``eval``. Arithmetic on integers and decimals stays
+exact (:class:`~fractions.Fraction`), so ``"4/3"`` is four thirds and ``"4^n"`` at ``n = 30`` is
+an exact integer; a function call (``sqrt(2)``, ``cos(...)``) gives a float, except the square
+root of a perfect square, which stays exact.
+
+>>> parse_number("1/3").exact
+Fraction(1, 3)
+>>> parse_expression("4^n", variables=("n",)).evaluate(n=3)
+Fraction(64, 1)
+>>> round(parse_number("log(4)/log(3)").value, 6)
+1.26186
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from .errors import ExpressionError
+
+__all__ = ["FUNCTIONS", "CONSTANTS", "Expression", "Number", "Value", "parse_expression",
+           "parse_number"]
+
+Value = Fraction | float
+
+#: The largest integer exponent evaluated exactly; beyond it an expression is refused, so that
+#: ``"9^9^9"`` cannot make a number with hundreds of millions of digits.
+MAX_EXACT_EXPONENT = 100_000
+MAX_TEXT = 500
+
+
+def _sqrt(x: Value) -> Value:
+    if isinstance(x, Fraction) and x >= 0:
+        num, den = math.isqrt(x.numerator), math.isqrt(x.denominator)
+        if num * num == x.numerator and den * den == x.denominator:
+            return Fraction(num, den)
+    return math.sqrt(x)
+
+
+FUNCTIONS: Mapping[str, Callable[[Value], Value]] = {
+    "sqrt": _sqrt,
+    "log": math.log,
+    "ln": math.log,
+    "exp": math.exp,
+    "sin": math.sin,
+    "cos": math.cos,
+    "tan": math.tan,
+}
+CONSTANTS: Mapping[str, float] = {"pi": math.pi}
+
+_BINARY: Mapping[type[ast.operator], Callable[[Value, Value], Value]] = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+}
+
+
+@dataclass(frozen=True)
+class Expression:
+    """A checked expression over the names in ``variables``; call :meth:`evaluate`."""
+
+    text: str
+    variables: tuple[str, ...]
+    tree: ast.expr = field(repr=False, compare=False)
+    source: str = field(repr=False, compare=False)
+
+    def evaluate(self, **values: int | Value) -> Value:
+        """The value for the given variables: a Fraction where exact, a float otherwise."""
+        missing = set(self.variables) - set(values)
+        if missing:
+            raise ExpressionError(f"no value for {', '.join(sorted(missing))} in {self.text!r}")
+        exact = {k: Fraction(v) if isinstance(v, int) else v for k, v in values.items()}
+        try:
+            return _evaluate(self.tree, self.source, exact)
+        except ZeroDivisionError:
+            raise ExpressionError(f"division by zero in {self.text!r}") from None
+        except (OverflowError, ValueError) as error:
+            raise ExpressionError(f"{self.text!r} cannot be evaluated: {error}") from None
+
+
+@dataclass(frozen=True)
+class Number:
+    """A constant as written in a spec, with its float value and its exact value if rational."""
+
+    text: str
+    value: float
+    exact: Fraction | None
+
+    def __float__(self) -> float:
+        return self.value
+
+
+def parse_expression(text: str, variables: tuple[str, ...] = ()) -> Expression:
+    """Parse and check ``text``; raise :class:`ExpressionError` saying what is not allowed."""
+    if len(text) > MAX_TEXT:
+        raise ExpressionError(f"expression longer than {MAX_TEXT} characters")
+    # "^" is written for powers, as mathematicians do; "**" gives it the right precedence
+    # and associativity (2^3^2 == 2^9).
+    source = text.strip().replace("^", "**")
+    try:
+        tree = ast.parse(source, mode="eval").body
+    except SyntaxError:
+        raise ExpressionError(f"{text!r} is not a valid expression") from None
+    _check(tree, source, variables)
+    return Expression(text=text, variables=variables, tree=tree, source=source)
+
+
+def parse_number(raw: int | float | str) -> Number:
+    """A :class:`Number` from a YAML value: an int, a float or a constant expression."""
+    if isinstance(raw, bool):
+        raise ExpressionError(f"{raw!r} is not a number")
+    if isinstance(raw, int):
+        return Number(str(raw), float(raw), Fraction(raw))
+    if isinstance(raw, float):
+        if not math.isfinite(raw):
+            raise ExpressionError(f"{raw!r} is not a finite number")
+        return Number(repr(raw), raw, Fraction(repr(raw)))
+    value = parse_expression(raw).evaluate()
+    if isinstance(value, Fraction):
+        return Number(raw, float(value), value)
+    if not math.isfinite(value):
+        raise ExpressionError(f"{raw!r} is not a finite number")
+    return Number(raw, value, None)
+
+
+def _check(node: ast.expr, text: str, variables: tuple[str, ...]) -> None:
+    """Refuse every node outside the whitelist, naming it."""
+    match node:
+        case ast.Constant(value=value) if type(value) in (int, float):
+            return
+        case ast.Name(id=name) if name in CONSTANTS or name in variables:
+            return
+        case ast.Name(id=name):
+            allowed = sorted({*CONSTANTS, *variables})
+            raise ExpressionError(
+                f"unknown name {name!r} in {text!r} (names allowed: {', '.join(allowed)})"
+            )
+        case ast.UnaryOp(op=ast.UAdd() | ast.USub(), operand=operand):
+            _check(operand, text, variables)
+        case ast.BinOp(op=ast.Add() | ast.Sub() | ast.Mult() | ast.Div() | ast.Pow(), left=left, right=right):
+            _check(left, text, variables)
+            _check(right, text, variables)
+        case ast.Call(func=ast.Name(id=name), args=[arg], keywords=[]) if name in FUNCTIONS:
+            _check(arg, text, variables)
+        case ast.Call(func=ast.Name(id=name)) if name in FUNCTIONS:
+            raise ExpressionError(f"{name}() takes exactly one argument, in {text!r}")
+        case ast.Call():
+            raise ExpressionError(
+                f"unknown function in {text!r} (functions allowed: {', '.join(sorted(FUNCTIONS))})"
+            )
+        case _:
+            segment = ast.get_source_segment(text, node) or type(node).__name__
+            raise ExpressionError(f"{segment!r} is not allowed in an expression ({text!r})")
+
+
+def _evaluate(node: ast.expr, text: str, values: Mapping[str, Value]) -> Value:
+    match node:
+        case ast.Constant(value=int() as value):
+            return Fraction(value)
+        case ast.Constant(value=float()):
+            # The literal as written ("0.1"), not its binary approximation.
+            segment = ast.get_source_segment(text, node)
+            return Fraction(segment) if segment else Fraction(node.value)
+        case ast.Name(id=name):
+            return values[name] if name in values else CONSTANTS[name]
+        case ast.UnaryOp(op=ast.USub(), operand=operand):
+            return -_evaluate(operand, text, values)
+        case ast.UnaryOp(operand=operand):
+            return _evaluate(operand, text, values)
+        case ast.BinOp(op=ast.Pow(), left=left, right=right):
+            return _power(_evaluate(left, text, values), _evaluate(right, text, values), text)
+        case ast.BinOp(op=op, left=left, right=right):
+            return _BINARY[type(op)](_evaluate(left, text, values), _evaluate(right, text, values))
+        case ast.Call(func=ast.Name(id=name), args=[arg]):
+            return FUNCTIONS[name](_evaluate(arg, text, values))
+    raise ExpressionError(f"cannot evaluate {text!r}")  # unreachable after _check
+
+
+def _power(base: Value, exponent: Value, text: str) -> Value:
+    if isinstance(base, Fraction) and isinstance(exponent, Fraction) and exponent.denominator == 1:
+        if abs(exponent) > MAX_EXACT_EXPONENT:
+            raise ExpressionError(f"exponent {exponent} is too large (at most {MAX_EXACT_EXPONENT})")
+        if base == 0 and exponent < 0:
+            raise ZeroDivisionError
+        result: Value = base ** int(exponent)
+        return result
+    value = float(base) ** float(exponent)
+    if isinstance(value, complex):
+        raise ExpressionError("a negative number to a fractional power has no real value")
+    return value

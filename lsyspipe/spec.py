@@ -1,0 +1,544 @@
+"""Load a spec: YAML text -> checked data -> :class:`Spec` (frozen dataclasses).
+
+Three passes, each reporting *every* mistake it finds, located at a line and column:
+
+1. YAML, read by a composer that refuses aliases and anchors (a 372-byte alias bomb expands to
+   10^9 strings when walked), tags other than the plain YAML types, duplicate keys and keys that
+   are not strings, and files over :data:`MAX_FILE_BYTES`;
+2. the JSON Schema in ``schemas/lsystem.schema.json`` (the one source of truth of the format);
+3. what a schema cannot say: one-character ASCII symbols, numeric expressions, the file stem
+   equal to ``name``.
+
+Typed objects are built only once all three passes found nothing.
+"""
+
+from __future__ import annotations
+
+import json
+import types
+import unicodedata
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from functools import cache
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import jsonschema
+import yaml
+
+from .errors import ExpressionError, Problem, SpecSyntaxError, SpecValidationError
+from .numbers import Expression, Number, parse_expression, parse_number
+
+__all__ = [
+    "MAX_FILE_BYTES",
+    "Action",
+    "BoxDimension",
+    "Expectations",
+    "Rule",
+    "Spec",
+    "Style",
+    "find_spec_files",
+    "load_spec",
+    "loads",
+    "schema",
+]
+
+MAX_FILE_BYTES = 1 << 20
+
+PRIMITIVE_ACTIONS = ("draw", "move", "left", "right", "reverse", "push", "pop", "leaf", "turn")
+
+# Tags a plain YAML document resolves to; anything else (``!!python/object``, ``!custom``,
+# ``!!binary``) is refused rather than constructed.
+_PLAIN_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null")}
+_TIMESTAMP = "tag:yaml.org,2002:timestamp"
+
+Path_ = tuple[str | int, ...]
+
+
+@dataclass(frozen=True)
+class Action:
+    """One turtle primitive: a ``kind`` of :data:`PRIMITIVE_ACTIONS`; ``degrees`` for ``turn``."""
+
+    kind: str
+    degrees: float = 0.0
+
+
+@dataclass(frozen=True)
+class Rule:
+    """The successors of one symbol; more than one makes the rule stochastic."""
+
+    symbol: str
+    successors: tuple[str, ...]
+    weights: tuple[float, ...]
+
+    @property
+    def stochastic(self) -> bool:
+        return len(self.successors) > 1
+
+
+@dataclass(frozen=True)
+class Style:
+    """How a spec is drawn (``render`` in the YAML)."""
+
+    stroke: str = "#1d3557"
+    background: str = "#ffffff"
+    stroke_width: float = 1.0
+    size: int = 1024
+    leaf_color: str = "#2a9d8f"
+    leaf_size: float = 3.0
+
+
+@dataclass(frozen=True)
+class BoxDimension:
+    value: Number
+    tolerance: float = 0.05
+    iterations: int | None = None
+
+
+@dataclass(frozen=True)
+class Expectations:
+    """The ``expect`` block: what must hold, checked by ``lsyspipe verify``."""
+
+    length_ratio: Number | None = None
+    segments: Expression | None = None
+    similarity_dimension: Number | None = None
+    box_dimension: BoxDimension | None = None
+    closed: bool | None = None
+    area_ratio: Number | None = None
+
+
+def _frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
+    return types.MappingProxyType(dict(items or {}))
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A validated L-system spec; symbols are one ASCII character each."""
+
+    name: str
+    axiom: str
+    rules: Mapping[str, Rule] = field(default_factory=_frozen_map)
+    title: str = ""
+    description: str = ""
+    angle: Number = field(default_factory=lambda: parse_number(90))
+    heading: Number = field(default_factory=lambda: parse_number(0))
+    step: Number = field(default_factory=lambda: parse_number(1))
+    scale: Number = field(default_factory=lambda: parse_number(1))
+    iterations: int = 4
+    seed: int = 0
+    actions: Mapping[str, tuple[Action, ...]] = field(default_factory=_frozen_map)
+    style: Style = field(default_factory=Style)
+    expect: Expectations = field(default_factory=Expectations)
+    source: str | None = None
+
+    @property
+    def display_title(self) -> str:
+        return self.title or self.name
+
+    @property
+    def stochastic(self) -> bool:
+        return any(rule.stochastic for rule in self.rules.values())
+
+    def step_at(self, n: int) -> float:
+        """The step length used to draw iteration ``n``: ``step * scale**n``."""
+        return self.step.value * self.scale.value**n
+
+
+@cache
+def schema() -> dict[str, Any]:
+    """The JSON Schema of a spec, as shipped inside the package."""
+    text = resources.files("lsyspipe").joinpath("lsystem.schema.json").read_text("utf-8")
+    data: dict[str, Any] = json.loads(text)
+    return data
+
+
+@cache
+def _validator() -> jsonschema.Draft202012Validator:
+    return jsonschema.Draft202012Validator(schema())
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read, check and build the spec in ``path``; its stem must equal its ``name``."""
+    path = Path(path)
+    shown = str(path)
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise SpecSyntaxError([Problem(shown, 1, 1, (), _too_large(size))])
+        raw = path.read_bytes()
+    except OSError as error:
+        raise SpecSyntaxError([Problem(shown, 1, 1, (), f"cannot read: {error.strerror}")]) from None
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as error:
+        raise SpecSyntaxError(
+            [Problem(shown, 1, 1, (), f"not UTF-8 text (byte {error.start})")]
+        ) from None
+    return loads(text, file=shown, stem=path.stem)
+
+
+def loads(text: str, file: str = "<string>", stem: str | None = None) -> Spec:
+    """Check and build a spec from YAML ``text``; ``stem``, if given, must equal ``name``."""
+    if len(text.encode("utf-8")) > MAX_FILE_BYTES:
+        raise SpecSyntaxError([Problem(file, 1, 1, (), _too_large(len(text.encode("utf-8"))))])
+    document = _Document.parse(text, file)
+    problems = list(document.problems)
+    data = document.data
+    # A value already refused by the YAML pass (a tag) is not reported again by the schema.
+    refused = {p.field for p in document.problems}
+    schema_problems = [p for p in _schema_problems(document) if p.field not in refused]
+    problems += schema_problems
+    if isinstance(data, dict):
+        builder = _Builder(document, stem, typed=not schema_problems)
+        spec = builder.build()
+        problems += builder.problems
+    else:
+        spec = None
+    if problems or spec is None:
+        problems.sort(key=lambda p: (p.line, p.column))
+        raise SpecValidationError(_unique(problems))
+    return spec
+
+
+def find_spec_files(paths: Iterable[str | Path]) -> list[Path]:
+    """The ``*.yaml``/``*.yml`` files named or found (not recursively) in the folders named."""
+    found: list[Path] = []
+    for entry in map(Path, paths):
+        if entry.is_dir():
+            found += sorted(p for p in entry.iterdir() if p.suffix in (".yaml", ".yml"))
+        else:
+            found.append(entry)
+    return found
+
+
+def _too_large(size: int) -> str:
+    return f"file is {size:,} bytes, over the limit of {MAX_FILE_BYTES:,} bytes (1 MiB)"
+
+
+def _unique(problems: list[Problem]) -> list[Problem]:
+    seen: set[Problem] = set()
+    return [p for p in problems if not (p in seen or seen.add(p))]
+
+
+# --- pass 1: YAML --------------------------------------------------------------------------
+
+
+class _Composer(yaml.SafeLoader):
+    """Composes the node tree only, refusing aliases and anchors before anything is walked."""
+
+    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node:
+        event = self.peek_event()
+        if isinstance(event, yaml.AliasEvent):
+            raise _Refused(event.start_mark, "YAML aliases (*name) are not allowed in a spec")
+        if getattr(event, "anchor", None):
+            raise _Refused(event.start_mark, "YAML anchors (&name) are not allowed in a spec")
+        node: yaml.Node = super().compose_node(parent, index)  # type: ignore[no-untyped-call]
+        return node
+
+
+class _Refused(Exception):
+    def __init__(self, mark: yaml.Mark, message: str) -> None:
+        self.mark = mark
+        self.message = message
+
+
+@dataclass
+class _Document:
+    """Plain data from the YAML, with the position of every key and value in it."""
+
+    file: str
+    data: Any = None
+    values: dict[Path_, tuple[int, int]] = field(default_factory=dict)
+    keys: dict[Path_, tuple[int, int]] = field(default_factory=dict)
+    problems: list[Problem] = field(default_factory=list)
+
+    @classmethod
+    def parse(cls, text: str, file: str) -> _Document:
+        document = cls(file)
+        loader = _Composer(text)
+        try:
+            node = loader.get_single_node()
+        except _Refused as refused:
+            raise SpecSyntaxError([document.problem_at(refused.mark, (), refused.message)]) from None
+        except yaml.MarkedYAMLError as error:
+            mark = error.problem_mark or error.context_mark
+            message = error.problem or error.context or "invalid YAML"
+            raise SpecSyntaxError([document.problem_at(mark, (), f"YAML: {message}")]) from None
+        except yaml.YAMLError as error:
+            raise SpecSyntaxError([Problem(file, 1, 1, (), f"YAML: {error}")]) from None
+        finally:
+            loader.dispose()  # type: ignore[no-untyped-call]
+        if node is None:
+            document.problems.append(Problem(file, 1, 1, (), "the file is empty"))
+            return document
+        document.data = document.convert(node, (), loader)
+        return document
+
+    def problem_at(self, mark: yaml.Mark | None, path: Path_, message: str) -> Problem:
+        line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        return Problem(self.file, line, column, tuple(map(str, path)), message)
+
+    def convert(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> Any:
+        self.values[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
+        if isinstance(node, yaml.MappingNode):
+            result: dict[str, Any] = {}
+            for key_node, value_node in node.value:
+                key = self.key(key_node, path, loader)
+                if key is None:
+                    continue
+                if key in result:
+                    first = self.keys[(*path, key)][0]
+                    self.problems.append(self.problem_at(
+                        key_node.start_mark, (*path, key), f"duplicate key (first at line {first})"
+                    ))
+                    continue
+                self.keys[(*path, key)] = (key_node.start_mark.line + 1,
+                                           key_node.start_mark.column + 1)
+                result[key] = self.convert(value_node, (*path, key), loader)
+            return result
+        if isinstance(node, yaml.SequenceNode):
+            return [self.convert(item, (*path, i), loader) for i, item in enumerate(node.value)]
+        if node.tag == _TIMESTAMP:
+            return str(node.value)  # a date-like title stays the text that was written
+        if node.tag not in _PLAIN_TAGS:
+            self.problems.append(self.problem_at(
+                node.start_mark, path, f"the YAML tag {node.tag!r} is not allowed in a spec"
+            ))
+            return None
+        return loader.construct_object(node)  # type: ignore[no-untyped-call]
+
+    def key(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> str | None:
+        if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
+            value: str = loader.construct_object(node)  # type: ignore[no-untyped-call]
+            return value
+        shown = node.value if isinstance(node, yaml.ScalarNode) else "(a collection)"
+        self.problems.append(self.problem_at(
+            node.start_mark, path,
+            f"key {shown} is not a string: quote it, as \"{shown}\"",
+        ))
+        return None
+
+    def locate(self, path: Path_, key: bool = False) -> tuple[int, int]:
+        """Line and column of the value (or key) at ``path``, else of its nearest ancestor."""
+        table = self.keys if key else self.values
+        if path in table:
+            return table[path]
+        while path and path not in self.values:
+            path = path[:-1]
+        return self.values.get(path, (1, 1))
+
+    def problem(self, path: Path_, message: str, key: bool = False) -> Problem:
+        line, column = self.locate(path, key)
+        return Problem(self.file, line, column, tuple(map(str, path)), message)
+
+
+# --- pass 2: the schema --------------------------------------------------------------------
+
+
+def _schema_problems(document: _Document) -> list[Problem]:
+    problems = []
+    for error in _validator().iter_errors(document.data):
+        path: Path_ = tuple(error.absolute_path)
+        if error.validator == "additionalProperties" and isinstance(error.instance, dict):
+            allowed = sorted(error.schema.get("properties", {}))
+            for extra in sorted(set(error.instance) - set(allowed)):
+                hint = f" (expected one of: {', '.join(allowed)})" if allowed else ""
+                problems.append(document.problem((*path, extra), "unknown field" + hint, key=True))
+        elif error.validator == "pattern" and path[-1:] == ("name",):
+            problems.append(document.problem(path, (
+                f"{error.instance!r} is not a valid name: use lower-case letters, digits and "
+                "hyphens, starting with a letter or digit, at most 63 characters"
+            )))
+        elif error.validator == "pattern":
+            problems.append(document.problem(
+                path, f"{error.instance!r} is not a colour: write it as #rgb or #rrggbb"
+            ))
+        else:
+            problems.append(document.problem(path, error.message))
+    return problems
+
+
+# --- pass 3: meaning, and the typed objects ------------------------------------------------
+
+
+class _Builder:
+    """Checks what the schema cannot and builds the :class:`Spec`, collecting every problem."""
+
+    def __init__(self, document: _Document, stem: str | None, typed: bool) -> None:
+        # ``typed``: the data passed the schema, so values have the types it promises and the
+        # typed objects may be built; otherwise only the checks run.
+        self.typed = typed
+        self.document = document
+        self.data: dict[str, Any] = document.data
+        self.stem = stem
+        self.problems: list[Problem] = []
+
+    def fail(self, path: Path_, message: str, key: bool = False) -> None:
+        self.problems.append(self.document.problem(path, message, key))
+
+    def build(self) -> Spec | None:
+        data = self.data
+        name = data.get("name")
+        if isinstance(name, str) and self.stem is not None and name != self.stem:
+            self.fail(("name",), f"{name!r} differs from the file name {self.stem!r}: they must "
+                                 "be equal")
+        axiom = self.word(data.get("axiom"), ("axiom",))
+        if axiom == "":
+            self.fail(("axiom",), "the axiom has no symbols")
+        rules = self.rules(data.get("rules"))
+        numbers = {key: self.number(data.get(key, default), (key,))
+                   for key, default in (("angle", 90), ("heading", 0), ("step", 1), ("scale", 1))}
+        for key in ("step", "scale"):
+            value = numbers[key]
+            if value is not None and value.value <= 0:
+                self.fail((key,), f"{value.text} must be greater than 0")
+        actions = self.actions(data.get("actions"))
+        style = self.style(data.get("render"))
+        expect = self.expectations(data.get("expect"))
+        if not self.typed or self.problems or not isinstance(name, str) or axiom is None:
+            return None
+        if rules is None:
+            return None
+        if actions is None or style is None or expect is None or None in numbers.values():
+            return None
+        return Spec(
+            name=name,
+            title=data.get("title", ""),
+            description=data.get("description", ""),
+            axiom=axiom,
+            rules=_frozen_map(rules),
+            angle=numbers["angle"],  # type: ignore[arg-type]
+            heading=numbers["heading"],  # type: ignore[arg-type]
+            step=numbers["step"],  # type: ignore[arg-type]
+            scale=numbers["scale"],  # type: ignore[arg-type]
+            iterations=data.get("iterations", 4),
+            seed=data.get("seed", 0),
+            actions=_frozen_map(actions),
+            style=style,
+            expect=expect,
+            source=self.document.file,
+        )
+
+    def word(self, raw: Any, path: Path_) -> str | None:
+        """The symbols of ``raw`` with white space removed, or None after a problem."""
+        if not isinstance(raw, str):
+            return None
+        word = "".join(raw.split())
+        bad = sorted({c for c in word if not ("!" <= c <= "~")})
+        if bad:
+            shown = ", ".join(f"{c!r} ({unicodedata.name(c, 'U+%04X' % ord(c))})" for c in bad)
+            self.fail(path, f"symbols must be printable ASCII characters; found {shown}")
+            return None
+        return word
+
+    def symbol(self, key: str, path: Path_, what: str) -> str | None:
+        symbol = "".join(key.split())
+        if len(symbol) == 1 and self.word(symbol, path) is not None:
+            return symbol
+        if len(symbol) != 1:
+            if "<" in symbol or ">" in symbol:
+                self.fail(path, f"context-sensitive rules ({symbol!r}) are not supported yet: "
+                                f"{what} key must be a single symbol", key=True)
+            else:
+                self.fail(path, f"{what} key must be a single symbol, not {key!r}", key=True)
+        return None
+
+    def rules(self, raw: Any) -> dict[str, Rule] | None:
+        if not isinstance(raw, dict):
+            return None
+        rules: dict[str, Rule] = {}
+        ok = True
+        for key, value in raw.items():
+            path = ("rules", key)
+            symbol = self.symbol(key, path, "a rule's")
+            if symbol is not None and symbol in rules:
+                self.fail(path, f"a second rule for the symbol {symbol!r}", key=True)
+                symbol = None
+            if isinstance(value, str):
+                choices = [(self.word(value, path), 1.0)]
+            elif isinstance(value, list) and self.typed:
+                choices = [
+                    (self.word(c.get("successor"), (*path, i, "successor")), c.get("weight", 1.0))
+                    for i, c in enumerate(value) if isinstance(c, dict)
+                ]
+            else:
+                choices = [(None, 1.0)]
+            if symbol is None or any(word is None for word, _ in choices):
+                ok = False
+                continue
+            rules[symbol] = Rule(
+                symbol,
+                tuple(word for word, _ in choices if word is not None),
+                tuple(float(weight) for _, weight in choices),
+            )
+        return rules if ok else None
+
+    def number(self, raw: Any, path: Path_) -> Number | None:
+        if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
+            return None  # the schema has said so
+        try:
+            return parse_number(raw)
+        except ExpressionError as error:
+            self.fail(path, str(error))
+            return None
+
+    def actions(self, raw: Any) -> dict[str, tuple[Action, ...]] | None:
+        if raw is None:
+            return {}
+        if not isinstance(raw, dict):
+            return None
+        actions: dict[str, tuple[Action, ...]] = {}
+        ok = True
+        for key, value in raw.items():
+            path = ("actions", key)
+            symbol = self.symbol(key, path, "an action's")
+            items = value if isinstance(value, list) else [value]
+            program = [self.action(item, (*path, i) if isinstance(value, list) else path)
+                       for i, item in enumerate(items)]
+            if symbol is None or any(a is None for a in program):
+                ok = False
+                continue
+            actions[symbol] = tuple(a for a in program if a is not None and a.kind != "none")
+        return actions if ok else None
+
+    def action(self, raw: Any, path: Path_) -> Action | None:
+        if isinstance(raw, str):
+            return Action(raw)
+        if isinstance(raw, dict) and "turn" in raw:
+            degrees = self.number(raw["turn"], (*path, "turn"))
+            return None if degrees is None else Action("turn", degrees.value)
+        return None
+
+    def style(self, raw: Any) -> Style | None:
+        if raw is None:
+            return Style()
+        if not isinstance(raw, dict) or not self.typed:
+            return None
+        return Style(**{k: float(v) if k in ("stroke_width", "leaf_size") else v
+                        for k, v in raw.items()})
+
+    def expectations(self, raw: Any) -> Expectations | None:
+        if raw is None:
+            return Expectations()
+        if not isinstance(raw, dict):
+            return None
+        numbers = {key: self.number(raw[key], ("expect", key))
+                   for key in ("length_ratio", "similarity_dimension", "area_ratio") if key in raw}
+        segments = None
+        if "segments" in raw:
+            try:
+                segments = parse_expression(str(raw["segments"]), variables=("n",))
+                segments.evaluate(n=0)
+            except ExpressionError as error:
+                self.fail(("expect", "segments"), str(error))
+        box = None
+        if isinstance(raw.get("box_dimension"), dict) and self.typed:
+            spec = raw["box_dimension"]
+            value = self.number(spec.get("value"), ("expect", "box_dimension", "value"))
+            if value is not None:
+                box = BoxDimension(value, float(spec.get("tolerance", 0.05)),
+                                   spec.get("iterations"))
+        return Expectations(segments=segments, box_dimension=box, closed=raw.get("closed"),
+                            **numbers)  # type: ignore[arg-type]
+

@@ -1,0 +1,158 @@
+"""Expansion: rewrite every symbol of a word in parallel, n times.
+
+Words are ``bytes`` (symbols are one ASCII character each), so that they cost a byte a symbol
+and numpy can work on them without copying.
+
+Deterministic rules are expanded by memoised joining: the expansion of a symbol after k
+iterations is the concatenation of its successor's symbols after k - 1, so each level is a
+few ``bytes.join`` calls over the previous level's pieces and no string is ever built a
+character at a time. Stochastic rules are expanded level by level with numpy; the successor
+chosen for the symbol at position i of iteration k depends only on (seed, k, i) through a
+fixed integer hash (SplitMix64), so the same spec gives the same word on every machine and
+Python version.
+
+Before any work the growth matrix predicts the size (for stochastic rules, an upper bound)
+and :class:`~lsyspipe.errors.ExpansionLimitError` refuses a word over the budget.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+
+import numpy as np
+
+from .errors import ExpansionLimitError
+from .growth import max_word_length, word_length
+from .spec import Rule, Spec
+
+__all__ = ["DEFAULT_MAX_SYMBOLS", "check_budget", "expand", "expand_word", "iterate"]
+
+DEFAULT_MAX_SYMBOLS = 200_000_000
+
+# Past this depth a refusal names the first iteration over the budget, not the size at n.
+_EXACT_REPORT_UP_TO = 10_000
+_GOLDEN = 0x9E3779B97F4A7C15
+_MASK = (1 << 64) - 1
+
+
+def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> int:
+    """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``."""
+    longest, where = max_word_length(spec, n, stop_above=max_symbols)
+    if longest <= max_symbols:
+        return longest
+    bound = "at most " if spec.stochastic else ""
+    if n <= _EXACT_REPORT_UP_TO and word_length(spec, n) > max_symbols:
+        where, longest = n, word_length(spec, n)
+    raise ExpansionLimitError(
+        f"{spec.name}: the word at n={where} would have {bound}{longest:,} symbols (predicted by "
+        f"the growth matrix), over the budget of {max_symbols:,}; lower -n or raise --max-symbols",
+        predicted=longest,
+        budget=max_symbols,
+    )
+
+
+def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> bytes:
+    """The word of ``spec`` after ``n`` iterations."""
+    if n < 0:
+        raise ValueError("n must be at least 0")
+    check_budget(spec, n, max_symbols)
+    axiom = spec.axiom.encode("ascii")
+    if spec.stochastic:
+        return _expand_stochastic(axiom, spec.rules, n, spec.seed)
+    return expand_word(axiom, {s: r.successors[0] for s, r in spec.rules.items()}, n)
+
+
+def iterate(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Iterator[bytes]:
+    """The words of iterations ``0..n`` in order (stochastic words as :func:`expand` gives)."""
+    check_budget(spec, n, max_symbols)
+    for k in range(n + 1):
+        yield expand(spec, k, max_symbols)
+
+
+def expand_word(word: bytes, rules: dict[str, str], n: int) -> bytes:
+    """``word`` after ``n`` parallel rewritings by the deterministic ``rules`` (no budget check).
+
+    >>> expand_word(b"A", {"A": "AB", "B": "A"}, 5)
+    b'ABAABABAABAAB'
+    """
+    if n == 0 or not rules:
+        return bytes(word)
+    table = {ord(s): successor.encode("ascii") for s, successor in rules.items()}
+    symbols = set(word) | set(table)
+    for successor in table.values():
+        symbols |= set(successor)
+    # level[s]: the expansion of symbol s after k iterations, starting at k = 0. The word is
+    # joined from level n - 1 and the successors, which saves building level n for symbols
+    # the axiom does not hold.
+    level = {s: bytes((s,)) for s in symbols}
+    for _ in range(n - 1):
+        level = {s: b"".join([level[c] for c in table[s]]) if s in table else level[s]
+                 for s in symbols}
+    return b"".join([level[c] for s in word for c in table.get(s, (s,))])
+
+
+def _expand_stochastic(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
+    pool, start, length, first, cumulative = _successor_table(rules)
+    current = np.frombuffer(word, dtype=np.uint8)
+    for k in range(1, n + 1):
+        ids = first[current].astype(np.int64)
+        for symbol, bounds in cumulative.items():
+            where = np.flatnonzero(current == symbol)
+            if where.size:
+                u = _uniform(seed, k, where.astype(np.uint64))
+                ids[where] += np.searchsorted(bounds, u, side="right")
+        sizes = length[ids]
+        total = int(sizes.sum())
+        offsets = np.cumsum(sizes) - sizes
+        source = np.repeat(start[ids] - offsets, sizes) + np.arange(total, dtype=np.int64)
+        current = pool[source]
+    return current.tobytes()
+
+
+def _successor_table(
+    rules: Mapping[str, Rule],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[int, np.ndarray]]:
+    """Every successor in one pool: ids 0..255 are the symbols themselves, rules follow.
+
+    Returns the pool, each id's start and length in it, each byte's first id, and for each
+    stochastic symbol the upper bounds of its choices in [0, 1).
+    """
+    pieces = [bytes(range(256))]
+    start = list(range(256))
+    length = [1] * 256
+    first = np.arange(256, dtype=np.int64)
+    cumulative: dict[int, np.ndarray] = {}
+    offset = 256
+    for symbol, rule in rules.items():
+        code = ord(symbol)
+        first[code] = len(start)
+        for successor in rule.successors:
+            encoded = successor.encode("ascii")
+            pieces.append(encoded)
+            start.append(offset)
+            length.append(len(encoded))
+            offset += len(encoded)
+        if rule.stochastic:
+            weights = np.asarray(rule.weights, dtype=np.float64)
+            # The last bound stays below 1 so a u just under 1 still picks the last choice.
+            cumulative[code] = (np.cumsum(weights) / weights.sum())[:-1]
+    pool = np.frombuffer(b"".join(pieces), dtype=np.uint8)
+    return pool, np.asarray(start, np.int64), np.asarray(length, np.int64), first, cumulative
+
+
+def _uniform(seed: int, iteration: int, positions: np.ndarray) -> np.ndarray:
+    """Uniform numbers in [0, 1) from (seed, iteration, position), the same everywhere."""
+    key = _splitmix((_splitmix(seed & _MASK) ^ iteration) & _MASK)
+    with np.errstate(over="ignore"):
+        z = positions + np.uint64(key) + np.uint64(_GOLDEN)
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        z = z ^ (z >> np.uint64(31))
+    return (z >> np.uint64(11)).astype(np.float64) * (1.0 / (1 << 53))
+
+
+def _splitmix(x: int) -> int:
+    z = (x + _GOLDEN) & _MASK
+    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _MASK
+    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _MASK
+    return z ^ (z >> 31)

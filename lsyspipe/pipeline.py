@@ -1,0 +1,135 @@
+"""The Python API of lsyspipe; the CLI is a thin face of these functions.
+
+>>> from lsyspipe import pipeline
+>>> spec = pipeline.load("specs/koch-curve.yaml")            # doctest: +SKIP
+>>> result = pipeline.render(spec, n=4, out_dir="outputs")   # doctest: +SKIP
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from . import growth, rewrite, turtle
+from .errors import LsysError, Problem, SpecError
+from .geometry import Geometry
+from .render import svg_document, write_png, write_svg
+from .spec import Spec, find_spec_files, load_spec
+
+__all__ = [
+    "DEFAULT_SPECS",
+    "FORMATS",
+    "Rendered",
+    "Validation",
+    "counts",
+    "draw",
+    "expand",
+    "load",
+    "render",
+    "validate",
+]
+
+DEFAULT_SPECS = Path("specs")
+FORMATS = ("svg", "png")
+
+
+@dataclass(frozen=True)
+class Validation:
+    """What :func:`validate` found: the specs that loaded and every problem of the others."""
+
+    specs: tuple[Spec, ...]
+    problems: tuple[Problem, ...]
+    files: int
+    failed_files: tuple[str, ...] = field(default=())
+
+    @property
+    def ok(self) -> bool:
+        return not self.problems
+
+
+def load(path: str | Path) -> Spec:
+    return load_spec(path)
+
+
+def validate(paths: Iterable[str | Path] = (DEFAULT_SPECS,)) -> Validation:
+    """Load every spec file named or found in the folders named, collecting all problems."""
+    paths = list(paths)
+    for entry in paths:
+        if not Path(entry).exists():
+            raise LsysError(f"{entry}: no such file or folder")
+    files = find_spec_files(paths)
+    specs: list[Spec] = []
+    problems: list[Problem] = []
+    failed: list[str] = []
+    for file in files:
+        try:
+            specs.append(load_spec(file))
+        except SpecError as error:
+            problems += error.problems
+            failed.append(str(file))
+    return Validation(tuple(specs), tuple(problems), len(files), tuple(failed))
+
+
+def expand(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> bytes:
+    """The word after ``n`` iterations (refused past ``max_symbols``)."""
+    return rewrite.expand(spec, n, max_symbols)
+
+
+def counts(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:
+    """How many of each symbol the word after ``n`` iterations holds.
+
+    Deterministic systems are answered exactly by the growth matrix, without expanding, for
+    any n; stochastic ones count the expanded word.
+    """
+    if not spec.stochastic:
+        return {s: c for s, c in growth.symbol_counts(spec, n).items() if c}
+    return dict(sorted(Counter(expand(spec, n, max_symbols).decode("ascii")).items()))
+
+
+def draw(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> Geometry:
+    """The geometry of iteration ``n``."""
+    return turtle.interpret(spec, expand(spec, n, max_symbols), n)
+
+
+@dataclass(frozen=True)
+class Rendered:
+    spec: Spec
+    n: int
+    paths: tuple[Path, ...]
+    geometry: Geometry
+
+    @property
+    def note(self) -> str:
+        """A word for the user where the picture alone would puzzle, else empty."""
+        if self.geometry.is_empty:
+            return f"{self.spec.name} draws nothing at n={self.n}: its word has no drawing symbols"
+        return ""
+
+
+def render(
+    spec: Spec,
+    n: int | None = None,
+    out_dir: str | Path = "outputs",
+    formats: Sequence[str] = FORMATS,
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+) -> Rendered:
+    """Draw iteration ``n`` (default the spec's ``iterations``) into
+    ``out_dir/NAME/NAME-nN.svg`` and ``.png``."""
+    unknown = sorted(set(formats) - set(FORMATS))
+    if unknown:
+        raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
+    depth = spec.iterations if n is None else n
+    geometry = draw(spec, depth, max_symbols)
+    svg = svg_document(
+        geometry, spec.style, title=f"{spec.display_title}, n = {depth}",
+        empty_note=f"{spec.display_title}: nothing to draw",
+    )
+    stem = Path(out_dir) / spec.name / f"{spec.name}-n{depth}"
+    paths = []
+    if "svg" in formats:
+        paths.append(write_svg(stem.with_suffix(".svg"), svg))
+    if "png" in formats:
+        paths.append(write_png(stem.with_suffix(".png"), svg))
+    return Rendered(spec, depth, tuple(paths), geometry)

@@ -1,0 +1,134 @@
+"""Rendering: :class:`~lsyspipe.geometry.Geometry` -> SVG text -> PNG (cairosvg).
+
+The geometry is in y-up mathematical coordinates; the SVG's y axis points down, so y is
+flipped here and nowhere else, and no picture comes out mirrored. Coordinates are written as
+integers in tenths of a pixel (the ``viewBox`` is ten times the pixel size): compact, exact
+to well under a pixel, and fast to format. Each run of joined segments is one ``M ... L ...``
+in a single ``<path>``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from html import escape
+from pathlib import Path
+
+import numpy as np
+
+from .errors import RenderError
+from .files import write_atomic
+from .geometry import Geometry
+from .spec import Style
+
+__all__ = ["SUBPIXELS", "png_bytes", "svg_document", "write_png", "write_svg"]
+
+#: Units of the SVG coordinates per pixel.
+SUBPIXELS = 10
+#: The blank border around the drawing, as a fraction of the image's longer side.
+MARGIN = 0.02
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """Where the drawing lands: pixel width and height, and the map from geometry to units."""
+
+    width: int
+    height: int
+    scale: float
+    xmin: float
+    ymax: float
+    margin: float
+
+    def units(self, points: np.ndarray) -> np.ndarray:
+        """Geometry points ``(..., 2)`` -> integer SVG units, y flipped."""
+        out = np.empty(points.shape, dtype=np.float64)
+        out[..., 0] = (points[..., 0] - self.xmin) * self.scale + self.margin
+        out[..., 1] = (self.ymax - points[..., 1]) * self.scale + self.margin
+        return np.rint(out * SUBPIXELS).astype(np.int64)
+
+
+def _frame(geometry: Geometry, style: Style) -> _Frame:
+    bounds = geometry.bounds()
+    size = style.size
+    margin = max(MARGIN * size, style.stroke_width, style.leaf_size) + 1
+    if bounds is None:
+        return _Frame(size, size, 1.0, 0.0, 0.0, margin)
+    extent = bounds.size or 1.0
+    scale = (size - 2 * margin) / extent
+    width = max(1, math.ceil(bounds.width * scale + 2 * margin))
+    height = max(1, math.ceil(bounds.height * scale + 2 * margin))
+    return _Frame(width, height, scale, bounds.xmin, bounds.ymax, margin)
+
+
+def svg_document(geometry: Geometry, style: Style, title: str = "", empty_note: str = "") -> str:
+    """The SVG text of ``geometry`` drawn in ``style``.
+
+    An empty drawing gives a blank image that says ``empty_note`` (or that it draws nothing).
+    """
+    frame = _frame(geometry, style)
+    w, h = frame.width, frame.height
+    parts = [
+        '<?xml version="1.0" encoding="UTF-8"?>\n',
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" '
+        f'viewBox="0 0 {w * SUBPIXELS} {h * SUBPIXELS}">\n',
+    ]
+    if title:
+        parts.append(f"<title>{escape(title)}</title>\n")
+    parts.append(f'<rect width="100%" height="100%" fill="{escape(style.background)}"/>\n')
+    if geometry.segment_count:
+        parts.append(
+            f'<path fill="none" stroke="{escape(style.stroke)}" '
+            f'stroke-width="{style.stroke_width * SUBPIXELS:g}" stroke-linecap="round" '
+            f'stroke-linejoin="round" d="{_path_data(geometry, frame)}"/>\n'
+        )
+    if geometry.leaves.shape[0]:
+        parts.append(
+            f'<path fill="{escape(style.leaf_color)}" stroke="none" '
+            f'd="{_circles(geometry.leaves, frame, style.leaf_size)}"/>\n'
+        )
+    if geometry.is_empty:
+        note = empty_note or "nothing to draw"
+        parts.append(
+            f'<text x="50%" y="50%" text-anchor="middle" font-family="sans-serif" '
+            f'font-size="{w * SUBPIXELS // 20}" fill="{escape(style.stroke)}">'
+            f"{escape(note)}</text>\n"
+        )
+    parts.append("</svg>\n")
+    return "".join(parts)
+
+
+def _path_data(geometry: Geometry, frame: _Frame) -> str:
+    commands = []
+    for run in geometry.runs():
+        numbers = frame.units(run).ravel().tolist()
+        commands.append(f"M{numbers[0]} {numbers[1]}L" + " ".join(map(str, numbers[2:])))
+    return "".join(commands)
+
+
+def _circles(points: np.ndarray, frame: _Frame, radius: float) -> str:
+    r = max(1, round(radius * SUBPIXELS))
+    centres = frame.units(points)
+    return "".join(
+        f"M{x - r} {y}a{r} {r} 0 1 0 {2 * r} 0a{r} {r} 0 1 0 {-2 * r} 0"
+        for x, y in centres.tolist()
+    )
+
+
+def png_bytes(svg: str) -> bytes:
+    """Rasterise SVG text with cairosvg at the SVG's own pixel size."""
+    import cairosvg  # heavy: imported only when a PNG is asked for
+
+    try:
+        data: bytes = cairosvg.svg2png(bytestring=svg.encode("utf-8"))
+    except Exception as error:  # cairosvg raises many types; the user gets one
+        raise RenderError(f"cairosvg could not render the SVG: {error}") from error
+    return data
+
+
+def write_svg(path: str | Path, svg: str) -> Path:
+    return write_atomic(path, svg)
+
+
+def write_png(path: str | Path, svg: str) -> Path:
+    return write_atomic(path, png_bytes(svg))

@@ -28,43 +28,64 @@ def _parser() -> argparse.ArgumentParser:
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     validate = commands.add_parser(
-        "validate", help="check spec files against the schema",
+        "validate",
+        help="check spec files against the schema",
         description="Check spec files; print one line per error (file:line:column: field: "
         "message), or 'ok: N specs'. Exit 1 if any spec is wrong.",
     )
-    validate.add_argument("paths", nargs="*", default=["specs"], metavar="PATH",
-                          help="spec files or folders of them (default: specs/)")
+    validate.add_argument(
+        "paths",
+        nargs="*",
+        default=["specs"],
+        metavar="PATH",
+        help="spec files or folders of them (default: specs/)",
+    )
 
     expand = commands.add_parser(
-        "expand", help="print the word after n iterations",
+        "expand",
+        help="print the word after n iterations",
         description="Print the word of a spec after N iterations, or its symbol counts.",
     )
     expand.add_argument("spec", metavar="SPEC", help="a spec file")
-    expand.add_argument("-n", type=_natural, default=None,
-                        help="iterations (default: the spec's iterations)")
-    expand.add_argument("--counts", action="store_true",
-                        help="print the count of each symbol as JSON instead of the word")
+    expand.add_argument(
+        "-n", type=_natural, default=None, help="iterations (default: the spec's iterations)"
+    )
+    expand.add_argument(
+        "--counts",
+        action="store_true",
+        help="print the count of each symbol as JSON instead of the word",
+    )
     _add_budget(expand)
 
     render = commands.add_parser(
-        "render", help="draw a spec as SVG and PNG",
+        "render",
+        help="draw a spec as SVG and PNG",
         description="Draw iteration N of a spec into DIR/NAME/NAME-nN.svg and .png and print "
         "the paths written.",
     )
     render.add_argument("spec", metavar="SPEC", help="a spec file")
-    render.add_argument("-n", type=_natural, default=None,
-                        help="iterations (default: the spec's iterations)")
-    render.add_argument("-o", "--out", default="outputs", metavar="DIR",
-                        help="output folder (default: outputs/)")
-    render.add_argument("--format", default="svg,png", type=_formats,
-                        help="comma-separated formats: svg, png (default: svg,png)")
+    render.add_argument(
+        "-n", type=_natural, default=None, help="iterations (default: the spec's iterations)"
+    )
+    render.add_argument(
+        "-o", "--out", default="outputs", metavar="DIR", help="output folder (default: outputs/)"
+    )
+    render.add_argument(
+        "--format",
+        default="svg,png",
+        type=_formats,
+        help="comma-separated formats: svg, png (default: svg,png)",
+    )
     _add_budget(render)
     return parser
 
 
 def _add_budget(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--max-symbols", type=_natural, default=DEFAULT_MAX_SYMBOLS, metavar="N",
+        "--max-symbols",
+        type=_natural,
+        default=DEFAULT_MAX_SYMBOLS,
+        metavar="N",
         help=f"refuse words longer than N symbols (default: {DEFAULT_MAX_SYMBOLS:,})",
     )
 
@@ -112,8 +133,9 @@ def _validate(arguments: argparse.Namespace) -> int:
         print(f"no spec files in {', '.join(arguments.paths)}", file=sys.stderr)
         return 1
     if not result.ok:
-        print(f"{len(result.problems)} error(s) in {len(result.failed_files)} of "
-              f"{result.files} specs")
+        print(
+            f"{len(result.problems)} error(s) in {len(result.failed_files)} of {result.files} specs"
+        )
         return 1
     print(f"ok: {len(result.specs)} specs")
     return 0
@@ -136,8 +158,9 @@ def _render(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
     spec = pipeline.load(arguments.spec)
-    result = pipeline.render(spec, arguments.n, Path(arguments.out), arguments.format,
-                             arguments.max_symbols)
+    result = pipeline.render(
+        spec, arguments.n, Path(arguments.out), arguments.format, arguments.max_symbols
+    )
     for path in result.paths:
         print(path)
     if result.note:

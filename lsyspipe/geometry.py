@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -83,7 +84,7 @@ class Geometry:
         bounds = np.concatenate([[0], breaks, [self.segment_count]])
         return [
             np.concatenate([seg[a:b, 0], seg[b - 1 : b, 1]])
-            for a, b in zip(bounds[:-1], bounds[1:], strict=True)
+            for a, b in itertools.pairwise(bounds.tolist())
         ]
 
     def transformed(self, degrees: float, offset: tuple[float, float] = (0.0, 0.0)) -> Geometry:
@@ -93,7 +94,8 @@ class Geometry:
         shift = np.asarray(offset, dtype=np.float64)
 
         def move(p: np.ndarray) -> np.ndarray:
-            return p @ rotation.T + shift
+            moved: np.ndarray = p @ rotation.T + shift
+            return moved
 
         start, end = move(np.asarray(self.start)), move(np.asarray(self.end))
         return Geometry(

@@ -25,8 +25,15 @@ from fractions import Fraction
 
 from .errors import ExpressionError
 
-__all__ = ["FUNCTIONS", "CONSTANTS", "Expression", "Number", "Value", "parse_expression",
-           "parse_number"]
+__all__ = [
+    "CONSTANTS",
+    "FUNCTIONS",
+    "Expression",
+    "Number",
+    "Value",
+    "parse_expression",
+    "parse_number",
+]
 
 Value = Fraction | float
 
@@ -109,7 +116,7 @@ def parse_expression(text: str, variables: tuple[str, ...] = ()) -> Expression:
         tree = ast.parse(source, mode="eval").body
     except SyntaxError:
         raise ExpressionError(f"{text!r} is not a valid expression") from None
-    _check(tree, source, variables)
+    _check(tree, source, text, variables)
     return Expression(text=text, variables=variables, tree=tree, source=source)
 
 
@@ -131,8 +138,8 @@ def parse_number(raw: int | float | str) -> Number:
     return Number(raw, value, None)
 
 
-def _check(node: ast.expr, text: str, variables: tuple[str, ...]) -> None:
-    """Refuse every node outside the whitelist, naming it."""
+def _check(node: ast.expr, source: str, text: str, variables: tuple[str, ...]) -> None:
+    """Refuse every node outside the whitelist, naming it; ``text`` is what the user wrote."""
     match node:
         case ast.Constant(value=value) if type(value) in (int, float):
             return
@@ -144,12 +151,14 @@ def _check(node: ast.expr, text: str, variables: tuple[str, ...]) -> None:
                 f"unknown name {name!r} in {text!r} (names allowed: {', '.join(allowed)})"
             )
         case ast.UnaryOp(op=ast.UAdd() | ast.USub(), operand=operand):
-            _check(operand, text, variables)
-        case ast.BinOp(op=ast.Add() | ast.Sub() | ast.Mult() | ast.Div() | ast.Pow(), left=left, right=right):
-            _check(left, text, variables)
-            _check(right, text, variables)
+            _check(operand, source, text, variables)
+        case ast.BinOp(
+            op=ast.Add() | ast.Sub() | ast.Mult() | ast.Div() | ast.Pow(), left=left, right=right
+        ):
+            _check(left, source, text, variables)
+            _check(right, source, text, variables)
         case ast.Call(func=ast.Name(id=name), args=[arg], keywords=[]) if name in FUNCTIONS:
-            _check(arg, text, variables)
+            _check(arg, source, text, variables)
         case ast.Call(func=ast.Name(id=name)) if name in FUNCTIONS:
             raise ExpressionError(f"{name}() takes exactly one argument, in {text!r}")
         case ast.Call():
@@ -157,7 +166,7 @@ def _check(node: ast.expr, text: str, variables: tuple[str, ...]) -> None:
                 f"unknown function in {text!r} (functions allowed: {', '.join(sorted(FUNCTIONS))})"
             )
         case _:
-            segment = ast.get_source_segment(text, node) or type(node).__name__
+            segment = ast.get_source_segment(source, node) or type(node).__name__
             raise ExpressionError(f"{segment!r} is not allowed in an expression ({text!r})")
 
 
@@ -165,10 +174,10 @@ def _evaluate(node: ast.expr, text: str, values: Mapping[str, Value]) -> Value:
     match node:
         case ast.Constant(value=int() as value):
             return Fraction(value)
-        case ast.Constant(value=float()):
+        case ast.Constant(value=float() as value):
             # The literal as written ("0.1"), not its binary approximation.
             segment = ast.get_source_segment(text, node)
-            return Fraction(segment) if segment else Fraction(node.value)
+            return Fraction(segment) if segment else Fraction(value)
         case ast.Name(id=name):
             return values[name] if name in values else CONSTANTS[name]
         case ast.UnaryOp(op=ast.USub(), operand=operand):
@@ -187,12 +196,13 @@ def _evaluate(node: ast.expr, text: str, values: Mapping[str, Value]) -> Value:
 def _power(base: Value, exponent: Value, text: str) -> Value:
     if isinstance(base, Fraction) and isinstance(exponent, Fraction) and exponent.denominator == 1:
         if abs(exponent) > MAX_EXACT_EXPONENT:
-            raise ExpressionError(f"exponent {exponent} is too large (at most {MAX_EXACT_EXPONENT})")
+            raise ExpressionError(
+                f"exponent {exponent} is too large (at most {MAX_EXACT_EXPONENT})"
+            )
         if base == 0 and exponent < 0:
             raise ZeroDivisionError
         result: Value = base ** int(exponent)
         return result
-    value = float(base) ** float(exponent)
-    if isinstance(value, complex):
+    if base < 0:
         raise ExpressionError("a negative number to a fractional power has no real value")
-    return value
+    return math.pow(float(base), float(exponent))

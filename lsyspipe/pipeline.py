@@ -123,7 +123,9 @@ def render(
     depth = spec.iterations if n is None else n
     geometry = draw(spec, depth, max_symbols)
     svg = svg_document(
-        geometry, spec.style, title=f"{spec.display_title}, n = {depth}",
+        geometry,
+        spec.style,
+        title=f"{spec.display_title}, n = {depth}",
         empty_note=f"{spec.display_title}: nothing to draw",
     )
     stem = Path(out_dir) / spec.name / f"{spec.name}-n{depth}"

@@ -86,8 +86,9 @@ def expand_word(word: bytes, rules: dict[str, str], n: int) -> bytes:
     # the axiom does not hold.
     level = {s: bytes((s,)) for s in symbols}
     for _ in range(n - 1):
-        level = {s: b"".join([level[c] for c in table[s]]) if s in table else level[s]
-                 for s in symbols}
+        level = {
+            s: b"".join([level[c] for c in table[s]]) if s in table else level[s] for s in symbols
+        }
     return b"".join([level[c] for s in word for c in table.get(s, (s,))])
 
 

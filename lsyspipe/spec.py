@@ -50,8 +50,10 @@ PRIMITIVE_ACTIONS = ("draw", "move", "left", "right", "reverse", "push", "pop", 
 
 # Tags a plain YAML document resolves to; anything else (``!!python/object``, ``!custom``,
 # ``!!binary``) is refused rather than constructed.
-_PLAIN_TAGS = {f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null")}
 _TIMESTAMP = "tag:yaml.org,2002:timestamp"
+_PLAIN_TAGS = {
+    f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")
+} | {_TIMESTAMP}
 
 Path_ = tuple[str | int, ...]
 
@@ -168,7 +170,9 @@ def load_spec(path: str | Path) -> Spec:
             raise SpecSyntaxError([Problem(shown, 1, 1, (), _too_large(size))])
         raw = path.read_bytes()
     except OSError as error:
-        raise SpecSyntaxError([Problem(shown, 1, 1, (), f"cannot read: {error.strerror}")]) from None
+        raise SpecSyntaxError(
+            [Problem(shown, 1, 1, (), f"cannot read: {error.strerror}")]
+        ) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
@@ -186,8 +190,11 @@ def loads(text: str, file: str = "<string>", stem: str | None = None) -> Spec:
     problems = list(document.problems)
     data = document.data
     # A value already refused by the YAML pass (a tag) is not reported again by the schema.
-    refused = {p.field for p in document.problems}
-    schema_problems = [p for p in _schema_problems(document) if p.field not in refused]
+    schema_problems = (
+        [p for p in _schema_problems(document) if p.field not in document.refused]
+        if data is not None or not document.problems
+        else []
+    )
     problems += schema_problems
     if isinstance(data, dict):
         builder = _Builder(document, stem, typed=not schema_problems)
@@ -217,8 +224,7 @@ def _too_large(size: int) -> str:
 
 
 def _unique(problems: list[Problem]) -> list[Problem]:
-    seen: set[Problem] = set()
-    return [p for p in problems if not (p in seen or seen.add(p))]
+    return list(dict.fromkeys(problems))
 
 
 # --- pass 1: YAML --------------------------------------------------------------------------
@@ -227,18 +233,17 @@ def _unique(problems: list[Problem]) -> list[Problem]:
 class _Composer(yaml.SafeLoader):
     """Composes the node tree only, refusing aliases and anchors before anything is walked."""
 
-    def compose_node(self, parent: yaml.Node | None, index: object) -> yaml.Node:
-        event = self.peek_event()
+    def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
+        event = self.peek_event()  # type: ignore[no-untyped-call]
         if isinstance(event, yaml.AliasEvent):
             raise _Refused(event.start_mark, "YAML aliases (*name) are not allowed in a spec")
         if getattr(event, "anchor", None):
             raise _Refused(event.start_mark, "YAML anchors (&name) are not allowed in a spec")
-        node: yaml.Node = super().compose_node(parent, index)  # type: ignore[no-untyped-call]
-        return node
+        return super().compose_node(parent, index)
 
 
 class _Refused(Exception):
-    def __init__(self, mark: yaml.Mark, message: str) -> None:
+    def __init__(self, mark: Any, message: str) -> None:
         self.mark = mark
         self.message = message
 
@@ -252,6 +257,7 @@ class _Document:
     values: dict[Path_, tuple[int, int]] = field(default_factory=dict)
     keys: dict[Path_, tuple[int, int]] = field(default_factory=dict)
     problems: list[Problem] = field(default_factory=list)
+    refused: set[tuple[str, ...]] = field(default_factory=set)
 
     @classmethod
     def parse(cls, text: str, file: str) -> _Document:
@@ -260,7 +266,9 @@ class _Document:
         try:
             node = loader.get_single_node()
         except _Refused as refused:
-            raise SpecSyntaxError([document.problem_at(refused.mark, (), refused.message)]) from None
+            raise SpecSyntaxError(
+                [document.problem_at(refused.mark, (), refused.message)]
+            ) from None
         except yaml.MarkedYAMLError as error:
             mark = error.problem_mark or error.context_mark
             message = error.problem or error.context or "invalid YAML"
@@ -268,19 +276,25 @@ class _Document:
         except yaml.YAMLError as error:
             raise SpecSyntaxError([Problem(file, 1, 1, (), f"YAML: {error}")]) from None
         finally:
-            loader.dispose()  # type: ignore[no-untyped-call]
+            loader.dispose()
         if node is None:
             document.problems.append(Problem(file, 1, 1, (), "the file is empty"))
             return document
         document.data = document.convert(node, (), loader)
         return document
 
-    def problem_at(self, mark: yaml.Mark | None, path: Path_, message: str) -> Problem:
+    def problem_at(self, mark: Any, path: Path_, message: str) -> Problem:
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         return Problem(self.file, line, column, tuple(map(str, path)), message)
 
     def convert(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> Any:
         self.values[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
+        if node.tag not in _PLAIN_TAGS:
+            tag = node.tag.replace("tag:yaml.org,2002:", "!!")
+            message = f"the YAML tag {tag} is not allowed in a spec"
+            self.problems.append(self.problem_at(node.start_mark, path, message))
+            self.refused.add(tuple(map(str, path)))
+            return None
         if isinstance(node, yaml.MappingNode):
             result: dict[str, Any] = {}
             for key_node, value_node in node.value:
@@ -289,34 +303,33 @@ class _Document:
                     continue
                 if key in result:
                     first = self.keys[(*path, key)][0]
-                    self.problems.append(self.problem_at(
-                        key_node.start_mark, (*path, key), f"duplicate key (first at line {first})"
-                    ))
+                    message = f"duplicate key (first at line {first})"
+                    self.problems.append(
+                        self.problem_at(key_node.start_mark, (*path, key), message)
+                    )
                     continue
-                self.keys[(*path, key)] = (key_node.start_mark.line + 1,
-                                           key_node.start_mark.column + 1)
+                mark = key_node.start_mark
+                self.keys[(*path, key)] = (mark.line + 1, mark.column + 1)
                 result[key] = self.convert(value_node, (*path, key), loader)
             return result
         if isinstance(node, yaml.SequenceNode):
             return [self.convert(item, (*path, i), loader) for i, item in enumerate(node.value)]
         if node.tag == _TIMESTAMP:
             return str(node.value)  # a date-like title stays the text that was written
-        if node.tag not in _PLAIN_TAGS:
-            self.problems.append(self.problem_at(
-                node.start_mark, path, f"the YAML tag {node.tag!r} is not allowed in a spec"
-            ))
-            return None
-        return loader.construct_object(node)  # type: ignore[no-untyped-call]
+        return loader.construct_object(node)
 
     def key(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> str | None:
         if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
-            value: str = loader.construct_object(node)  # type: ignore[no-untyped-call]
+            value: str = loader.construct_object(node)
             return value
         shown = node.value if isinstance(node, yaml.ScalarNode) else "(a collection)"
-        self.problems.append(self.problem_at(
-            node.start_mark, path,
-            f"key {shown} is not a string: quote it, as \"{shown}\"",
-        ))
+        self.problems.append(
+            self.problem_at(
+                node.start_mark,
+                path,
+                f'key {shown} is not a string: quote it, as "{shown}"',
+            )
+        )
         return None
 
     def locate(self, path: Path_, key: bool = False) -> tuple[int, int]:
@@ -346,14 +359,24 @@ def _schema_problems(document: _Document) -> list[Problem]:
                 hint = f" (expected one of: {', '.join(allowed)})" if allowed else ""
                 problems.append(document.problem((*path, extra), "unknown field" + hint, key=True))
         elif error.validator == "pattern" and path[-1:] == ("name",):
-            problems.append(document.problem(path, (
-                f"{error.instance!r} is not a valid name: use lower-case letters, digits and "
-                "hyphens, starting with a letter or digit, at most 63 characters"
-            )))
+            problems.append(
+                document.problem(
+                    path,
+                    (
+                        f"{error.instance!r} is not a valid name: use lower-case letters, "
+                        "digits and hyphens, starting with a letter or digit, at most 63 characters"
+                    ),
+                )
+            )
+        elif error.validator == "exclusiveMinimum":
+            message = f"{error.instance} must be greater than {error.validator_value}"
+            problems.append(document.problem(path, message))
         elif error.validator == "pattern":
-            problems.append(document.problem(
-                path, f"{error.instance!r} is not a colour: write it as #rgb or #rrggbb"
-            ))
+            problems.append(
+                document.problem(
+                    path, f"{error.instance!r} is not a colour: write it as #rgb or #rrggbb"
+                )
+            )
         else:
             problems.append(document.problem(path, error.message))
     return problems
@@ -381,14 +404,17 @@ class _Builder:
         data = self.data
         name = data.get("name")
         if isinstance(name, str) and self.stem is not None and name != self.stem:
-            self.fail(("name",), f"{name!r} differs from the file name {self.stem!r}: they must "
-                                 "be equal")
+            self.fail(
+                ("name",), f"{name!r} differs from the file name {self.stem!r}: they must be equal"
+            )
         axiom = self.word(data.get("axiom"), ("axiom",))
-        if axiom == "":
-            self.fail(("axiom",), "the axiom has no symbols")
+        if axiom == "" and data["axiom"]:  # the schema reports an empty string itself
+            self.fail(("axiom",), "the axiom has no symbols, only white space")
         rules = self.rules(data.get("rules"))
-        numbers = {key: self.number(data.get(key, default), (key,))
-                   for key, default in (("angle", 90), ("heading", 0), ("step", 1), ("scale", 1))}
+        numbers = {
+            key: self.number(data.get(key, default), (key,))
+            for key, default in (("angle", 90), ("heading", 0), ("step", 1), ("scale", 1))
+        }
         for key in ("step", "scale"):
             value = numbers[key]
             if value is not None and value.value <= 0:
@@ -427,7 +453,7 @@ class _Builder:
         word = "".join(raw.split())
         bad = sorted({c for c in word if not ("!" <= c <= "~")})
         if bad:
-            shown = ", ".join(f"{c!r} ({unicodedata.name(c, 'U+%04X' % ord(c))})" for c in bad)
+            shown = ", ".join(f"{c!r} ({unicodedata.name(c, f'U+{ord(c):04X}')})" for c in bad)
             self.fail(path, f"symbols must be printable ASCII characters; found {shown}")
             return None
         return word
@@ -438,8 +464,12 @@ class _Builder:
             return symbol
         if len(symbol) != 1:
             if "<" in symbol or ">" in symbol:
-                self.fail(path, f"context-sensitive rules ({symbol!r}) are not supported yet: "
-                                f"{what} key must be a single symbol", key=True)
+                self.fail(
+                    path,
+                    f"context-sensitive rules ({symbol!r}) are not supported yet: "
+                    f"{what} key must be a single symbol",
+                    key=True,
+                )
             else:
                 self.fail(path, f"{what} key must be a single symbol, not {key!r}", key=True)
         return None
@@ -460,7 +490,8 @@ class _Builder:
             elif isinstance(value, list) and self.typed:
                 choices = [
                     (self.word(c.get("successor"), (*path, i, "successor")), c.get("weight", 1.0))
-                    for i, c in enumerate(value) if isinstance(c, dict)
+                    for i, c in enumerate(value)
+                    if isinstance(c, dict)
                 ]
             else:
                 choices = [(None, 1.0)]
@@ -494,8 +525,10 @@ class _Builder:
             path = ("actions", key)
             symbol = self.symbol(key, path, "an action's")
             items = value if isinstance(value, list) else [value]
-            program = [self.action(item, (*path, i) if isinstance(value, list) else path)
-                       for i, item in enumerate(items)]
+            program = [
+                self.action(item, (*path, i) if isinstance(value, list) else path)
+                for i, item in enumerate(items)
+            ]
             if symbol is None or any(a is None for a in program):
                 ok = False
                 continue
@@ -515,16 +548,25 @@ class _Builder:
             return Style()
         if not isinstance(raw, dict) or not self.typed:
             return None
-        return Style(**{k: float(v) if k in ("stroke_width", "leaf_size") else v
-                        for k, v in raw.items()})
+        return Style(
+            stroke=raw.get("stroke", Style.stroke),
+            background=raw.get("background", Style.background),
+            stroke_width=float(raw.get("stroke_width", Style.stroke_width)),
+            size=raw.get("size", Style.size),
+            leaf_color=raw.get("leaf_color", Style.leaf_color),
+            leaf_size=float(raw.get("leaf_size", Style.leaf_size)),
+        )
 
     def expectations(self, raw: Any) -> Expectations | None:
         if raw is None:
             return Expectations()
         if not isinstance(raw, dict):
             return None
-        numbers = {key: self.number(raw[key], ("expect", key))
-                   for key in ("length_ratio", "similarity_dimension", "area_ratio") if key in raw}
+        numbers = {
+            key: self.number(raw[key], ("expect", key))
+            for key in ("length_ratio", "similarity_dimension", "area_ratio")
+            if key in raw
+        }
         segments = None
         if "segments" in raw:
             try:
@@ -537,8 +579,14 @@ class _Builder:
             spec = raw["box_dimension"]
             value = self.number(spec.get("value"), ("expect", "box_dimension", "value"))
             if value is not None:
-                box = BoxDimension(value, float(spec.get("tolerance", 0.05)),
-                                   spec.get("iterations"))
-        return Expectations(segments=segments, box_dimension=box, closed=raw.get("closed"),
-                            **numbers)  # type: ignore[arg-type]
-
+                box = BoxDimension(
+                    value, float(spec.get("tolerance", 0.05)), spec.get("iterations")
+                )
+        return Expectations(
+            length_ratio=numbers.get("length_ratio"),
+            segments=segments,
+            similarity_dimension=numbers.get("similarity_dimension"),
+            box_dimension=box,
+            closed=raw.get("closed"),
+            area_ratio=numbers.get("area_ratio"),
+        )

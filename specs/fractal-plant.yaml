@@ -16,5 +16,5 @@ iterations: 6
 render:
   stroke: "#386641"
 expect:
-  segments: 4^n - 2^n
+  segments: 3*(4^n - 2^n)/2
   closed: false

@@ -1,0 +1,5 @@
+name: alias-bomb
+axiom: F
+rules: {F: F}
+lol1: &a ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]
+lol2: [*a, *a, *a, *a, *a, *a, *a, *a, *a]

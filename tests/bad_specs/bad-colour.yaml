@@ -1,0 +1,6 @@
+name: bad-colour
+axiom: F
+rules:
+  F: F+F--F+F
+render:
+  stroke: navy

@@ -1,0 +1,4 @@
+name: context-sensitive-key
+axiom: ABC
+rules:
+  A<B>C: BB

@@ -1,0 +1,5 @@
+name: duplicate-key
+axiom: F
+rules:
+  F: F+F--F+F
+  F: F-F++F-F

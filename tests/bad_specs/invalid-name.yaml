@@ -1,0 +1,4 @@
+name: Invalid Name
+axiom: F
+rules:
+  F: F+F--F+F

@@ -1,0 +1,3 @@
+name: missing-axiom
+rules:
+  F: F+F--F+F

@@ -1,0 +1,4 @@
+name: multi-symbol-key
+axiom: F
+rules:
+  FF: F+F

@@ -1,0 +1,4 @@
+name: koch-curve
+axiom: F
+rules:
+  F: F+F--F+F

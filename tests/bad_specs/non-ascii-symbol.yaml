@@ -1,0 +1,4 @@
+name: non-ascii-symbol
+axiom: F
+rules:
+  F: F→F

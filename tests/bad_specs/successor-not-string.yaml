@@ -1,0 +1,4 @@
+name: successor-not-string
+axiom: F
+rules:
+  F: 7

@@ -1,0 +1,6 @@
+name: unknown-action
+axiom: A
+rules:
+  A: A+A
+actions:
+  A: drw

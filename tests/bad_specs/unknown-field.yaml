@@ -1,0 +1,6 @@
+name: unknown-field
+axiom: F
+rules:
+  F: F+F--F+F
+render:
+  colour: "#000000"

@@ -1,0 +1,5 @@
+name: yaml-syntax
+axiom: F
+rules:
+  F: [F+F
+angle: 60

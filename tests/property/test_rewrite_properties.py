@@ -1,0 +1,44 @@
+from collections import Counter
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from lsyspipe.growth import symbol_counts, word_length
+from lsyspipe.rewrite import expand, expand_word
+
+from ..reference import expand_naive
+from ..strategies import rule_sets, specs, words
+
+
+@given(words(), rule_sets(), st.integers(0, 4), st.integers(0, 3))
+def test_expansion_composes(word, rules, n, m):
+    once = expand_word(word.encode(), rules, n + m)
+    twice = expand_word(expand_word(word.encode(), rules, n), rules, m)
+    assert once == twice
+
+
+@given(words(), rule_sets())
+def test_expand_zero_is_identity(word, rules):
+    assert expand_word(word.encode(), rules, 0) == word.encode()
+
+
+@given(words(), rule_sets(), st.integers(0, 5))
+def test_expansion_equals_the_character_loop(word, rules, n):
+    assert expand_word(word.encode(), rules, n).decode() == expand_naive(word, rules, n)
+
+
+@given(specs(), st.integers(0, 5))
+def test_counts_from_growth_matrix_equal_counts_of_the_word(spec, n):
+    word = expand(spec, n).decode()
+    predicted = {s: c for s, c in symbol_counts(spec, n).items() if c}
+    assert predicted == dict(Counter(word))
+
+
+@given(specs(stochastic=True), st.integers(0, 5))
+def test_stochastic_word_length_is_within_the_growth_bound(spec, n):
+    assert len(expand(spec, n)) <= word_length(spec, n)
+
+
+@given(specs(stochastic=True), st.integers(0, 4))
+def test_same_seed_same_word(spec, n):
+    assert expand(spec, n) == expand(spec, n)

@@ -1,0 +1,64 @@
+import math
+
+import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
+
+from lsyspipe.rewrite import expand
+from lsyspipe.turtle import interpret, program_for
+
+from ..reference import turtle_naive
+from ..strategies import specs
+
+
+def drawing_symbols(spec, word: bytes) -> int:
+    program = program_for(spec)
+    return sum(program.draws(chr(b)) for b in word)
+
+
+@given(specs(), st.integers(0, 4))
+def test_segment_count_equals_drawing_symbols(spec, n):
+    word = expand(spec, n)
+    assert interpret(spec, word, n).segment_count == drawing_symbols(spec, word)
+
+
+@given(specs(), st.integers(0, 4))
+def test_drawn_length_is_segments_times_step(spec, n):
+    geometry = interpret(spec, expand(spec, n), n)
+    expected = geometry.segment_count * spec.step_at(n)
+    assert math.isclose(geometry.length(), expected, rel_tol=1e-9, abs_tol=1e-12)
+
+
+@given(specs(), st.integers(0, 4))
+def test_bounds_contain_all_points(spec, n):
+    geometry = interpret(spec, expand(spec, n), n)
+    bounds = geometry.bounds()
+    points = geometry.points()
+    if bounds is None:
+        assert points.size == 0
+        return
+    assert (points[:, 0] >= bounds.xmin).all() and (points[:, 0] <= bounds.xmax).all()
+    assert (points[:, 1] >= bounds.ymin).all() and (points[:, 1] <= bounds.ymax).all()
+
+
+@given(specs(), st.integers(0, 4), st.floats(-360, 360), st.floats(-50, 50), st.floats(-50, 50))
+def test_isometry_of_the_start_changes_no_length_or_count(spec, n, turn, dx, dy):
+    word = expand(spec, n)
+    base = interpret(spec, word, n)
+    moved = interpret(spec, word, n, heading=spec.heading.value + turn, origin=(dx, dy))
+    assert moved.segment_count == base.segment_count
+    assert math.isclose(moved.length(), base.length(), rel_tol=1e-9, abs_tol=1e-9)
+    # The moved drawing is the base drawing under the same rigid motion.
+    expected = base.transformed(turn, (dx, dy))
+    scale = 1 + (base.bounds().size if base.bounds() else 0) + abs(dx) + abs(dy)
+    np.testing.assert_allclose(moved.segments, expected.segments, atol=1e-9 * scale)
+
+
+@given(specs(stochastic=True), st.integers(0, 4))
+def test_vectorised_turtle_equals_the_reference_turtle(spec, n):
+    word = expand(spec, n)
+    geometry = interpret(spec, word, n)
+    segments, _ = turtle_naive(spec, word.decode(), spec.step_at(n))
+    reference = np.asarray(segments, dtype=float).reshape(-1, 2, 2)
+    size = 1 + (geometry.bounds().size if geometry.bounds() else 0)
+    np.testing.assert_allclose(geometry.segments, reference, atol=1e-9 * size)

@@ -1,0 +1,97 @@
+"""Every spec in specs/ is itself a test: it validates, renders, and meets its expect block."""
+
+from pathlib import Path
+
+import pytest
+
+from lsyspipe import pipeline
+from lsyspipe.rewrite import expand
+from lsyspipe.turtle import interpret
+
+SPECS = sorted((Path(__file__).resolve().parent.parent / "specs").glob("*.yaml"))
+
+# Published segment counts, written here independently of the specs' own expect blocks.
+PUBLISHED_SEGMENTS = {
+    "koch-curve": lambda n: 4**n,
+    "koch-snowflake": lambda n: 3 * 4**n,
+    "heighway-dragon": lambda n: 2**n,
+    "levy-c-curve": lambda n: 2**n,
+    "hilbert-curve": lambda n: 4**n - 1,
+    "moore-curve": lambda n: 4 ** (n + 1) - 1,
+    "peano-curve": lambda n: 9**n - 1,
+    "gosper-curve": lambda n: 7**n,
+    "minkowski-sausage": lambda n: 8**n,
+    "sierpinski-arrowhead": lambda n: 3**n,
+    "sierpinski-triangle": lambda n: 3 ** (n + 1),
+    "cesaro-torn-square": lambda n: 4 * 4**n,
+    "algae": lambda n: 0,
+}
+
+REQUIRED = {
+    "koch-curve",
+    "koch-snowflake",
+    "sierpinski-triangle",
+    "sierpinski-arrowhead",
+    "heighway-dragon",
+    "levy-c-curve",
+    "hilbert-curve",
+    "moore-curve",
+    "peano-curve",
+    "minkowski-sausage",
+    "gosper-curve",
+    "cesaro-torn-square",
+    "binary-tree",
+    "fractal-plant",
+    "algae",
+}
+
+
+def test_the_library_holds_every_fractal_of_the_notes():
+    names = {p.stem for p in SPECS}
+    assert names >= REQUIRED
+    assert any(pipeline.load(p).stochastic for p in SPECS)
+
+
+@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
+def test_spec_validates_with_title_and_description(path):
+    spec = pipeline.load(path)
+    assert spec.name == path.stem
+    assert spec.title and len(spec.description) > 80
+    assert path.read_text().startswith("# yaml-language-server: $schema=../schemas/")
+
+
+@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
+def test_spec_renders_at_its_default_depth(path, tmp_path):
+    spec = pipeline.load(path)
+    result = pipeline.render(spec, out_dir=tmp_path)
+    assert [p.suffix for p in result.paths] == [".svg", ".png"]
+    assert all(p.stat().st_size > 100 for p in result.paths)
+    assert result.geometry.is_empty == (spec.name == "algae")
+
+
+@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
+def test_spec_meets_its_segment_expectation(path):
+    spec = pipeline.load(path)
+    if spec.expect.segments is None:
+        pytest.skip("no segment count stated")
+    for n in range(7):
+        geometry = interpret(spec, expand(spec, n), n)
+        assert geometry.segment_count == spec.expect.segments.evaluate(n=n), f"n={n}"
+
+
+@pytest.mark.parametrize("name", sorted(PUBLISHED_SEGMENTS))
+def test_segment_counts_agree_with_the_published_systems(name):
+    spec = pipeline.load(next(p for p in SPECS if p.stem == name))
+    for n in range(6):
+        assert interpret(spec, expand(spec, n), n).segment_count == PUBLISHED_SEGMENTS[name](n)
+
+
+@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
+def test_spec_meets_its_closure_expectation(path):
+    spec = pipeline.load(path)
+    if spec.expect.closed is None:
+        pytest.skip("closure not stated")
+    geometry = pipeline.draw(spec, spec.iterations)
+    bounds = geometry.bounds()
+    gap = abs(complex(*geometry.end) - complex(*geometry.start))
+    assert (gap <= 1e-9 * bounds.size) == spec.expect.closed

@@ -1,0 +1,121 @@
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from lsyspipe import cli, rewrite
+from lsyspipe.spec import MAX_FILE_BYTES
+
+ROOT = Path(__file__).resolve().parents[2]
+SPECS = ROOT / "specs"
+BAD = ROOT / "tests" / "bad_specs"
+
+
+def run(capsys, *argv):
+    code = cli.main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_validate_the_bundled_specs(capsys, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    code, out, _ = run(capsys, "validate")
+    assert code == 0
+    assert out == f"ok: {len(list(SPECS.glob('*.yaml')))} specs\n"
+
+
+def test_validate_prints_one_line_per_error_and_exits_1(capsys, monkeypatch):
+    monkeypatch.chdir(BAD)
+    code, out, _ = run(capsys, "validate", "many-mistakes.yaml", "missing-axiom.yaml")
+    lines = out.splitlines()
+    expected = (BAD / "many-mistakes.expected").read_text().splitlines()
+    expected += (BAD / "missing-axiom.expected").read_text().splitlines()
+    assert code == 1
+    assert lines[:-1] == expected
+    assert lines[-1] == f"{len(expected)} error(s) in 2 of 2 specs"
+
+
+def test_expand_prints_the_word(capsys):
+    code, out, _ = run(capsys, "expand", str(SPECS / "algae.yaml"), "-n", "4")
+    assert (code, out) == (0, "ABAABABA\n")
+
+
+def test_expand_counts_is_json_and_exact_at_depth_1000(capsys):
+    code, out, _ = run(capsys, "expand", str(SPECS / "koch-curve.yaml"), "-n", "1000", "--counts")
+    assert code == 0
+    assert json.loads(out)["F"] == 4**1000
+
+
+def test_render_writes_svg_and_png_and_prints_paths(capsys, tmp_path):
+    code, out, _ = run(
+        capsys, "render", str(SPECS / "koch-curve.yaml"), "-n", "2", "-o", str(tmp_path)
+    )
+    expected = [tmp_path / "koch-curve" / f"koch-curve-n2.{ext}" for ext in ("svg", "png")]
+    assert code == 0
+    assert out.splitlines() == [str(p) for p in expected]
+    assert all(p.stat().st_size > 0 for p in expected)
+
+
+def test_render_of_a_word_only_system_says_it_draws_nothing(capsys, tmp_path):
+    code, _, err = run(
+        capsys, "render", str(SPECS / "algae.yaml"), "-o", str(tmp_path), "--format", "svg"
+    )
+    assert code == 0 and "draws nothing" in err
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["expand", "KOCH", "-n", "30"], "over the budget of 200,000,000"),
+        (["render", "KOCH", "--max-symbols", "10"], "over the budget of 10"),
+        (["expand", "BAD/alias-bomb.yaml"], "anchors"),
+        (["expand", "BAD/python-tag.yaml"], "!!python/object/apply:os.system"),
+        (["render", "nowhere.yaml"], "cannot read"),
+        (["validate", "no-such-folder"], "no such file or folder"),
+    ],
+)
+def test_bad_input_is_one_message_without_traceback_and_exit_1(capsys, argv, message):
+    argv = [
+        a.replace("KOCH", str(SPECS / "koch-curve.yaml")).replace("BAD", str(BAD)) for a in argv
+    ]
+    code, _, err = run(capsys, *argv)
+    assert code == 1
+    assert message in err and "Traceback" not in err
+    assert err.startswith("error: ")
+
+
+def test_oversized_file_is_refused(capsys, tmp_path):
+    big = tmp_path / "big.yaml"
+    big.write_text("name: big\n" + "#" * (2 * MAX_FILE_BYTES))
+    code, _, err = run(capsys, "expand", str(big))
+    assert code == 1 and "over the limit" in err
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        [],
+        ["render"],
+        ["expand", "x", "-n", "-1"],
+        ["render", "x", "--format", "gif"],
+        ["frobnicate"],
+    ],
+)
+def test_bad_usage_exits_2(argv):
+    with pytest.raises(SystemExit) as caught:
+        cli.main(argv)
+    assert caught.value.code == 2
+
+
+def test_cli_default_budget_is_the_library_default():
+    assert cli.DEFAULT_MAX_SYMBOLS == rewrite.DEFAULT_MAX_SYMBOLS
+
+
+@pytest.mark.skipif(shutil.which("lsyspipe") is None, reason="console script not installed")
+def test_console_script_and_module_entry_point():
+    for command in (["lsyspipe", "--help"], [sys.executable, "-m", "lsyspipe", "--help"]):
+        result = subprocess.run(command, capture_output=True, text=True, check=False)
+        assert result.returncode == 0 and "validate" in result.stdout

@@ -1,0 +1,34 @@
+import numpy as np
+import pytest
+
+from lsyspipe.geometry import Geometry
+
+
+def square() -> Geometry:
+    p = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], dtype=float)
+    return Geometry(np.stack([p[:-1], p[1:]], axis=1), np.zeros((0, 2)))
+
+
+def test_length_and_bounds():
+    g = square()
+    assert g.length() == 4.0
+    b = g.bounds()
+    assert (b.xmin, b.ymin, b.xmax, b.ymax, b.size) == (0, 0, 1, 1, 1)
+
+
+def test_joined_segments_make_one_run_and_gaps_split_runs():
+    g = square()
+    assert [r.shape for r in g.runs()] == [(5, 2)]
+    gap = Geometry(np.array([[[0, 0], [1, 0]], [[2, 0], [3, 0]]], float), np.zeros((0, 2)))
+    assert [r.tolist() for r in gap.runs()] == [[[0, 0], [1, 0]], [[2, 0], [3, 0]]]
+
+
+def test_transformed_rotates_and_translates():
+    g = square().transformed(90, (5, 0))
+    np.testing.assert_allclose(g.segments[0], [[5, 0], [5, 1]], atol=1e-15)
+    assert g.length() == pytest.approx(4.0)
+
+
+def test_empty_geometry():
+    g = Geometry.empty()
+    assert g.is_empty and g.length() == 0.0 and g.bounds() is None and g.runs() == []

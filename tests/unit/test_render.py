@@ -1,0 +1,63 @@
+import io
+import xml.etree.ElementTree as ET
+
+import numpy as np
+from PIL import Image
+
+from lsyspipe.geometry import Geometry
+from lsyspipe.render import SUBPIXELS, png_bytes, svg_document, write_svg
+from lsyspipe.spec import Style
+
+SVG = "{http://www.w3.org/2000/svg}"
+
+
+def l_shape() -> Geometry:
+    # Up the y axis, then right along the top: an "Γ" in y-up coordinates.
+    segments = np.array([[[0, 0], [0, 2]], [[0, 2], [1, 2]]], dtype=float)
+    return Geometry(segments, np.array([[1.0, 2.0]]))
+
+
+def test_svg_flips_y_so_the_picture_is_not_mirrored():
+    root = ET.fromstring(svg_document(l_shape(), Style(size=200)))
+    d = root.find(f"{SVG}path").get("d")
+    numbers = [int(v) for v in d.replace("M", " ").replace("L", " ").split()]
+    (x0, y0), (x1, y1), (x2, y2) = zip(numbers[::2], numbers[1::2], strict=True)
+    assert x0 == x1 and y1 < y0  # going up in y-up is going up the image (smaller y)
+    assert x2 > x1 and y2 == y1
+
+
+def test_one_path_element_for_a_whole_run_and_fitted_size():
+    root = ET.fromstring(svg_document(l_shape(), Style(size=200)))
+    assert len(root.findall(f"{SVG}path")) == 2  # the lines, and the leaves
+    assert root.get("height") == "200" and int(root.get("width")) < 200
+    assert root.get("viewBox") == f"0 0 {int(root.get('width')) * SUBPIXELS} {200 * SUBPIXELS}"
+
+
+def test_text_is_escaped():
+    svg = svg_document(l_shape(), Style(), title="<script>alert(1)</script>")
+    assert "<script>" not in svg and "&lt;script&gt;" in svg
+    ET.fromstring(svg)
+
+
+def test_png_has_the_svg_size_and_draws_in_the_stroke_colour():
+    svg = svg_document(l_shape(), Style(size=120, stroke="#ff0000", stroke_width=3))
+    image = Image.open(io.BytesIO(png_bytes(svg))).convert("RGB")
+    assert image.height == 120
+    pixels = np.asarray(image).reshape(-1, 3)
+    assert (pixels == [255, 255, 255]).all(axis=1).mean() > 0.5
+    assert ((pixels[:, 0] > 200) & (pixels[:, 1] < 80)).any()
+
+
+def test_empty_drawing_says_so():
+    svg = svg_document(Geometry.empty(), Style(), empty_note="algae: nothing to draw")
+    assert "algae: nothing to draw" in svg
+    ET.fromstring(svg)
+
+
+def test_writes_are_atomic_and_leave_no_temporary_files(tmp_path):
+    target = tmp_path / "deep" / "a.svg"
+    write_svg(target, "<svg/>")
+    write_svg(target, "<svg></svg>")
+    assert target.read_text() == "<svg></svg>"
+    assert [p.name for p in target.parent.iterdir()] == ["a.svg"]
+    assert target.stat().st_mode & 0o777 == 0o644

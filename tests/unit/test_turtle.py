@@ -1,0 +1,78 @@
+import numpy as np
+import pytest
+
+from lsyspipe.errors import InterpretError
+from lsyspipe.rewrite import expand
+from lsyspipe.spec import loads
+from lsyspipe.turtle import interpret
+
+from ..reference import turtle_naive
+
+SQUARE = loads("name: sq\naxiom: F+F+F+F\nrules: {}\nangle: 90")
+TREE = loads(
+    'name: t\naxiom: "0"\nrules: {"1": "11", "0": "1[0]0"}\nangle: 45\nheading: 90\n'
+    'actions: {"0": [draw, leaf], "1": draw, "[": [push, left], "]": [pop, right]}'
+)
+PLANT = loads("name: p\naxiom: X\nrules: {X: 'F+[[X]-X]-F[-FX]+X', F: FF}\nangle: 25\nheading: 65")
+
+
+def test_square_closes_exactly():
+    geometry = interpret(SQUARE, b"F+F+F+F", 0)
+    assert geometry.segment_count == 4
+    assert geometry.end == (0.0, 0.0)
+    np.testing.assert_array_equal(geometry.segments[1], [[1, 0], [1, 1]])
+
+
+def test_heading_is_counterclockwise_from_x_in_y_up_coordinates():
+    geometry = interpret(SQUARE, b"+F", 0)
+    np.testing.assert_array_equal(geometry.segments[0], [[0, 0], [0, 1]])
+
+
+def test_move_draws_nothing_and_reverse_turns_around():
+    geometry = interpret(SQUARE, b"Ff|F", 0)
+    assert geometry.segment_count == 2
+    np.testing.assert_array_equal(geometry.segments[1], [[2, 0], [1, 0]])
+
+
+def test_binary_tree_branches_and_leaves_by_hand():
+    geometry = interpret(TREE, expand(TREE, 1), 1)  # 1[0]0
+    r = np.sqrt(0.5)
+    np.testing.assert_allclose(
+        geometry.segments,
+        [[[0, 0], [0, 1]], [[0, 1], [-r, 1 + r]], [[0, 1], [r, 1 + r]]],
+        atol=1e-15,
+    )
+    np.testing.assert_allclose(geometry.leaves, [[-r, 1 + r], [r, 1 + r]], atol=1e-15)
+
+
+@pytest.mark.parametrize("n", [0, 1, 3, 5])
+def test_bracketed_plant_matches_the_reference_turtle(n):
+    word = expand(PLANT, n)
+    geometry = interpret(PLANT, word, n)
+    segments, _ = turtle_naive(PLANT, word.decode(), PLANT.step_at(n))
+    assert geometry.segment_count == len(segments)
+    np.testing.assert_allclose(
+        geometry.segments.reshape(-1, 2), np.asarray(segments).reshape(-1, 2), atol=1e-9
+    )
+
+
+def test_pop_on_an_empty_stack_says_where():
+    with pytest.raises(InterpretError, match=r"'\]' at position 3 of the word pops an empty"):
+        interpret(SQUARE, b"F+]F", 0)
+
+
+def test_unclosed_push_says_where():
+    with pytest.raises(InterpretError, match=r"'\[' at position 2 of the word is never closed"):
+        interpret(SQUARE, b"F[F[F]F", 0)
+
+
+def test_word_that_draws_nothing_gives_empty_geometry():
+    geometry = interpret(SQUARE, b"AB+", 0)
+    assert geometry.is_empty and geometry.bounds() is None and geometry.end_heading == 90
+
+
+def test_custom_turn_action():
+    spec = loads("name: c\naxiom: FlF\nrules: {}\nactions: {l: {turn: 85}}")
+    geometry = interpret(spec, b"FlF", 0)
+    end = geometry.segments[1, 1]
+    np.testing.assert_allclose(end, [1 + np.cos(np.radians(85)), np.sin(np.radians(85))])

@@ -77,6 +77,42 @@ def _parser() -> argparse.ArgumentParser:
         help="comma-separated formats: svg, png (default: svg,png)",
     )
     _add_budget(render)
+
+    measure = commands.add_parser(
+        "measure",
+        help="measure length growth, dimensions, closure and area",
+        description="One row per iteration 0..N: word length, segments, drawn length, the "
+        "length ratio L(n+1)/L(n) measured and predicted by the growth matrix, and the area "
+        "of closed curves.",
+    )
+    measure.add_argument("spec", metavar="SPEC", help="a spec file")
+    measure.add_argument(
+        "--max-n",
+        type=_natural,
+        default=None,
+        metavar="N",
+        help="last iteration (default: the spec's iterations)",
+    )
+    measure.add_argument(
+        "--dimension", action="store_true", help="also fit the box-counting and divider dimensions"
+    )
+    measure.add_argument("--json", action="store_true", help="print the rows as JSON")
+    _add_budget(measure)
+
+    verify = commands.add_parser(
+        "verify",
+        help="check that specs meet their expect blocks",
+        description="Measure every stated expectation of each spec and print one line per "
+        "check: spec, check, expected, measured, ok or FAIL. Exit 1 if any check fails.",
+    )
+    verify.add_argument(
+        "paths",
+        nargs="*",
+        default=["specs"],
+        metavar="PATH",
+        help="spec files or folders of them (default: specs/)",
+    )
+    _add_budget(verify)
     return parser
 
 
@@ -166,6 +202,71 @@ def _render(arguments: argparse.Namespace) -> int:
     if result.note:
         print(f"note: {result.note}", file=sys.stderr)
     return 0
+
+
+def _measure(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    spec = pipeline.load(arguments.spec)
+    rows = pipeline.measure_spec(spec, arguments.max_n, arguments.dimension, arguments.max_symbols)
+    if arguments.json:
+        print(json.dumps([row.as_json() for row in rows], indent=2))
+        return 0
+    header = ["n", "symbols", "segments", "length", "L(n+1)/L(n)", "predicted"]
+    if any(row.area is not None for row in rows):
+        header += ["area", "area/area(0)"]
+    if arguments.dimension:
+        header += ["box dim", "divider dim"]
+    table = [header]
+    for row in rows:
+        cells = [
+            str(row.n),
+            f"{row.symbols:,}",
+            f"{row.segments:,}",
+            f"{row.length:.6g}",
+            _maybe(row.length_ratio, ".10g"),
+            row.predicted_length_ratio_exact or "-",
+        ]
+        if "area" in header:
+            cells += [_maybe(row.area, ".6g"), _maybe(row.area_ratio, ".6f")]
+        if arguments.dimension:
+            for fit in (row.box_dimension, row.divider_dimension):
+                cells.append("-" if fit is None else f"{fit.value:.4f}")
+        table.append(cells)
+    _print_table(table, right=range(len(header)))
+    if not rows[-1].segments:
+        print(f"note: {spec.name} draws nothing", file=sys.stderr)
+    return 0
+
+
+def _verify(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    checks, validation = pipeline.verify_paths(arguments.paths, arguments.max_symbols)
+    for problem in validation.problems:
+        print(problem)
+    table = [["spec", "check", "expected", "measured", ""]]
+    table += [[c.spec, c.check, c.expected, c.measured, "ok" if c.ok else "FAIL"] for c in checks]
+    _print_table(table, right=())
+    failed = sum(not c.ok for c in checks)
+    print(f"{len(checks) - failed} passed, {failed} failed")
+    return 1 if failed or not validation.ok else 0
+
+
+def _maybe(value: float | None, form: str) -> str:
+    return "-" if value is None else format(value, form)
+
+
+def _print_table(rows: list[list[str]], right: Sequence[int] | None = None) -> None:
+    """Columns padded to their widest cell; numbers (all but the last column) right-aligned."""
+    widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
+    right = range(len(widths) - 1) if right is None else right
+    for row in rows:
+        cells = [
+            cell.rjust(w) if i in right else cell.ljust(w)
+            for i, (cell, w) in enumerate(zip(row, widths, strict=True))
+        ]
+        print("  ".join(cells).rstrip())
 
 
 if __name__ == "__main__":

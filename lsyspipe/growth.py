@@ -15,10 +15,21 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Sequence
+from fractions import Fraction
+
+import numpy as np
 
 from .spec import Spec
 
-__all__ = ["alphabet", "growth_matrix", "max_word_length", "symbol_counts", "word_length"]
+__all__ = [
+    "alphabet",
+    "expected_counts",
+    "growth_matrix",
+    "growth_rate",
+    "max_word_length",
+    "symbol_counts",
+    "word_length",
+]
 
 Matrix = list[list[int]]
 
@@ -32,12 +43,14 @@ def alphabet(spec: Spec) -> tuple[str, ...]:
     return tuple(sorted(symbols))
 
 
-def growth_matrix(spec: Spec) -> tuple[tuple[str, ...], Matrix]:
+def growth_matrix(spec: Spec, bound: str = "upper") -> tuple[tuple[str, ...], Matrix]:
     """The alphabet and ``M`` with ``M[i][j]`` = occurrences of symbol j in the successor of i.
 
-    A symbol without a rule maps to itself; for a stochastic rule each entry is the largest
-    over its successors, so the counts it gives are upper bounds.
+    A symbol without a rule maps to itself. For a stochastic rule each entry is the largest
+    over its successors (``bound="upper"``) or the smallest (``"lower"``), so the counts it
+    gives bound every outcome.
     """
+    pick = max if bound == "upper" else min
     symbols = alphabet(spec)
     index = {s: i for i, s in enumerate(symbols)}
     matrix = [[0] * len(symbols) for _ in symbols]
@@ -47,15 +60,15 @@ def growth_matrix(spec: Spec) -> tuple[tuple[str, ...], Matrix]:
         if rule is None:
             row[index[s]] = 1
             continue
-        for successor in rule.successors:
-            for t, count in Counter(successor).items():
-                row[index[t]] = max(row[index[t]], count)
+        tallies = [Counter(successor) for successor in rule.successors]
+        for t in {t for tally in tallies for t in tally}:
+            row[index[t]] = pick(tally[t] for tally in tallies)
     return symbols, matrix
 
 
-def symbol_counts(spec: Spec, n: int) -> dict[str, int]:
-    """Exact count of each symbol after ``n`` iterations (an upper bound if stochastic)."""
-    symbols, matrix = growth_matrix(spec)
+def symbol_counts(spec: Spec, n: int, bound: str = "upper") -> dict[str, int]:
+    """Exact count of each symbol after ``n`` iterations (a bound if stochastic)."""
+    symbols, matrix = growth_matrix(spec, bound)
     vector = _axiom_vector(spec, symbols)
     power = _matrix_power(matrix, n)
     counts = _vector_times(vector, power)
@@ -65,6 +78,84 @@ def symbol_counts(spec: Spec, n: int) -> dict[str, int]:
 def word_length(spec: Spec, n: int) -> int:
     """Exact length of the word after ``n`` iterations (an upper bound if stochastic)."""
     return sum(symbol_counts(spec, n).values())
+
+
+def expected_counts(spec: Spec, n: int) -> dict[str, Fraction]:
+    """Expected count of each symbol after ``n`` iterations of a stochastic spec.
+
+    Each occurrence chooses independently, so expectations multiply like counts: the matrix
+    of expected successor counts, to the power n. Exact Fractions of the stated weights.
+    """
+    symbols = alphabet(spec)
+    index = {s: i for i, s in enumerate(symbols)}
+    matrix = [[Fraction(0)] * len(symbols) for _ in symbols]
+    for s in symbols:
+        rule = spec.rules.get(s)
+        if rule is None:
+            matrix[index[s]][index[s]] = Fraction(1)
+            continue
+        weights = [Fraction(repr(w)) for w in rule.weights]  # the decimal as written
+        total = sum(weights)
+        for successor, weight in zip(rule.successors, weights, strict=True):
+            for t, count in Counter(successor).items():
+                matrix[index[s]][index[t]] += weight / total * count
+    vector: list[Fraction] = [Fraction(c) for c in _axiom_vector(spec, symbols)]
+    for _ in range(n):
+        vector = [
+            sum((vector[i] * matrix[i][j] for i in range(len(symbols))), Fraction(0))
+            for j in range(len(symbols))
+        ]
+    return dict(zip(symbols, vector, strict=True))
+
+
+def growth_rate(spec: Spec) -> Fraction | float:
+    """The asymptotic ratio of consecutive word lengths: the dominant eigenvalue of the growth
+    matrix over the symbols reachable from the axiom (for stochastic rules, of the upper-bound
+    matrix). Exact when it is an integer (the only rational eigenvalues an integer matrix can
+    have), else a float.
+
+    >>> from lsyspipe.spec import loads
+    >>> growth_rate(loads("name: k\\naxiom: F\\nrules: {F: F+F--F+F}"))
+    Fraction(4, 1)
+    """
+    symbols, matrix = growth_matrix(spec)
+    reachable = _reachable(spec, symbols, matrix)
+    sub = [[matrix[i][j] for j in reachable] for i in reachable]
+    value = float(max(abs(np.linalg.eigvals(np.asarray(sub, dtype=np.float64)))))
+    guess = round(value)
+    if guess and abs(value - guess) < 1e-9 and _is_eigenvalue(sub, guess):
+        return Fraction(guess)
+    return value
+
+
+def _reachable(spec: Spec, symbols: Sequence[str], matrix: Matrix) -> list[int]:
+    seen = {i for i, c in enumerate(_axiom_vector(spec, symbols)) if c}
+    frontier = list(seen)
+    while frontier:
+        i = frontier.pop()
+        for j, count in enumerate(matrix[i]):
+            if count and j not in seen:
+                seen.add(j)
+                frontier.append(j)
+    return sorted(seen)
+
+
+def _is_eigenvalue(matrix: Matrix, value: int) -> bool:
+    """Whether det(M - value I) == 0, by exact Gaussian elimination over Fractions."""
+    size = len(matrix)
+    rows = [
+        [Fraction(matrix[i][j] - (value if i == j else 0)) for j in range(size)]
+        for i in range(size)
+    ]
+    for col in range(size):
+        pivot = next((r for r in range(col, size) if rows[r][col] != 0), None)
+        if pivot is None:
+            return True
+        rows[col], rows[pivot] = rows[pivot], rows[col]
+        for r in range(col + 1, size):
+            factor = rows[r][col] / rows[col][col]
+            rows[r] = [a - factor * b for a, b in zip(rows[r], rows[col], strict=True)]
+    return False
 
 
 def max_word_length(spec: Spec, n: int, stop_above: int | None = None) -> tuple[int, int]:

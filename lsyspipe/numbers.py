@@ -59,6 +59,9 @@ FUNCTIONS: Mapping[str, Callable[[Value], Value]] = {
     "sin": math.sin,
     "cos": math.cos,
     "tan": math.tan,
+    "asin": math.asin,
+    "acos": math.acos,
+    "atan": math.atan,
 }
 CONSTANTS: Mapping[str, float] = {"pi": math.pi}
 

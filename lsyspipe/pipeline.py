@@ -12,7 +12,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import growth, rewrite, turtle
+from . import growth, measure, rewrite, turtle, verify
 from .errors import LsysError, Problem, SpecError
 from .geometry import Geometry
 from .render import svg_document, write_png, write_svg
@@ -27,8 +27,10 @@ __all__ = [
     "draw",
     "expand",
     "load",
+    "measure_spec",
     "render",
     "validate",
+    "verify_paths",
 ]
 
 DEFAULT_SPECS = Path("specs")
@@ -135,3 +137,23 @@ def render(
     if "png" in formats:
         paths.append(write_png(stem.with_suffix(".png"), svg))
     return Rendered(spec, depth, tuple(paths), geometry)
+
+
+def measure_spec(
+    spec: Spec,
+    max_n: int | None = None,
+    dimension: bool = False,
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+) -> list[measure.Row]:
+    """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
+    return measure.measure(spec, max_n, dimension, max_symbols)
+
+
+def verify_paths(
+    paths: Iterable[str | Path] = (DEFAULT_SPECS,),
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+) -> tuple[list[verify.Check], Validation]:
+    """Check the ``expect`` block of every spec found; specs that do not load are in the
+    returned :class:`Validation`."""
+    validation = validate(paths)
+    return verify.verify_all(validation.specs, max_symbols), validation

@@ -96,6 +96,7 @@ class BoxDimension:
     value: Number
     tolerance: float = 0.05
     iterations: int | None = None
+    largest_box: float = 0.25
 
 
 @dataclass(frozen=True)
@@ -579,9 +580,21 @@ class _Builder:
             spec = raw["box_dimension"]
             value = self.number(spec.get("value"), ("expect", "box_dimension", "value"))
             if value is not None:
-                box = BoxDimension(
-                    value, float(spec.get("tolerance", 0.05)), spec.get("iterations")
+                largest = self.number(
+                    spec.get("largest_box", "1/4"), ("expect", "box_dimension", "largest_box")
                 )
+                if largest is not None and not 0 < largest.value <= 1:
+                    self.fail(
+                        ("expect", "box_dimension", "largest_box"),
+                        f"{largest.text} must be greater than 0 and at most 1",
+                    )
+                elif largest is not None:
+                    box = BoxDimension(
+                        value,
+                        float(spec.get("tolerance", 0.05)),
+                        spec.get("iterations"),
+                        largest.value,
+                    )
         return Expectations(
             length_ratio=numbers.get("length_ratio"),
             segments=segments,

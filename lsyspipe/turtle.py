@@ -55,6 +55,12 @@ class Program:
         ops = self.codes[self.first[b] : self.first[b] + self.count[b]]
         return int(np.count_nonzero(ops == DRAW))
 
+    def segments_in(self, word: bytes) -> int:
+        """How many segments ``word`` draws, counted without drawing it."""
+        tally = np.bincount(np.frombuffer(word, dtype=np.uint8), minlength=256)
+        draws = np.asarray([self.draws(chr(b)) for b in range(256)], dtype=np.int64)
+        return int(tally @ draws)
+
 
 def program_for(spec: Spec) -> Program:
     """The turtle program of ``spec``: the default actions with its ``actions`` applied."""

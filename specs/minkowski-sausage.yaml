@@ -17,5 +17,5 @@ expect:
   length_ratio: 2
   segments: 8^n
   similarity_dimension: 3/2
-  box_dimension: {value: 3/2, tolerance: 0.05, iterations: 5}
+  box_dimension: {value: 3/2, tolerance: 0.05, iterations: 6}
   closed: false

@@ -7,6 +7,7 @@ import pytest
 from lsyspipe import pipeline
 from lsyspipe.rewrite import expand
 from lsyspipe.turtle import interpret
+from lsyspipe.verify import verify
 
 SPECS = sorted((Path(__file__).resolve().parent.parent / "specs").glob("*.yaml"))
 
@@ -70,13 +71,11 @@ def test_spec_renders_at_its_default_depth(path, tmp_path):
 
 
 @pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
-def test_spec_meets_its_segment_expectation(path):
+def test_spec_meets_its_expect_block(path):
     spec = pipeline.load(path)
-    if spec.expect.segments is None:
-        pytest.skip("no segment count stated")
-    for n in range(7):
-        geometry = interpret(spec, expand(spec, n), n)
-        assert geometry.segment_count == spec.expect.segments.evaluate(n=n), f"n={n}"
+    checks = verify(spec)
+    assert checks, "every spec states what must hold for it"
+    assert [f"{c.check}: {c.measured}" for c in checks if not c.ok] == []
 
 
 @pytest.mark.parametrize("name", sorted(PUBLISHED_SEGMENTS))
@@ -84,14 +83,3 @@ def test_segment_counts_agree_with_the_published_systems(name):
     spec = pipeline.load(next(p for p in SPECS if p.stem == name))
     for n in range(6):
         assert interpret(spec, expand(spec, n), n).segment_count == PUBLISHED_SEGMENTS[name](n)
-
-
-@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
-def test_spec_meets_its_closure_expectation(path):
-    spec = pipeline.load(path)
-    if spec.expect.closed is None:
-        pytest.skip("closure not stated")
-    geometry = pipeline.draw(spec, spec.iterations)
-    bounds = geometry.bounds()
-    gap = abs(complex(*geometry.end) - complex(*geometry.start))
-    assert (gap <= 1e-9 * bounds.size) == spec.expect.closed

@@ -119,3 +119,53 @@ def test_console_script_and_module_entry_point():
     for command in (["lsyspipe", "--help"], [sys.executable, "-m", "lsyspipe", "--help"]):
         result = subprocess.run(command, capture_output=True, text=True, check=False)
         assert result.returncode == 0 and "validate" in result.stdout
+
+
+def test_measure_json_shows_four_thirds_at_every_depth(capsys):
+    code, out, _ = run(capsys, "measure", str(SPECS / "koch-curve.yaml"), "--max-n", "6", "--json")
+    rows = json.loads(out)
+    assert code == 0 and [r["n"] for r in rows] == list(range(7))
+    assert all(r["predicted_length_ratio_exact"] == "4/3" for r in rows)
+    assert all(abs(r["length_ratio"] - 4 / 3) < 1e-12 for r in rows)
+    assert {
+        "n",
+        "symbols",
+        "segments",
+        "length",
+        "length_ratio",
+        "predicted_length_ratio",
+        "closed",
+    } <= set(rows[0])
+
+
+def test_measure_table_has_area_for_closed_curves(capsys):
+    code, out, _ = run(capsys, "measure", str(SPECS / "koch-snowflake.yaml"), "--max-n", "2")
+    header, *rows = out.splitlines()
+    assert code == 0 and "area/area(0)" in header and len(rows) == 3
+    assert rows[1].split()[-1] == "1.333333"
+
+
+def test_measure_with_dimensions(capsys):
+    code, out, _ = run(
+        capsys, "measure", str(SPECS / "koch-curve.yaml"), "--max-n", "7", "--dimension", "--json"
+    )
+    last = json.loads(out)[-1]
+    assert code == 0 and abs(last["box_dimension"] - 1.2619) < 0.03
+    assert last["box_dimension_fit"]["r_squared"] > 0.99
+    assert abs(last["divider_dimension"] - 1.2619) < 0.05
+
+
+def test_verify_passes_on_the_bundled_specs(capsys, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    code, out, _ = run(capsys, "verify")
+    assert code == 0
+    assert out.splitlines()[-1].endswith(" passed, 0 failed")
+
+
+def test_verify_fails_naming_the_check(capsys, tmp_path):
+    spec = tmp_path / "koch-snowflake.yaml"
+    spec.write_text((SPECS / "koch-snowflake.yaml").read_text().replace("angle: 60", "angle: 59"))
+    code, out, _ = run(capsys, "verify", str(spec))
+    failed = [line.split()[:2] for line in out.splitlines() if line.endswith("FAIL")]
+    assert code == 1
+    assert failed == [["koch-snowflake", "closed"], ["koch-snowflake", "area_ratio"]]

@@ -33,3 +33,40 @@ def test_max_word_length_stops_at_the_budget():
     longest, where = max_word_length(KOCH, 10**6, stop_above=1000)
     assert word_length(KOCH, 4) <= 1000 < word_length(KOCH, 5)
     assert (longest, where) == (word_length(KOCH, 5), 5)
+
+
+def test_growth_rate_is_exact_for_integer_eigenvalues_and_golden_for_algae():
+    from fractions import Fraction
+
+    from lsyspipe.growth import growth_rate
+
+    assert growth_rate(KOCH) == Fraction(4)
+    assert abs(growth_rate(ALGAE) - (1 + 5**0.5) / 2) < 1e-12
+
+
+def test_growth_rate_ignores_symbols_the_axiom_never_reaches():
+    from fractions import Fraction
+
+    from lsyspipe.growth import growth_rate
+
+    spec = loads("name: u\naxiom: F\nrules: {F: FF, X: XXXXX}")
+    assert growth_rate(spec) == Fraction(2)
+
+
+def test_expected_counts_of_a_stochastic_rule_match_the_average_word():
+    from fractions import Fraction
+
+    from lsyspipe.growth import expected_counts
+    from lsyspipe.rewrite import expand
+
+    text = (
+        "name: s\naxiom: F\nseed: {}\nrules:\n  F:\n    - {{successor: FF, weight: 3}}\n"
+        "    - {{successor: F, weight: 1}}\n"
+    )
+    spec = loads(text.format(0))
+    assert expected_counts(spec, 1)["F"] == Fraction(7, 4)
+    assert expected_counts(spec, 3)["F"] == Fraction(7, 4) ** 3
+    lengths = [len(expand(loads(text.format(seed)), 3)) for seed in range(400)]
+    assert abs(sum(lengths) / len(lengths) - (7 / 4) ** 3) < 0.25
+    assert symbol_counts(spec, 3, "lower")["F"] == 1 <= min(lengths)
+    assert max(lengths) <= symbol_counts(spec, 3)["F"] == 8

@@ -1,0 +1,325 @@
+"""Measurement of drawn geometry: length growth, dimensions, closure and area.
+
+Every figure here is measured from the geometry itself; where the growth matrix predicts one
+(segments, length ratio), :func:`measure` gives the prediction beside it, so that the two can
+be compared. A figure that does not apply (an area of an open curve, a similarity dimension
+of a node-rewriting system) is ``None`` with a reason, never an invented number.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import numpy as np
+
+from . import growth, rewrite, turtle
+from .geometry import Geometry
+from .spec import Spec
+
+__all__ = [
+    "CLOSURE_TOLERANCE",
+    "DimensionFit",
+    "Row",
+    "SimilarityDimension",
+    "area",
+    "box_dimension",
+    "divider_dimension",
+    "drawn_segments",
+    "is_closed",
+    "measure",
+    "predicted_length_ratio",
+    "similarity_dimension",
+]
+
+#: A curve is closed when its end is within this fraction of its size from its start.
+CLOSURE_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class DimensionFit:
+    """A least-squares slope over a range of scales, with its quality."""
+
+    value: float
+    r_squared: float
+    smallest: float
+    largest: float
+    scales: int
+
+
+@dataclass(frozen=True)
+class SimilarityDimension:
+    """log N / log(1/scale) where it applies; otherwise ``value`` is None and ``reason`` says
+    why."""
+
+    value: float | None
+    reason: str = ""
+
+
+@dataclass(frozen=True)
+class Row:
+    """The measurements of one iteration; ``length_ratio`` is L(n+1)/L(n)."""
+
+    n: int
+    symbols: int
+    segments: int
+    length: float
+    length_ratio: float | None
+    predicted_length_ratio: float | None
+    predicted_length_ratio_exact: str | None
+    closed: bool
+    area: float | None = None
+    area_ratio: float | None = None
+    box_dimension: DimensionFit | None = None
+    divider_dimension: DimensionFit | None = None
+
+    def as_json(self) -> dict[str, object]:
+        data: dict[str, object] = {
+            "n": self.n,
+            "symbols": self.symbols,
+            "segments": self.segments,
+            "length": self.length,
+            "length_ratio": self.length_ratio,
+            "predicted_length_ratio": self.predicted_length_ratio,
+            "predicted_length_ratio_exact": self.predicted_length_ratio_exact,
+            "closed": self.closed,
+        }
+        if self.area is not None:
+            data["area"] = self.area
+        if self.area_ratio is not None:
+            data["area_ratio"] = self.area_ratio
+        for key, fit in (
+            ("box_dimension", self.box_dimension),
+            ("divider_dimension", self.divider_dimension),
+        ):
+            if fit is not None:
+                data[key] = fit.value
+                data[f"{key}_fit"] = {
+                    "r_squared": fit.r_squared,
+                    "smallest": fit.smallest,
+                    "largest": fit.largest,
+                    "scales": fit.scales,
+                }
+        return data
+
+
+def measure(
+    spec: Spec,
+    max_n: int | None = None,
+    dimension: bool = False,
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+) -> list[Row]:
+    """One :class:`Row` per iteration 0..max_n (default the spec's ``iterations``)."""
+    last = spec.iterations if max_n is None else max_n
+    rewrite.check_budget(spec, last + 1, max_symbols)
+    program = turtle.program_for(spec)
+    words = list(rewrite.iterate(spec, last + 1, max_symbols))
+    geometries = [
+        turtle.run(program, w, spec.step_at(n), spec.heading.value) for n, w in enumerate(words)
+    ]
+    rows: list[Row] = []
+    for n in range(last + 1):
+        g, following = geometries[n], geometries[n + 1]
+        length = g.length()
+        predicted = None if spec.stochastic else predicted_length_ratio(spec, n)
+        closed = is_closed(g)
+        enclosed = area(g) if closed else None
+        first = rows[0].area if rows else enclosed
+        rows.append(
+            Row(
+                n=n,
+                symbols=len(words[n]),
+                segments=g.segment_count,
+                length=length,
+                length_ratio=following.length() / length if length else None,
+                predicted_length_ratio=None if predicted is None else float(predicted[0]),
+                predicted_length_ratio_exact=None if predicted is None else predicted[1],
+                closed=closed,
+                area=enclosed,
+                area_ratio=enclosed / first if enclosed is not None and first else None,
+                box_dimension=box_dimension(g) if dimension else None,
+                divider_dimension=divider_dimension(g) if dimension else None,
+            )
+        )
+    return rows
+
+
+def drawn_segments(spec: Spec, n: int) -> int:
+    """Segments drawn at iteration ``n`` of a deterministic spec, from the growth matrix."""
+    program = turtle.program_for(spec)
+    counts = growth.symbol_counts(spec, n)
+    return sum(count * program.draws(s) for s, count in counts.items())
+
+
+def predicted_length_ratio(spec: Spec, n: int) -> tuple[Fraction | float, str] | None:
+    """L(n+1)/L(n) = segments(n+1)/segments(n) * scale, from the growth matrix; its value and
+    its exact form (``"4/3"``, or ``"2 * (1/sqrt(2))"`` when the scale is irrational)."""
+    now, after = drawn_segments(spec, n), drawn_segments(spec, n + 1)
+    if now == 0:
+        return None
+    counts = Fraction(after, now)
+    if spec.scale.exact is not None:
+        exact = counts * spec.scale.exact
+        return exact, str(exact)
+    return float(counts) * spec.scale.value, f"{counts} * ({spec.scale.text})"
+
+
+def similarity_dimension(spec: Spec) -> SimilarityDimension:
+    """log N / log(1/scale) for an edge-rewriting system: every symbol with a rule draws one
+    segment and its successor draws the same number N of segments."""
+    if spec.stochastic:
+        return SimilarityDimension(None, "stochastic rules have no single generator")
+    if not 0 < spec.scale.value < 1:
+        return SimilarityDimension(None, f"scale {spec.scale.text} does not shrink")
+    program = turtle.program_for(spec)
+    silent = sorted(s for s in spec.rules if program.draws(s) != 1)
+    if silent:
+        return SimilarityDimension(
+            None, f"node rewriting: {', '.join(silent)} rewrite but do not draw one segment"
+        )
+    pieces = {s: sum(program.draws(c) for c in r.successors[0]) for s, r in spec.rules.items()}
+    if len(set(pieces.values())) != 1:
+        shown = ", ".join(f"{s}: {k}" for s, k in sorted(pieces.items()))
+        return SimilarityDimension(None, f"the generators draw different numbers ({shown})")
+    pieces_count = next(iter(pieces.values()))
+    if pieces_count < 1:
+        return SimilarityDimension(None, "the generator draws nothing")
+    return SimilarityDimension(math.log(pieces_count) / math.log(1 / spec.scale.value))
+
+
+def is_closed(geometry: Geometry) -> bool:
+    """Whether the drawn curve ends where it began: its last point within
+    :data:`CLOSURE_TOLERANCE` of its size from its first."""
+    bounds = geometry.bounds()
+    if bounds is None or geometry.segment_count == 0:
+        return False
+    first, last = geometry.segments[0, 0], geometry.segments[-1, 1]
+    gap = math.hypot(last[0] - first[0], last[1] - first[1])
+    return gap <= CLOSURE_TOLERANCE * bounds.size
+
+
+def area(geometry: Geometry) -> float | None:
+    """The area enclosed by a closed drawing made of one run (shoelace formula), else None."""
+    runs = geometry.runs()
+    if len(runs) != 1 or not is_closed(geometry):
+        return None
+    x, y = runs[0][:, 0], runs[0][:, 1]
+    return float(abs(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1])) / 2)
+
+
+def _fit(log_x: np.ndarray, log_y: np.ndarray) -> tuple[float, float]:
+    slope, intercept = np.polyfit(log_x, log_y, 1)
+    residual = log_y - (slope * log_x + intercept)
+    total = log_y - log_y.mean()
+    ss_total = float(np.dot(total, total))
+    r_squared = 1.0 - float(np.dot(residual, residual)) / ss_total if ss_total else 1.0
+    return float(slope), r_squared
+
+
+def _sample(segments: np.ndarray, spacing: float) -> np.ndarray:
+    """Points along every segment, no further apart than ``spacing``."""
+    delta = segments[:, 1] - segments[:, 0]
+    lengths = np.hypot(delta[:, 0], delta[:, 1])
+    pieces = np.maximum(1, np.ceil(lengths / spacing).astype(np.int64))
+    owner = np.repeat(np.arange(len(segments)), pieces)
+    first = np.cumsum(pieces) - pieces
+    t = (np.arange(owner.size) - first[owner]) / pieces[owner]
+    points = segments[owner, 0] + delta[owner] * t[:, None]
+    return np.concatenate([points, segments[-1:, 1]])
+
+
+def box_dimension(
+    geometry: Geometry, finest: float | None = None, largest: float = 1 / 4
+) -> DimensionFit | None:
+    """Box-counting dimension: the slope of log N(eps) against log 1/eps.
+
+    The boxes tile the drawing's bounding box from its lower left corner, the last row and
+    column closing on its far sides (so a segment is k boxes, not k + 1, and a filled square
+    k^2). Their sides run from ``largest`` times the drawing's size down by halves to
+    ``finest`` (default the median segment length: below the step a curve looks like
+    straight lines). Points are sampled along the segments at half the finest box.
+    """
+    bounds = geometry.bounds()
+    if bounds is None or geometry.segment_count == 0 or bounds.size == 0:
+        return None
+    delta = geometry.segments[:, 1] - geometry.segments[:, 0]
+    finest = finest or float(np.median(np.hypot(delta[:, 0], delta[:, 1])))
+    sizes = []
+    eps = bounds.size * largest
+    while eps >= finest * (1 - 1e-9):
+        sizes.append(eps)
+        eps /= 2
+    if len(sizes) < 3:
+        return None
+    points = _sample(geometry.segments, sizes[-1] / 2)
+    points -= points.min(axis=0)
+    extent = points.max(axis=0)
+    counts = [_boxes(points, eps, extent) for eps in sizes]
+    eps_array = np.asarray(sizes)
+    slope, r_squared = _fit(np.log(1 / eps_array), np.log(np.asarray(counts, dtype=float)))
+    return DimensionFit(slope, r_squared, sizes[-1], sizes[0], len(sizes))
+
+
+def _boxes(points: np.ndarray, eps: float, extent: np.ndarray) -> int:
+    """How many boxes of side ``eps`` hold a point; points on the far sides of the extent
+    belong to the last box, as a closed interval would have it."""
+    last = np.maximum(np.ceil(extent / eps * (1 - 1e-12)).astype(np.int64) - 1, 0)
+    cells = np.minimum(np.floor(points / eps).astype(np.int64), last)
+    keys = cells[:, 0] * (int(last[1]) + 1) + cells[:, 1]
+    return int(np.unique(keys).size)
+
+
+def divider_dimension(geometry: Geometry) -> DimensionFit | None:
+    """Richardson's divider dimension of a drawing that is one connected path.
+
+    A divider of opening r walks the curve: each new point is where the curve first leaves
+    the circle of radius r around the last one. On a fractal curve the measured length
+    L(r) = N(r) r grows as r shrinks, with log L(r) = (1 - D) log r + c: the coastline
+    paradox of Richardson's maps. Rulers run from twice the median segment to an eighth of
+    the drawing's size, by factors of sqrt(2).
+    """
+    runs = geometry.runs()
+    bounds = geometry.bounds()
+    if len(runs) != 1 or bounds is None:
+        return None
+    path = runs[0]
+    ruler = 2 * float(np.median(np.hypot(*np.diff(path, axis=0).T)))
+    rulers, lengths = [], []
+    while ruler <= bounds.size / 8:
+        rulers.append(ruler)
+        lengths.append(_divider_walk(path, ruler) * ruler)
+        ruler *= math.sqrt(2)
+    if len(rulers) < 3:
+        return None
+    slope, r_squared = _fit(np.log(np.asarray(rulers)), np.log(np.asarray(lengths)))
+    return DimensionFit(1 - slope, r_squared, rulers[0], rulers[-1], len(rulers))
+
+
+def _divider_walk(path: np.ndarray, ruler: float) -> float:
+    """How many rulers span ``path``, the last one counted by the fraction it covers."""
+    steps = 0
+    here = path[0]
+    i = 0  # the crossing lies on the segment path[i] -> path[i + 1] or later
+    size = len(path)
+    while True:
+        found = None
+        low, window = i + 1, 64
+        while low < size and found is None:
+            high = min(size, low + window)
+            away = np.hypot(path[low:high, 0] - here[0], path[low:high, 1] - here[1]) >= ruler
+            hits = np.flatnonzero(away)
+            if hits.size:
+                found = low + int(hits[0])
+            low, window = high, window * 2
+        if found is None:
+            return steps + math.hypot(*(path[-1] - here)) / ruler
+        # Every vertex before `found` is inside the circle, and a disc is convex, so the
+        # curve first leaves it on the segment ending at `found`.
+        a, b = path[found - 1], path[found]
+        d, f = b - a, a - here
+        qa, qb, qc = float(d @ d), 2 * float(f @ d), float(f @ f) - ruler * ruler
+        t = (-qb + math.sqrt(max(qb * qb - 4 * qa * qc, 0.0))) / (2 * qa)
+        here = a + t * d
+        i = found - 1
+        steps += 1

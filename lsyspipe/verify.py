@@ -1,0 +1,143 @@
+"""Verification: does a spec meet its ``expect`` block?
+
+Each stated property is measured afresh and compared: exact integers for segment counts,
+a relative tolerance of 1e-9 for lengths and closed-form dimensions (floats only carry
+geometry), the spec's own tolerance for box counting, an extrapolated limit for areas.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass
+from fractions import Fraction
+
+from . import measure, rewrite, turtle
+from .numbers import Number
+from .spec import Spec
+
+__all__ = ["SEGMENT_DEPTHS", "Check", "verify", "verify_all"]
+
+#: Segment counts are checked exactly at these depths.
+SEGMENT_DEPTHS = range(7)
+#: Length ratios are checked at n = 0 .. this (and the spec's iterations, if smaller).
+RATIO_DEPTH = 5
+RELATIVE = 1e-9
+
+
+@dataclass(frozen=True)
+class Check:
+    spec: str
+    check: str
+    expected: str
+    measured: str
+    ok: bool
+
+
+def verify_all(
+    specs: Iterable[Spec], max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS
+) -> list[Check]:
+    return [check for spec in specs for check in verify(spec, max_symbols)]
+
+
+def verify(spec: Spec, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> list[Check]:
+    """One :class:`Check` per stated expectation of ``spec``, in the order of the format."""
+    expect = spec.expect
+    checks: list[Check] = []
+
+    def add(name: str, expected: str, measured: str, ok: bool) -> None:
+        checks.append(Check(spec.name, name, expected, measured, ok))
+
+    if expect.length_ratio is not None:
+        add("length_ratio", *_length_ratio(spec, expect.length_ratio, max_symbols))
+    if expect.segments is not None:
+        program = turtle.program_for(spec)
+        wrong = []
+        for n in SEGMENT_DEPTHS:
+            count = expect.segments.evaluate(n=n)
+            drawn = program.segments_in(rewrite.expand(spec, n, max_symbols))
+            if count != drawn:
+                wrong.append(f"n={n}: {drawn} (stated {_show(count)})")
+        depths = f"n={SEGMENT_DEPTHS.start}..{SEGMENT_DEPTHS.stop - 1}"
+        add("segments", expect.segments.text, "; ".join(wrong) or f"equal at {depths}", not wrong)
+    if expect.similarity_dimension is not None:
+        found = measure.similarity_dimension(spec)
+        dimension = expect.similarity_dimension
+        if found.value is None:
+            add(
+                "similarity_dimension", _number(dimension), f"does not apply: {found.reason}", False
+            )
+        else:
+            ok = math.isclose(found.value, dimension.value, rel_tol=RELATIVE)
+            add("similarity_dimension", _number(dimension), f"{found.value:.10g}", ok)
+    if expect.box_dimension is not None:
+        box = expect.box_dimension
+        depth = spec.iterations if box.iterations is None else box.iterations
+        geometry = turtle.interpret(spec, rewrite.expand(spec, depth, max_symbols), depth)
+        fit = measure.box_dimension(geometry, largest=box.largest_box)
+        expected = f"{_number(box.value)} ± {box.tolerance:g}"
+        if fit is None:
+            add("box_dimension", expected, f"too few box sizes at n={depth}", False)
+        else:
+            ok = abs(fit.value - box.value.value) <= box.tolerance
+            shown = f"{fit.value:.4f} at n={depth} (r²={fit.r_squared:.4f}, {fit.scales} sizes)"
+            add("box_dimension", expected, shown, ok)
+    if expect.closed is not None:
+        geometry = turtle.interpret(
+            spec, rewrite.expand(spec, spec.iterations, max_symbols), spec.iterations
+        )
+        closed = measure.is_closed(geometry)
+        add(
+            "closed",
+            str(expect.closed).lower(),
+            f"{str(closed).lower()} at n={spec.iterations}",
+            closed == expect.closed,
+        )
+    if expect.area_ratio is not None:
+        add("area_ratio", *_area_ratio(spec, expect.area_ratio, max_symbols))
+    return checks
+
+
+def _length_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, str, bool]:
+    last = min(RATIO_DEPTH, max(spec.iterations, 1))
+    rows = measure.measure(spec, last, max_symbols=max_symbols)
+    ratios = [row.length_ratio for row in rows if row.length_ratio is not None]
+    if not ratios:
+        return _number(stated), "nothing is drawn", False
+    ok = all(math.isclose(r, stated.value, rel_tol=RELATIVE) for r in ratios)
+    if not spec.stochastic and stated.exact is not None:
+        predicted = [measure.predicted_length_ratio(spec, row.n) for row in rows]
+        ok = ok and all(p is not None and p[0] == stated.exact for p in predicted)
+    low, high = f"{min(ratios):.10g}", f"{max(ratios):.10g}"
+    spread = low if low == high else f"{low} to {high}"
+    return _number(stated), f"{spread} at n=0..{last}", ok
+
+
+def _area_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, str, bool]:
+    """The area of iteration n over that of iteration 0 converges geometrically for the
+    island curves; Aitken's delta-squared on the last three depths estimates the limit."""
+    last = max(spec.iterations, 2)
+    areas = []
+    for n in (0, last - 2, last - 1, last):
+        geometry = turtle.interpret(spec, rewrite.expand(spec, n, max_symbols), n)
+        areas.append(measure.area(geometry))
+    if any(a is None or a == 0 for a in areas):
+        return _number(stated), "the drawing is not one closed path at every depth", False
+    base = areas[0]
+    assert base is not None
+    r0, r1, r2 = (a / base for a in areas[1:] if a is not None)
+    denominator = r2 - 2 * r1 + r0
+    limit = r2 - (r2 - r1) ** 2 / denominator if denominator else r2
+    ok = math.isclose(limit, stated.value, rel_tol=1e-6)
+    return _number(stated), f"{r2:.6f} at n={last}, limit {limit:.9f} (Aitken)", ok
+
+
+def _number(number: Number) -> str:
+    shown = f"{number.value:.10g}"
+    return number.text if number.text == shown else f"{number.text} = {shown}"
+
+
+def _show(value: Fraction | float) -> str:
+    if isinstance(value, Fraction) and value.denominator == 1:
+        return str(value.numerator)
+    return str(value)

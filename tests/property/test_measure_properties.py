@@ -1,0 +1,72 @@
+import math
+from fractions import Fraction
+from itertools import pairwise
+
+from hypothesis import given
+from hypothesis import strategies as st
+
+from lsyspipe import measure
+from lsyspipe.rewrite import expand
+from lsyspipe.spec import loads
+from lsyspipe.turtle import interpret
+
+from ..strategies import specs
+
+HILBERT = loads("name: h\naxiom: A\nrules: {A: +BF-AFA-FB+, B: -AF+BFB+FA-}\nangle: 90\nscale: 1/2")
+SNOWFLAKE = loads("name: s\naxiom: F--F--F\nrules: {F: F+F--F+F}\nangle: 60\nscale: 1/3")
+
+
+@given(specs(), st.integers(0, 4))
+def test_length_ratio_is_segment_ratio_times_scale(spec, n):
+    now = interpret(spec, expand(spec, n), n)
+    after = interpret(spec, expand(spec, n + 1), n + 1)
+    predicted = measure.predicted_length_ratio(spec, n)
+    if now.segment_count == 0:
+        assert predicted is None
+        return
+    expected = Fraction(after.segment_count, now.segment_count) * Fraction(spec.scale.value)
+    assert math.isclose(after.length() / now.length(), float(expected), rel_tol=1e-9)
+    assert math.isclose(float(predicted[0]), float(expected), rel_tol=1e-12)
+
+
+@given(specs(), st.integers(0, 3), st.floats(-180, 180), st.floats(-10, 10), st.floats(-10, 10))
+def test_rigid_motions_change_no_area_or_dimension(spec, n, turn, dx, dy):
+    word = expand(spec, n)
+    base = interpret(spec, word, n)
+    moved = interpret(spec, word, n, heading=spec.heading.value + turn, origin=(dx, dy))
+    assert measure.is_closed(moved) == measure.is_closed(base)
+    a, b = measure.area(base), measure.area(moved)
+    assert (a is None) == (b is None)
+    if a is not None:
+        assert math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-9)
+    s, t = measure.similarity_dimension(spec).value, measure.similarity_dimension(spec).value
+    assert s == t
+    d1, d2 = measure.divider_dimension(base), measure.divider_dimension(moved)
+    assert (d1 is None) == (d2 is None)
+    if d1 is not None:
+        assert math.isclose(d1.value, d2.value, rel_tol=1e-3, abs_tol=1e-3)
+
+
+@given(specs(stochastic=True), st.integers(0, 3))
+def test_measuring_never_crashes_on_a_valid_spec(spec, n):
+    rows = measure.measure(spec, n, dimension=True)
+    assert [row.n for row in rows] == list(range(n + 1))
+    for row in rows:
+        assert row.segments >= 0 and row.symbols >= 1
+        assert (row.length_ratio is None) == (row.length == 0)
+
+
+def test_box_dimension_of_the_hilbert_curve_tends_to_two():
+    estimates = [
+        measure.box_dimension(interpret(HILBERT, expand(HILBERT, n), n)).value for n in (5, 7, 9)
+    ]
+    assert all(abs(e - 2) < 0.02 for e in estimates)
+
+
+def test_snowflake_area_ratio_tends_to_eight_fifths():
+    areas = [measure.area(interpret(SNOWFLAKE, expand(SNOWFLAKE, n), n)) for n in range(7)]
+    ratios = [a / areas[0] for a in areas]
+    gaps = [Fraction(8, 5) - Fraction(r) for r in ratios]
+    assert all(g > 0 for g in gaps)
+    # Each step adds 4/9 of the previous step's area: the gap to 8/5 shrinks by 4/9.
+    assert all(math.isclose(float(b / a), 4 / 9, rel_tol=1e-6) for a, b in pairwise(gaps))

@@ -1,0 +1,95 @@
+import math
+
+import numpy as np
+import pytest
+
+from lsyspipe import measure
+from lsyspipe.geometry import Geometry
+from lsyspipe.spec import loads
+
+SNOWFLAKE = loads("name: s\naxiom: F--F--F\nrules: {F: F+F--F+F}\nangle: 60\nscale: 1/3")
+DRAGON = loads("name: d\naxiom: FX\nrules: {X: X+YF+, Y: -FX-Y}\nscale: 1/sqrt(2)")
+
+
+def polyline(points) -> Geometry:
+    p = np.asarray(points, dtype=float)
+    return Geometry(np.stack([p[:-1], p[1:]], axis=1), np.zeros((0, 2)), tuple(p[0]), tuple(p[-1]))
+
+
+def test_area_of_the_unit_square_and_closure():
+    square = polyline([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]])
+    assert measure.is_closed(square)
+    assert measure.area(square) == 1.0
+
+
+def test_an_open_curve_has_no_area():
+    open_curve = polyline([[0, 0], [1, 0], [1, 1]])
+    assert not measure.is_closed(open_curve)
+    assert measure.area(open_curve) is None
+
+
+def test_box_dimension_of_a_straight_line_is_one():
+    line = polyline(np.stack([np.linspace(0, 1, 1025), np.zeros(1025)], axis=1))
+    fit = measure.box_dimension(line)
+    assert fit.value == pytest.approx(1.0, abs=0.02) and fit.r_squared > 0.999
+
+
+def test_box_dimension_of_a_filled_square_is_two():
+    rows = []
+    for i, y in enumerate(np.linspace(0, 1, 257)):  # a serpentine through 257 rows
+        xs = np.linspace(0, 1, 257)
+        rows.append(np.stack([xs if i % 2 == 0 else xs[::-1], np.full(257, y)], axis=1))
+    fit = measure.box_dimension(polyline(np.concatenate(rows)))
+    assert fit.value == pytest.approx(2.0, abs=0.05)
+
+
+def test_divider_dimension_of_a_straight_line_is_one():
+    line = polyline(np.stack([np.linspace(0, 1, 1025), np.zeros(1025)], axis=1))
+    assert measure.divider_dimension(line).value == pytest.approx(1.0, abs=1e-6)
+
+
+def test_divider_does_not_apply_to_branching_drawings():
+    tree = Geometry(np.array([[[0, 0], [0, 1]], [[0, 0], [1, 0]]], float), np.zeros((0, 2)))
+    assert measure.divider_dimension(tree) is None
+
+
+def test_similarity_dimension_applies_to_edge_rewriting_only():
+    assert measure.similarity_dimension(SNOWFLAKE).value == pytest.approx(math.log(4) / math.log(3))
+    dragon = measure.similarity_dimension(DRAGON)
+    assert dragon.value is None and "node rewriting: X, Y" in dragon.reason
+    mixed = loads("name: m\naxiom: F\nrules: {F: F-G+F, G: GG}\nscale: 1/2")
+    assert "different numbers (F: 3, G: 2)" in measure.similarity_dimension(mixed).reason
+    flat = loads("name: f\naxiom: F\nrules: {F: FF}")
+    assert "does not shrink" in measure.similarity_dimension(flat).reason
+
+
+def test_predicted_length_ratio_is_exact_or_a_closed_form():
+    assert measure.predicted_length_ratio(SNOWFLAKE, 3) == (pytest.approx(4 / 3), "4/3")
+    value, form = measure.predicted_length_ratio(DRAGON, 4)
+    assert form == "2 * (1/sqrt(2))" and value == pytest.approx(math.sqrt(2))
+
+
+def test_measure_rows_of_the_snowflake():
+    rows = measure.measure(SNOWFLAKE, 3)
+    assert [r.segments for r in rows] == [3, 12, 48, 192]
+    assert [r.symbols for r in rows] == [7, 28, 112, 448]
+    assert all(r.closed for r in rows)
+    assert rows[0].area == pytest.approx(math.sqrt(3) / 4)
+    assert rows[1].area_ratio == pytest.approx(4 / 3)  # three triangles of 1/9 added
+    assert set(rows[0].as_json()) >= {
+        "n",
+        "symbols",
+        "segments",
+        "length",
+        "length_ratio",
+        "predicted_length_ratio",
+        "closed",
+        "area",
+    }
+
+
+def test_measuring_an_empty_drawing_says_so_with_nothing_invented():
+    algae = loads("name: a\naxiom: A\nrules: {A: AB, B: A}")
+    rows = measure.measure(algae, 3, dimension=True)
+    assert [r.symbols for r in rows] == [1, 2, 3, 5]
+    assert all(r.segments == 0 and r.length_ratio is None and r.box_dimension is None for r in rows)

@@ -12,6 +12,7 @@ import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any, TextIO
 
 from . import __version__
 
@@ -113,6 +114,48 @@ def _parser() -> argparse.ArgumentParser:
         help="spec files or folders of them (default: specs/)",
     )
     _add_budget(verify)
+
+    gallery = commands.add_parser(
+        "gallery",
+        help="render every spec into a gallery (the regression baseline)",
+        description="Render, measure and verify every spec into DIR (default outputs/): per "
+        "spec an SVG and PNG, a strip of the first iterations, a plot and metrics.json, and "
+        "an index.html. DIR is replaced as a whole when the new gallery is complete. With "
+        "--check, render afresh into a temporary folder and compare with DIR instead.",
+    )
+    gallery.add_argument(
+        "paths",
+        nargs="*",
+        default=["specs"],
+        metavar="SPECS",
+        help="spec files or folders of them (default: specs/)",
+    )
+    gallery.add_argument(
+        "-o",
+        "--out",
+        default="outputs",
+        metavar="DIR",
+        help="the gallery folder (default: outputs/)",
+    )
+    gallery.add_argument(
+        "--jobs",
+        type=_natural,
+        default=None,
+        metavar="N",
+        help="worker processes (default: the number of CPUs)",
+    )
+    mode = gallery.add_mutually_exclusive_group()
+    mode.add_argument(
+        "--check",
+        action="store_true",
+        help="compare a fresh rendering with DIR; write DIR/_diff/ and exit 1 on any change",
+    )
+    mode.add_argument(
+        "--update",
+        action="store_true",
+        help="accept a fresh rendering as the new baseline (the same as no "
+        "flag; says so for scripts)",
+    )
     return parser
 
 
@@ -251,6 +294,61 @@ def _verify(arguments: argparse.Namespace) -> int:
     failed = sum(not c.ok for c in checks)
     print(f"{len(checks) - failed} passed, {failed} failed")
     return 1 if failed or not validation.ok else 0
+
+
+def _gallery(arguments: argparse.Namespace) -> int:
+    from . import gallery, regress
+
+    progress = _Progress(sys.stderr)
+    if arguments.check:
+        report = regress.check(arguments.paths, arguments.out, arguments.jobs, progress)
+        progress.close()
+        for change in report.changes:
+            print(f"{change.kind}: {change.name}: {change.detail}")
+        if report.ok:
+            print(f"ok: {report.compared} specs match {arguments.out}")
+            return 0
+        print(
+            f"{len(report.changes)} spec(s) differ from {arguments.out}; before | after | "
+            f"difference in {Path(arguments.out) / regress.DIFF_FOLDER}/; accept with "
+            "'lsyspipe gallery --update'"
+        )
+        return 1
+    result = gallery.build(arguments.paths, arguments.out, arguments.jobs, progress)
+    progress.close()
+    for entry in result.failed:
+        print(f"failed: {entry.name}: {entry.error}")
+    print(
+        f"{len(result.entries) - len(result.failed)} of {len(result.entries)} specs in "
+        f"{result.out_dir / 'index.html'}"
+    )
+    return 1 if result.failed else 0
+
+
+class _Progress:
+    """A progress bar on a terminal; one plain line per spec otherwise (logs, CI)."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+        self.tty = stream.isatty()
+        self.shown = False
+
+    def __call__(self, entry: Any, done: int, total: int) -> None:
+        status = "ok" if entry.ok else "FAILED"
+        if not self.tty:
+            print(f"[{done}/{total}] {entry.name} {status}", file=self.stream)
+            return
+        width = 30
+        filled = width * done // total
+        bar = "#" * filled + "-" * (width - filled)
+        self.stream.write(f"\r[{bar}] {done}/{total} {entry.name:<28.28}")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            self.stream.write("\n")
+            self.shown = False
 
 
 def _maybe(value: float | None, form: str) -> str:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import hashlib
 import itertools
 from dataclasses import dataclass
 
@@ -86,6 +87,21 @@ class Geometry:
             np.concatenate([seg[a:b, 0], seg[b - 1 : b, 1]])
             for a, b in itertools.pairwise(bounds.tolist())
         ]
+
+    def fingerprint(self, digits: int = 6) -> str:
+        """A hash of the drawing: every segment and leaf, in coordinates relative to the
+        drawing's bounds, rounded to ``digits`` decimals of its size. Equal drawings at any
+        scale or position give equal fingerprints; float noise far below the rounding does
+        not change it."""
+        digest = hashlib.sha256(f"{self.segment_count} {self.leaves.shape[0]};".encode())
+        bounds = self.bounds()
+        if bounds is not None:
+            origin = np.asarray([bounds.xmin, bounds.ymin])
+            unit = bounds.size or 1.0
+            for points in (self.segments.reshape(-1, 2), self.leaves):
+                grid = np.rint((points - origin) / unit * 10**digits).astype("<i8")
+                digest.update(grid.tobytes())
+        return digest.hexdigest()
 
     def transformed(self, degrees: float, offset: tuple[float, float] = (0.0, 0.0)) -> Geometry:
         """This geometry rotated by ``degrees`` about the origin, then translated."""

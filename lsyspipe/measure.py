@@ -9,6 +9,7 @@ of a node-rewriting system) is ``None`` with a reason, never an invented number.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -26,9 +27,11 @@ __all__ = [
     "area",
     "box_dimension",
     "divider_dimension",
+    "divider_lengths",
     "drawn_segments",
     "is_closed",
     "measure",
+    "measure_drawings",
     "predicted_length_ratio",
     "similarity_dimension",
 ]
@@ -118,8 +121,16 @@ def measure(
     geometries = [
         turtle.run(program, w, spec.step_at(n), spec.heading.value) for n, w in enumerate(words)
     ]
+    return measure_drawings(spec, words, geometries, dimension)
+
+
+def measure_drawings(
+    spec: Spec, words: Sequence[bytes], geometries: Sequence[Geometry], dimension: bool = False
+) -> list[Row]:
+    """The rows of iterations 0..len(words) - 2 from their words and drawings (the last one
+    only serves the length ratio of the one before)."""
     rows: list[Row] = []
-    for n in range(last + 1):
+    for n in range(len(words) - 1):
         g, following = geometries[n], geometries[n + 1]
         length = g.length()
         predicted = None if spec.stochastic else predicted_length_ratio(spec, n)
@@ -276,9 +287,20 @@ def divider_dimension(geometry: Geometry) -> DimensionFit | None:
     A divider of opening r walks the curve: each new point is where the curve first leaves
     the circle of radius r around the last one. On a fractal curve the measured length
     L(r) = N(r) r grows as r shrinks, with log L(r) = (1 - D) log r + c: the coastline
-    paradox of Richardson's maps. Rulers run from twice the median segment to an eighth of
-    the drawing's size, by factors of sqrt(2).
+    paradox of Richardson's maps, as data (:func:`divider_lengths`).
     """
+    measured = divider_lengths(geometry)
+    if measured is None:
+        return None
+    rulers, lengths = measured
+    slope, r_squared = _fit(np.log(rulers), np.log(lengths))
+    return DimensionFit(1 - slope, r_squared, float(rulers[0]), float(rulers[-1]), len(rulers))
+
+
+def divider_lengths(geometry: Geometry) -> tuple[np.ndarray, np.ndarray] | None:
+    """Rulers r and the lengths L(r) a divider measures with them; None unless the drawing is
+    one connected path. Rulers run from twice the median segment to an eighth of the
+    drawing's size, by factors of sqrt(2)."""
     runs = geometry.runs()
     bounds = geometry.bounds()
     if len(runs) != 1 or bounds is None:
@@ -292,8 +314,7 @@ def divider_dimension(geometry: Geometry) -> DimensionFit | None:
         ruler *= math.sqrt(2)
     if len(rulers) < 3:
         return None
-    slope, r_squared = _fit(np.log(np.asarray(rulers)), np.log(np.asarray(lengths)))
-    return DimensionFit(1 - slope, r_squared, rulers[0], rulers[-1], len(rulers))
+    return np.asarray(rulers), np.asarray(lengths)
 
 
 def _divider_walk(path: np.ndarray, ruler: float) -> float:

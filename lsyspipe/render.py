@@ -10,6 +10,7 @@ in a single ``<path>``.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from html import escape
 from pathlib import Path
@@ -21,7 +22,7 @@ from .files import write_atomic
 from .geometry import Geometry
 from .spec import Style
 
-__all__ = ["SUBPIXELS", "png_bytes", "svg_document", "write_png", "write_svg"]
+__all__ = ["SUBPIXELS", "png_bytes", "svg_document", "svg_strip", "write_png", "write_svg"]
 
 #: Units of the SVG coordinates per pixel.
 SUBPIXELS = 10
@@ -68,14 +69,50 @@ def svg_document(geometry: Geometry, style: Style, title: str = "", empty_note: 
     """
     frame = _frame(geometry, style)
     w, h = frame.width, frame.height
+    return "".join(
+        [
+            '<?xml version="1.0" encoding="UTF-8"?>\n',
+            f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" '
+            f'viewBox="0 0 {w * SUBPIXELS} {h * SUBPIXELS}">\n',
+            f"<title>{escape(title)}</title>\n" if title else "",
+            _content(geometry, style, frame, empty_note),
+            "</svg>\n",
+        ]
+    )
+
+
+def svg_strip(geometries: Sequence[Geometry], style: Style, labels: Sequence[str]) -> str:
+    """The drawings side by side, each fitted to a square panel of ``style.size`` pixels and
+    captioned by its label: the construction step by step."""
+    panel = style.size
+    caption = max(12, panel // 10)
+    width, height = panel * len(geometries), panel + caption
     parts = [
         '<?xml version="1.0" encoding="UTF-8"?>\n',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" '
-        f'viewBox="0 0 {w * SUBPIXELS} {h * SUBPIXELS}">\n',
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+        f'viewBox="0 0 {width} {height}">\n',
+        f'<rect width="100%" height="100%" fill="{escape(style.background)}"/>\n',
     ]
-    if title:
-        parts.append(f"<title>{escape(title)}</title>\n")
-    parts.append(f'<rect width="100%" height="100%" fill="{escape(style.background)}"/>\n')
+    for i, (geometry, label) in enumerate(zip(geometries, labels, strict=True)):
+        frame = _frame(geometry, style)
+        x = i * panel + (panel - frame.width) // 2
+        y = (panel - frame.height) // 2
+        parts += [
+            f'<svg x="{x}" y="{y}" width="{frame.width}" height="{frame.height}" '
+            f'viewBox="0 0 {frame.width * SUBPIXELS} {frame.height * SUBPIXELS}">\n',
+            _content(geometry, style, frame, "nothing to draw"),
+            "</svg>\n",
+            f'<text x="{i * panel + panel // 2}" y="{panel + caption * 3 // 4}" '
+            f'text-anchor="middle" font-family="sans-serif" font-size="{caption * 2 // 3}" '
+            f'fill="{escape(style.stroke)}">{escape(label)}</text>\n',
+        ]
+    parts.append("</svg>\n")
+    return "".join(parts)
+
+
+def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -> str:
+    """The background, lines, leaves (or a note that nothing is drawn) of one frame."""
+    parts = [f'<rect width="100%" height="100%" fill="{escape(style.background)}"/>\n']
     if geometry.segment_count:
         parts.append(
             f'<path fill="none" stroke="{escape(style.stroke)}" '
@@ -91,10 +128,9 @@ def svg_document(geometry: Geometry, style: Style, title: str = "", empty_note: 
         note = empty_note or "nothing to draw"
         parts.append(
             f'<text x="50%" y="50%" text-anchor="middle" font-family="sans-serif" '
-            f'font-size="{w * SUBPIXELS // 20}" fill="{escape(style.stroke)}">'
+            f'font-size="{frame.width * SUBPIXELS // 20}" fill="{escape(style.stroke)}">'
             f"{escape(note)}</text>\n"
         )
-    parts.append("</svg>\n")
     return "".join(parts)
 
 

@@ -169,3 +169,24 @@ def test_verify_fails_naming_the_check(capsys, tmp_path):
     failed = [line.split()[:2] for line in out.splitlines() if line.endswith("FAIL")]
     assert code == 1
     assert failed == [["koch-snowflake", "closed"], ["koch-snowflake", "area_ratio"]]
+
+
+def test_gallery_check_and_update_through_the_cli(capsys, tmp_path):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    for name in ("koch-curve", "levy-c-curve"):
+        shutil.copy(SPECS / f"{name}.yaml", specs)
+    out = str(tmp_path / "outputs")
+    code, stdout, err = run(capsys, "gallery", str(specs), "-o", out, "--jobs", "2")
+    assert code == 0 and stdout.endswith("2 of 2 specs in " + str(Path(out) / "index.html") + "\n")
+    assert "[2/2]" in err  # plain progress lines when not on a terminal
+    assert run(capsys, "gallery", str(specs), "-o", out, "--check")[0] == 0
+    levy = specs / "levy-c-curve.yaml"
+    levy.write_text(levy.read_text().replace("angle: 45", "angle: 44"))
+    code, stdout, _ = run(capsys, "gallery", str(specs), "-o", out, "--check")
+    assert code == 1
+    assert [line.split(":")[:2] for line in stdout.splitlines()[:-1]] == [
+        ["changed", " levy-c-curve"]
+    ]
+    assert run(capsys, "gallery", str(specs), "-o", out, "--update")[0] == 0
+    assert run(capsys, "gallery", str(specs), "-o", out, "--check")[0] == 0

@@ -1,0 +1,421 @@
+"""The gallery: every spec rendered, measured and verified, with an ``index.html``.
+
+Per spec, in ``DIR/NAME/``: the drawing at its default depth (``NAME.svg``, ``NAME.png``), the
+construction step by step (``NAME-strip.png``), a log-log plot of length growth and of the
+divider measurement (``NAME-plot.png``) and ``metrics.json`` with the geometry's fingerprint.
+``DIR/gallery.json`` lists what the gallery holds; :mod:`lsyspipe.regress` compares two.
+
+The gallery is built in a temporary folder beside ``DIR`` and put in place only when done,
+so an interrupted run leaves the previous gallery as it was. Each spec is one task of a
+process pool; one that fails is reported and the others still render.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import tempfile
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from dataclasses import dataclass, replace
+from html import escape
+from pathlib import Path
+from typing import Any
+
+from . import __version__, measure, rewrite, turtle, verify
+from .errors import LsysError
+from .files import write_atomic
+from .geometry import Geometry
+from .render import png_bytes, svg_document, svg_strip
+from .spec import Spec, Style, find_spec_files, load_spec
+
+__all__ = ["MANIFEST", "Entry", "GalleryResult", "build"]
+
+MANIFEST = "gallery.json"
+#: Longest side of the gallery's pictures, in pixels: enough for the page, small in git.
+IMAGE_SIZE = 480
+STRIP_PANEL = 150
+#: The strip shows iterations 0 .. min(iterations, STRIP_DEPTH).
+STRIP_DEPTH = 5
+
+Progress = Callable[["Entry", int, int], None]
+
+
+@dataclass(frozen=True)
+class Entry:
+    """What one spec gave: its metrics, or the error that stopped it."""
+
+    name: str
+    file: str
+    metrics: dict[str, Any] | None = None
+    error: str = ""
+
+    @property
+    def ok(self) -> bool:
+        return self.metrics is not None
+
+
+@dataclass(frozen=True)
+class GalleryResult:
+    out_dir: Path
+    entries: tuple[Entry, ...]
+
+    @property
+    def failed(self) -> tuple[Entry, ...]:
+        return tuple(e for e in self.entries if not e.ok)
+
+
+def build(
+    paths: Iterable[str | Path] = ("specs",),
+    out_dir: str | Path = "outputs",
+    jobs: int | None = None,
+    progress: Progress | None = None,
+) -> GalleryResult:
+    """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
+
+    ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery already.
+    """
+    out = Path(out_dir)
+    _check_replaceable(out)
+    files = find_spec_files(paths)
+    if not files:
+        raise LsysError(f"no spec files in {', '.join(map(str, paths))}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
+    try:
+        entries = _render_all(files, staging, jobs or os.cpu_count() or 1, progress)
+        _write_index(staging, entries)
+        _swap_into_place(staging, out)
+    except BaseException:
+        shutil.rmtree(staging, ignore_errors=True)
+        raise
+    return GalleryResult(out, tuple(entries))
+
+
+def _check_replaceable(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise LsysError(f"{out} is a file, not a gallery folder")
+    if out.is_dir() and any(out.iterdir()) and not (out / MANIFEST).exists():
+        raise LsysError(
+            f"{out} is not empty and holds no {MANIFEST}: it is not a gallery, so it is left "
+            "alone; name another folder with -o"
+        )
+
+
+def _render_all(
+    files: Sequence[Path], staging: Path, jobs: int, progress: Progress | None
+) -> list[Entry]:
+    entries: dict[str, Entry] = {}
+    with ProcessPoolExecutor(max_workers=min(jobs, len(files))) as pool:
+        futures: dict[Future[Entry], Path] = {
+            pool.submit(_render_one, str(file), str(staging)): file for file in files
+        }
+        for done, future in enumerate(as_completed(futures), start=1):
+            file = futures[future]
+            try:
+                entry = future.result()
+            except Exception as error:  # a crashed worker: report it, keep the others
+                entry = Entry(file.stem, str(file), error=f"{type(error).__name__}: {error}")
+            entries[entry.file] = entry
+            if progress:
+                progress(entry, done, len(files))
+    return [entries[str(file)] for file in files]
+
+
+def _render_one(file: str, staging: str) -> Entry:
+    """Worker: everything the gallery shows of one spec. Runs in a pool process."""
+    try:
+        spec = load_spec(file)
+    except LsysError as error:
+        return Entry(Path(file).stem, file, error=str(error))
+    try:
+        metrics = _render_spec(spec, Path(staging) / spec.name)
+    except LsysError as error:
+        return Entry(spec.name, file, error=str(error))
+    return Entry(spec.name, file, metrics)
+
+
+def _render_spec(spec: Spec, folder: Path) -> dict[str, Any]:
+    depth = spec.iterations
+    program = turtle.program_for(spec)
+    words = list(rewrite.iterate(spec, depth + 1))
+    drawings = [
+        turtle.run(program, w, spec.step_at(n), spec.heading.value) for n, w in enumerate(words)
+    ]
+    rows = measure.measure_drawings(spec, words, drawings)
+    drawing = drawings[depth]
+    style = _gallery_style(spec)
+    svg = svg_document(
+        drawing,
+        style,
+        title=f"{spec.display_title}, n = {depth}",
+        empty_note=f"{spec.display_title}: nothing to draw",
+    )
+    write_atomic(folder / f"{spec.name}.svg", svg)
+    write_atomic(folder / f"{spec.name}.png", png_bytes(svg))
+    shown = list(range(min(depth, STRIP_DEPTH) + 1))
+    strip = svg_strip(
+        [drawings[n] for n in shown], replace(style, size=STRIP_PANEL), [f"n = {n}" for n in shown]
+    )
+    write_atomic(folder / f"{spec.name}-strip.png", png_bytes(strip))
+    metrics = _metrics(spec, rows, drawing)
+    write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
+    write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
+    return metrics
+
+
+def _gallery_style(spec: Spec) -> Style:
+    """The spec's style at the gallery's size, lines and leaves scaled with it."""
+    style = spec.style
+    factor = IMAGE_SIZE / style.size
+    return replace(
+        style,
+        size=IMAGE_SIZE,
+        stroke_width=max(0.6, style.stroke_width * factor),
+        leaf_size=max(1.0, style.leaf_size * factor),
+    )
+
+
+def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str, Any]:
+    similarity = measure.similarity_dimension(spec)
+    box = measure.box_dimension(drawing)
+    divider = measure.divider_lengths(drawing)
+    divider_fit = measure.divider_dimension(drawing)
+    checks = verify.verify(spec)
+    bounds = drawing.bounds()
+    return {
+        "name": spec.name,
+        "title": spec.display_title,
+        "iterations": spec.iterations,
+        "summary": {
+            "description": spec.description,
+            "axiom": spec.axiom,
+            "rules": {s: " | ".join(r.successors) for s, r in spec.rules.items()},
+        },
+        "fingerprint": drawing.fingerprint(),
+        "segments": drawing.segment_count,
+        "leaves": int(drawing.leaves.shape[0]),
+        "bounds": None if bounds is None else [bounds.xmin, bounds.ymin, bounds.xmax, bounds.ymax],
+        "rows": [row.as_json() for row in rows],
+        "similarity_dimension": similarity.value,
+        "similarity_dimension_reason": similarity.reason or None,
+        "box_dimension": None if box is None else box.value,
+        "box_dimension_r_squared": None if box is None else box.r_squared,
+        "divider_dimension": None if divider_fit is None else divider_fit.value,
+        "divider": None
+        if divider is None
+        else {"rulers": divider[0].tolist(), "lengths": divider[1].tolist()},
+        "expected": {
+            "length_ratio": _stated(spec.expect.length_ratio),
+            "similarity_dimension": _stated(spec.expect.similarity_dimension),
+            "box_dimension": _stated(spec.expect.box_dimension.value)
+            if spec.expect.box_dimension
+            else None,
+            "closed": spec.expect.closed,
+        },
+        "checks": [
+            {"check": c.check, "expected": c.expected, "measured": c.measured, "ok": c.ok}
+            for c in checks
+        ],
+    }
+
+
+def _stated(number: Any) -> dict[str, Any] | None:
+    return None if number is None else {"text": number.text, "value": number.value}
+
+
+def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes:
+    """Two log-log panels: drawn length against step size over the iterations, and the
+    divider's measured length against its ruler at the default depth."""
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+    from matplotlib.ticker import NullFormatter
+
+    figure, (left, right) = plt.subplots(1, 2, figsize=(6.4, 2.6), dpi=100)
+    drawn = [row for row in rows if row.length > 0]
+    if len(drawn) >= 2:
+        steps = [spec.step_at(row.n) for row in drawn]
+        left.loglog(steps, [row.length for row in drawn], "o-", color=spec.style.stroke)
+        left.invert_xaxis()
+        left.set_xlabel("step length")
+        left.set_ylabel("drawn length")
+    else:
+        left.text(0.5, 0.5, "nothing drawn", ha="center", va="center")
+    left.set_title("length over the iterations", fontsize=9)
+    divider = metrics["divider"]
+    if divider is not None:
+        right.loglog(
+            divider["rulers"], divider["lengths"], "o", color=spec.style.stroke, markersize=3
+        )
+        right.set_title(f"divider: D = {metrics['divider_dimension']:.3f}", fontsize=9)
+        right.set_xlabel("ruler")
+        right.set_ylabel("measured length")
+    else:
+        right.text(
+            0.5,
+            0.5,
+            "divider does not apply:\nnot one connected path",
+            ha="center",
+            va="center",
+            fontsize=8,
+        )
+        right.set_title("divider", fontsize=9)
+    for axes in (left, right):
+        axes.tick_params(labelsize=7)
+        axes.xaxis.set_minor_formatter(NullFormatter())
+        axes.yaxis.set_minor_formatter(NullFormatter())
+    figure.tight_layout()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", metadata={"Software": None})
+    plt.close(figure)
+    return buffer.getvalue()
+
+
+def _swap_into_place(staging: Path, out: Path) -> None:
+    """Put the finished gallery where the old one was; the old one goes only then."""
+    os.chmod(staging, 0o755)
+    if out.exists():
+        old = Path(tempfile.mkdtemp(prefix=f".{out.name}-old-", dir=out.parent))
+        os.replace(out, old / out.name)
+        os.replace(staging, out)
+        shutil.rmtree(old)
+    else:
+        os.replace(staging, out)
+
+
+def _write_index(folder: Path, entries: Sequence[Entry]) -> None:
+    manifest = {
+        "lsyspipe": __version__,
+        "specs": {e.name: e.metrics["fingerprint"] for e in entries if e.metrics},
+        "failed": {e.name: e.error for e in entries if not e.ok},
+    }
+    write_atomic(folder / MANIFEST, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    write_atomic(folder / "index.html", index_html(entries))
+
+
+def index_html(entries: Sequence[Entry]) -> str:
+    """The gallery page: a summary table, then one card per spec."""
+    ok = [e for e in entries if e.metrics]
+    rows = "\n".join(_summary_row(e.metrics) for e in ok if e.metrics)
+    cards = "\n".join(_card(e.metrics) for e in ok if e.metrics)
+    failures = "".join(
+        f"<li><b>{escape(e.name)}</b>: <pre>{escape(e.error)}</pre></li>"
+        for e in entries
+        if not e.ok
+    )
+    failed = (
+        f'<section class="failed"><h2>Failed</h2><ul>{failures}</ul></section>' if failures else ""
+    )
+    return _PAGE.format(
+        count=len(ok), rows=rows, cards=cards, failed=failed, version=escape(__version__)
+    )
+
+
+def _summary_row(m: dict[str, Any]) -> str:
+    last = m["rows"][-1]
+    expected = m["expected"]
+    passed = sum(c["ok"] for c in m["checks"])
+    status = "ok" if passed == len(m["checks"]) else "FAIL"
+    name = escape(m["name"])
+    return (
+        f'<tr data-spec="{name}"><td><a href="#spec-{name}">{escape(m["title"])}</a></td>'
+        f"<td>{m['iterations']}</td><td>{m['segments']:,}</td>"
+        f"<td>{_num(last['length_ratio'])}</td><td>{_text(expected['length_ratio'])}</td>"
+        f"<td>{_num(m['box_dimension'], 3)}</td><td>{_num(m['divider_dimension'], 3)}</td>"
+        f"<td>{_num(m['similarity_dimension'], 4)}</td>"
+        f"<td>{_text(expected['box_dimension'] or expected['similarity_dimension'])}</td>"
+        f"<td>{'yes' if last['closed'] else 'no'}</td>"
+        f'<td class="{status.lower()}">{passed}/{len(m["checks"])} {status}</td></tr>'
+    )
+
+
+def _card(m: dict[str, Any]) -> str:
+    name = escape(m["name"])
+    about = _about(m["summary"])
+    rows = "".join(
+        f"<tr><td>{r['n']}</td><td>{r['symbols']:,}</td><td>{r['segments']:,}</td>"
+        f"<td>{_num(r['length'], 6)}</td><td>{_num(r['length_ratio'], 6)}</td>"
+        f"<td>{escape(r['predicted_length_ratio_exact'] or '-')}</td>"
+        f"<td>{_num(r.get('area_ratio'), 6)}</td></tr>"
+        for r in m["rows"]
+    )
+    checks = "".join(
+        f'<li class="{"ok" if c["ok"] else "fail"}">{escape(c["check"])}: expected '
+        f"{escape(c['expected'])}, measured {escape(c['measured'])}</li>"
+        for c in m["checks"]
+    )
+    return f"""<article class="card" id="spec-{name}">
+<h2>{escape(m["title"])} <small>{name}</small></h2>
+<a href="{name}/{name}.svg"><img class="main" src="{name}/{name}.png"
+  alt="{escape(m["title"])}, n = {m["iterations"]}"></a>
+{about}
+<img class="strip" src="{name}/{name}-strip.png" alt="construction of {escape(m["title"])}">
+<img class="plot" src="{name}/{name}-plot.png" alt="length growth and divider measurement">
+<table><tr><th>n</th><th>symbols</th><th>segments</th><th>length</th><th>L(n+1)/L(n)</th>
+<th>predicted</th><th>area / area(0)</th></tr>{rows}</table>
+<ul class="checks">{checks}</ul>
+</article>"""
+
+
+def _about(summary: dict[str, Any]) -> str:
+    """A card's description, axiom and rules."""
+    rules = "".join(
+        f"<br><code>{escape(k)} → {escape(v)}</code>" for k, v in summary["rules"].items()
+    )
+    return (
+        f"<p>{escape(summary['description'])}</p>"
+        f'<p class="rules">axiom <code>{escape(summary["axiom"])}</code>{rules}</p>'
+    )
+
+
+def _num(value: float | None, digits: int = 4) -> str:
+    return "-" if value is None else f"{value:.{digits}g}"
+
+
+def _text(stated: dict[str, Any] | None) -> str:
+    return "-" if stated is None else escape(str(stated["text"]))
+
+
+_PAGE = """<!doctype html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>lsyspipe gallery</title>
+<style>
+body {{ font-family: system-ui, sans-serif; margin: 2rem; color: #1d3557; background: #fafafa; }}
+table {{ border-collapse: collapse; font-size: 0.85rem; }}
+td, th {{ border-bottom: 1px solid #ddd; padding: 0.2rem 0.5rem; text-align: right; }}
+td:first-child, th:first-child {{ text-align: left; }}
+.grid {{ display: grid; gap: 1.5rem;
+  grid-template-columns: repeat(auto-fill, minmax(520px, 1fr)); }}
+.card {{ background: white; border: 1px solid #ddd; border-radius: 8px; padding: 1rem; }}
+.card h2 small {{ color: #888; font-weight: normal; font-size: 0.8rem; }}
+.card img {{ max-width: 100%; display: block; margin: 0.5rem auto; }}
+.card img.main {{ max-height: 480px; }}
+code {{ background: #f1f1f1; padding: 0 0.2rem; }}
+.ok {{ color: #2d6a4f; }} .fail {{ color: #c1121f; font-weight: bold; }}
+ul.checks {{ font-size: 0.8rem; padding-left: 1rem; }}
+</style>
+</head>
+<body>
+<h1>lsyspipe gallery</h1>
+<p>{count} specs, rendered by lsyspipe {version}. Each row: measured against stated.</p>
+<table id="metrics">
+<tr><th>spec</th><th>n</th><th>segments</th><th>L(n+1)/L(n)</th><th>stated</th>
+<th>box dim</th><th>divider dim</th><th>similarity dim</th><th>stated dim</th><th>closed</th>
+<th>checks</th></tr>
+{rows}
+</table>
+{failed}
+<div class="grid">
+{cards}
+</div>
+</body>
+</html>
+"""

@@ -1,0 +1,163 @@
+"""Regression check: render a fresh gallery and compare it with the committed one.
+
+A spec has changed when its geometry fingerprint differs (exactly: the drawing itself moved),
+or when its picture or construction strip differs by more than :data:`RMS_TOLERANCE`, the
+root-mean-square difference of all pixel channels on the 0-255 scale. The pixel tolerance
+absorbs the antialiasing of different libcairo versions, which moves edge pixels by a few
+levels; a changed drawing moves its lines and differs by far more. Plots are not compared
+(their text depends on the machine's fonts).
+
+Each changed spec gets ``BASELINE/_diff/NAME.png`` (before | after | difference) and the
+folder a ``report.html``; nothing else in the baseline is touched.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import shutil
+import tempfile
+from collections.abc import Iterable
+from dataclasses import dataclass
+from html import escape
+from pathlib import Path
+
+import numpy as np
+
+from . import gallery
+from .errors import LsysError
+from .files import write_atomic
+
+__all__ = ["DIFF_FOLDER", "RMS_TOLERANCE", "Change", "CheckReport", "check", "compare_images"]
+
+RMS_TOLERANCE = 2.0
+DIFF_FOLDER = "_diff"
+_COMPARED = ("{name}.png", "{name}-strip.png")
+
+
+@dataclass(frozen=True)
+class Change:
+    name: str
+    kind: str  # "changed", "missing" (in the baseline, not made afresh), "new", "failed"
+    detail: str
+
+
+@dataclass(frozen=True)
+class CheckReport:
+    baseline: Path
+    compared: int
+    changes: tuple[Change, ...]
+
+    @property
+    def ok(self) -> bool:
+        return not self.changes
+
+
+def check(
+    paths: Iterable[str | Path] = ("specs",),
+    baseline: str | Path = "outputs",
+    jobs: int | None = None,
+    progress: gallery.Progress | None = None,
+) -> CheckReport:
+    """Render afresh into a temporary folder and compare with ``baseline``."""
+    base = Path(baseline)
+    if not (base / gallery.MANIFEST).exists():
+        raise LsysError(
+            f"{base} holds no gallery ({gallery.MANIFEST} is missing): run 'lsyspipe gallery' first"
+        )
+    before = json.loads((base / gallery.MANIFEST).read_text("utf-8"))["specs"]
+    diff_dir = base / DIFF_FOLDER
+    shutil.rmtree(diff_dir, ignore_errors=True)
+    with tempfile.TemporaryDirectory(prefix="lsyspipe-check-") as scratch:
+        fresh_dir = Path(scratch) / "gallery"
+        result = gallery.build(paths, fresh_dir, jobs, progress)
+        changes = [Change(e.name, "failed", e.error.splitlines()[0]) for e in result.failed]
+        after = {e.name: e.metrics["fingerprint"] for e in result.entries if e.metrics}
+        for name in sorted(set(before) - set(after) - {c.name for c in changes}):
+            changes.append(Change(name, "missing", "in the baseline but not rendered afresh"))
+        for name in sorted(set(after) - set(before)):
+            changes.append(Change(name, "new", "rendered afresh but not in the baseline"))
+        for name in sorted(set(before) & set(after)):
+            reasons = []
+            if before[name] != after[name]:
+                reasons.append("geometry fingerprint differs")
+            for pattern in _COMPARED:
+                file = pattern.format(name=name)
+                old, new = base / name / file, fresh_dir / name / file
+                if not old.exists():
+                    reasons.append(f"{file} is missing from the baseline")
+                    continue
+                rms = compare_images(old.read_bytes(), new.read_bytes())
+                if rms is None or rms > RMS_TOLERANCE:
+                    shown = "a different size" if rms is None else f"RMS {rms:.2f}"
+                    reasons.append(f"{file} differs ({shown} > {RMS_TOLERANCE})")
+                    if file == f"{name}.png":
+                        write_atomic(
+                            diff_dir / f"{name}.png", diff_image(old.read_bytes(), new.read_bytes())
+                        )
+            if reasons:
+                changes.append(Change(name, "changed", "; ".join(reasons)))
+    if changes:
+        write_atomic(diff_dir / "report.html", _report(changes, diff_dir))
+    return CheckReport(base, len(set(before) & set(after)), tuple(changes))
+
+
+def _pixels(data: bytes) -> np.ndarray:
+    from PIL import Image
+
+    with Image.open(io.BytesIO(data)) as image:
+        return np.asarray(image.convert("RGB"), dtype=np.int16)
+
+
+def compare_images(before: bytes, after: bytes) -> float | None:
+    """The RMS of the channel differences (0-255), or None if the sizes differ."""
+    a, b = _pixels(before), _pixels(after)
+    if a.shape != b.shape:
+        return None
+    return float(np.sqrt(np.mean((a - b).astype(np.float64) ** 2)))
+
+
+def diff_image(before: bytes, after: bytes) -> bytes:
+    """Before | after | difference (changed pixels in red on white), side by side."""
+    from PIL import Image
+
+    a, b = _pixels(before), _pixels(after)
+    height = max(a.shape[0], b.shape[0])
+    width = max(a.shape[1], b.shape[1])
+
+    def pad(p: np.ndarray) -> np.ndarray:
+        out = np.full((height, width, 3), 255, dtype=np.int16)
+        out[: p.shape[0], : p.shape[1]] = p
+        return out
+
+    a, b = pad(a), pad(b)
+    changed = np.abs(a - b).max(axis=2) > 16
+    difference = np.full_like(a, 255)
+    difference[changed] = (193, 18, 31)
+    gap = np.full((height, 8, 3), 200, dtype=np.int16)
+    joined = np.concatenate([a, gap, b, gap, difference], axis=1).astype(np.uint8)
+    buffer = io.BytesIO()
+    Image.fromarray(joined).save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+def _report(changes: list[Change], diff_dir: Path) -> str:
+    items = []
+    for change in changes:
+        image = diff_dir / f"{change.name}.png"
+        picture = (
+            f'<img src="{escape(change.name)}.png" alt="before, after, difference">'
+            if image.exists()
+            else ""
+        )
+        items.append(
+            f"<section><h2>{escape(change.name)}: {escape(change.kind)}</h2>"
+            f"<p>{escape(change.detail)}</p>{picture}</section>"
+        )
+    return (
+        '<!doctype html><html lang="en"><head><meta charset="utf-8">'
+        "<title>lsyspipe gallery check</title><style>img{max-width:100%}</style></head>"
+        "<body><h1>Changed specs</h1><p>Each picture: before | after | difference.</p>"
+        + "".join(items)
+        + "</body></html>\n"
+    )

@@ -1,0 +1,89 @@
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from lsyspipe import gallery
+from lsyspipe.errors import LsysError
+
+SPECS = Path(__file__).resolve().parents[2] / "specs"
+
+
+@pytest.fixture
+def few_specs(tmp_path):
+    folder = tmp_path / "specs"
+    folder.mkdir()
+    for name in ("koch-curve", "algae", "binary-tree"):
+        shutil.copy(SPECS / f"{name}.yaml", folder)
+    return folder
+
+
+def test_gallery_writes_every_file_per_spec_and_an_index(few_specs, tmp_path):
+    out = tmp_path / "out"
+    seen = []
+    result = gallery.build([few_specs], out, jobs=2, progress=lambda e, d, t: seen.append(d))
+    assert not result.failed and sorted(seen) == [1, 2, 3]
+    for name in ("koch-curve", "algae", "binary-tree"):
+        files = {p.name for p in (out / name).iterdir()}
+        assert files == {
+            f"{name}.svg",
+            f"{name}.png",
+            f"{name}-strip.png",
+            f"{name}-plot.png",
+            "metrics.json",
+        }
+    manifest = json.loads((out / gallery.MANIFEST).read_text())
+    assert sorted(manifest["specs"]) == ["algae", "binary-tree", "koch-curve"]
+    metrics = json.loads((out / "koch-curve" / "metrics.json").read_text())
+    assert metrics["segments"] == 4**5 and all(c["ok"] for c in metrics["checks"])
+    page = (out / "index.html").read_text()
+    assert page.count('class="card"') == 3 and page.count("<tr data-spec=") == 3
+
+
+def test_user_text_is_escaped_in_the_page(few_specs, tmp_path):
+    koch = few_specs / "koch-curve.yaml"
+    koch.write_text(
+        koch.read_text().replace("title: Koch curve", 'title: "<script>alert(1)</script>"')
+    )
+    gallery.build([few_specs], tmp_path / "out", jobs=1)
+    page = (tmp_path / "out" / "index.html").read_text()
+    assert "<script>" not in page and "&lt;script&gt;alert(1)&lt;/script&gt;" in page
+    svg = (tmp_path / "out" / "koch-curve" / "koch-curve.svg").read_text()
+    assert "<script>" not in svg
+
+
+def test_one_failing_spec_is_reported_and_the_rest_render(few_specs, tmp_path):
+    (few_specs / "broken.yaml").write_text("name: broken\naxiom: F\nrules: {F: 7}\n")
+    (few_specs / "unbalanced.yaml").write_text("name: unbalanced\naxiom: F]\nrules: {}\n")
+    result = gallery.build([few_specs], tmp_path / "out", jobs=2)
+    assert sorted(e.name for e in result.failed) == ["broken", "unbalanced"]
+    assert "rules -> F: 7 is not of type 'string'" in result.failed[0].error
+    assert (tmp_path / "out" / "koch-curve" / "koch-curve.png").exists()
+    assert "Failed" in (tmp_path / "out" / "index.html").read_text()
+
+
+def test_a_folder_that_is_not_a_gallery_is_left_alone(few_specs, tmp_path):
+    precious = tmp_path / "documents"
+    precious.mkdir()
+    (precious / "thesis.tex").write_text("years of work")
+    with pytest.raises(LsysError, match="not a gallery"):
+        gallery.build([few_specs], precious, jobs=1)
+    assert (precious / "thesis.tex").read_text() == "years of work"
+
+
+def test_an_interrupted_gallery_leaves_the_previous_one_intact(few_specs, tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    gallery.build([few_specs], out, jobs=1)
+    before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+
+    def interrupted(*_):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gallery, "_write_index", interrupted)
+    (few_specs / "algae.yaml").unlink()
+    with pytest.raises(KeyboardInterrupt):
+        gallery.build([few_specs], out, jobs=1)
+    after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
+    assert after == before
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []

@@ -1,0 +1,89 @@
+import shutil
+from pathlib import Path
+
+import pytest
+
+from lsyspipe import gallery, regress
+from lsyspipe.errors import LsysError
+
+SPECS = Path(__file__).resolve().parents[2] / "specs"
+
+
+@pytest.fixture
+def baseline(tmp_path):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    for name in ("koch-snowflake", "heighway-dragon", "fractal-plant"):
+        shutil.copy(SPECS / f"{name}.yaml", specs)
+    out = tmp_path / "outputs"
+    gallery.build([specs], out, jobs=2)
+    return specs, out
+
+
+def snapshot(folder: Path) -> dict:
+    return {p.relative_to(folder): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def test_a_fresh_rendering_matches_its_own_baseline(baseline):
+    specs, out = baseline
+    before = snapshot(out)
+    report = regress.check([specs], out, jobs=2)
+    assert report.ok and report.compared == 3
+    assert snapshot(out) == before  # --check touches nothing in the baseline
+
+
+def test_a_changed_angle_fails_naming_that_spec_only_with_a_diff_image(baseline):
+    specs, out = baseline
+    snowflake = specs / "koch-snowflake.yaml"
+    snowflake.write_text(snowflake.read_text().replace("angle: 60", "angle: 58"))
+    report = regress.check([specs], out, jobs=2)
+    assert [(c.name, c.kind) for c in report.changes] == [("koch-snowflake", "changed")]
+    assert "geometry fingerprint differs" in report.changes[0].detail
+    diff = out / regress.DIFF_FOLDER / "koch-snowflake.png"
+    assert diff.exists() and (out / regress.DIFF_FOLDER / "report.html").exists()
+    gallery.build([specs], out, jobs=2)  # what --update does
+    assert regress.check([specs], out, jobs=2).ok
+
+
+def test_missing_and_new_specs_are_reported(baseline, tmp_path):
+    specs, out = baseline
+    (specs / "fractal-plant.yaml").unlink()
+    shutil.copy(SPECS / "koch-curve.yaml", specs)
+    report = regress.check([specs], out, jobs=2)
+    assert {(c.name, c.kind) for c in report.changes} == {
+        ("fractal-plant", "missing"),
+        ("koch-curve", "new"),
+    }
+
+
+def test_a_removed_baseline_image_is_a_change(baseline):
+    specs, out = baseline
+    (out / "heighway-dragon" / "heighway-dragon-strip.png").unlink()
+    [change] = regress.check([specs], out, jobs=2).changes
+    assert change.name == "heighway-dragon" and "missing from the baseline" in change.detail
+
+
+def test_image_comparison_tolerates_small_differences_only():
+    import io
+
+    import numpy as np
+    from PIL import Image
+
+    def png(array):
+        buffer = io.BytesIO()
+        Image.fromarray(array.astype(np.uint8)).save(buffer, format="PNG")
+        return buffer.getvalue()
+
+    white = np.full((50, 50, 3), 255)
+    faint = white.copy()
+    faint[10, 10:40] = 250  # antialiasing-sized noise
+    line = white.copy()
+    line[20:23, :] = 0  # a line that moved here
+    assert regress.compare_images(png(white), png(faint)) < regress.RMS_TOLERANCE
+    assert regress.compare_images(png(white), png(line)) > regress.RMS_TOLERANCE
+    assert regress.compare_images(png(white), png(white[:40])) is None
+
+
+def test_checking_without_a_baseline_says_what_to_do(tmp_path):
+    with pytest.raises(LsysError, match="run 'lsyspipe gallery' first"):
+        regress.check([SPECS], tmp_path / "nothing")

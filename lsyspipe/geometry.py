@@ -1,14 +1,27 @@
-"""Geometry: what the turtle drew, as numpy arrays in y-up mathematical coordinates."""
+"""Geometry: what the turtle drew, as numpy arrays in y-up mathematical coordinates.
+
+The turtle's path is kept as its vertices, where it stood after each step, and the indices
+of the steps that drew: segment i runs from ``vertices[draws[i] - 1]`` to
+``vertices[draws[i]]``. A curve of N segments costs N + 1 points, not 2N, and the
+``(N, 2, 2)`` array of segments is built only when asked for.
+"""
 
 from __future__ import annotations
 
 import hashlib
 import itertools
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
-__all__ = ["Bounds", "Geometry"]
+__all__ = ["GRID_OFFSET", "Bounds", "Geometry"]
+
+#: Where a fingerprint's grid cells begin, in cells. Drawings are full of coordinates that
+#: are exact halves, quarters, ... of their size; rounding those to the nearest cell would
+#: put them on a cell's edge, where float noise decides the cell. Shifted by an irrational
+#: part of a cell, they lie far from every edge.
+GRID_OFFSET = (5**0.5 - 1) / 2
 
 
 @dataclass(frozen=True)
@@ -34,10 +47,11 @@ class Bounds:
 
 @dataclass(frozen=True, eq=False)
 class Geometry:
-    """Drawn segments ``(N, 2, 2)`` (segment, start/end, x/y), leaf points ``(M, 2)``, and
-    where the turtle started and ended (position and heading in degrees)."""
+    """Drawn segments (``vertices`` and ``draws``, or :attr:`segments`), leaf points
+    ``(M, 2)``, and where the turtle started and ended (position and heading in degrees)."""
 
-    segments: np.ndarray
+    vertices: np.ndarray
+    draws: np.ndarray
     leaves: np.ndarray
     start: tuple[float, float] = (0.0, 0.0)
     end: tuple[float, float] = (0.0, 0.0)
@@ -45,34 +59,69 @@ class Geometry:
     end_heading: float = 0.0
 
     @classmethod
+    def from_segments(cls, segments: np.ndarray, leaves: np.ndarray | None = None) -> Geometry:
+        """A geometry of the given ``(N, 2, 2)`` segments (and leaves)."""
+        segments = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
+        vertices = segments.reshape(-1, 2)
+        draws = np.arange(1, vertices.shape[0], 2)
+        start = (float(vertices[0, 0]), float(vertices[0, 1])) if vertices.size else (0.0, 0.0)
+        end = (float(vertices[-1, 0]), float(vertices[-1, 1])) if vertices.size else (0.0, 0.0)
+        points = np.zeros((0, 2)) if leaves is None else np.asarray(leaves, dtype=np.float64)
+        return cls(vertices, draws, points, start, end)
+
+    @classmethod
     def empty(cls) -> Geometry:
-        return cls(np.zeros((0, 2, 2)), np.zeros((0, 2)))
+        return cls(np.zeros((1, 2)), np.zeros(0, dtype=np.int64), np.zeros((0, 2)))
 
     @property
     def segment_count(self) -> int:
-        return int(self.segments.shape[0])
+        return int(self.draws.shape[0])
 
     @property
     def is_empty(self) -> bool:
         return self.segment_count == 0 and self.leaves.shape[0] == 0
 
+    @property
+    def starts(self) -> np.ndarray:
+        """Where each segment begins, ``(N, 2)``."""
+        starts: np.ndarray = self.vertices[self.draws - 1]
+        return starts
+
+    @property
+    def ends(self) -> np.ndarray:
+        """Where each segment ends, ``(N, 2)``."""
+        ends: np.ndarray = self.vertices[self.draws]
+        return ends
+
+    @cached_property
+    def segments(self) -> np.ndarray:
+        """The segments as ``(N, 2, 2)``: segment, start/end, x/y."""
+        return np.stack([self.starts, self.ends], axis=1)
+
+    def lengths(self) -> np.ndarray:
+        """The length of each segment."""
+        delta = self.ends - self.starts
+        lengths: np.ndarray = np.hypot(delta[:, 0], delta[:, 1])
+        return lengths
+
     def length(self) -> float:
         """Total drawn length."""
-        if self.segment_count == 0:
-            return 0.0
-        delta = self.segments[:, 1] - self.segments[:, 0]
-        return float(np.hypot(delta[:, 0], delta[:, 1]).sum())
+        return float(self.lengths().sum()) if self.segment_count else 0.0
 
     def points(self) -> np.ndarray:
         """Every segment end point and leaf, ``(K, 2)``."""
-        return np.concatenate([self.segments.reshape(-1, 2), self.leaves])
+        return np.concatenate([self.starts, self.ends, self.leaves])
 
     def bounds(self) -> Bounds | None:
-        """The smallest axis-aligned box holding every point; None for an empty drawing."""
-        points = self.points()
-        if points.shape[0] == 0:
+        """The smallest axis-aligned box holding every drawn point; None if nothing is drawn."""
+        if self.is_empty:
             return None
-        low, high = points.min(axis=0), points.max(axis=0)
+        if self.segment_count == self.vertices.shape[0] - 1:  # every step drew: all vertices
+            parts = [self.vertices, self.leaves]
+        else:
+            parts = [self.starts, self.ends, self.leaves]
+        low = np.min([p.min(axis=0) for p in parts if p.size], axis=0)
+        high = np.max([p.max(axis=0) for p in parts if p.size], axis=0)
         return Bounds(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
 
     def runs(self) -> list[np.ndarray]:
@@ -80,12 +129,14 @@ class Geometry:
         exactly where the one before ended."""
         if self.segment_count == 0:
             return []
-        seg = self.segments
-        breaks = np.flatnonzero(np.any(seg[1:, 0] != seg[:-1, 1], axis=1)) + 1
-        bounds = np.concatenate([[0], breaks, [self.segment_count]])
+        starts, ends = self.starts, self.ends
+        breaks = np.flatnonzero(np.any(starts[1:] != ends[:-1], axis=1)) + 1
+        edges = np.concatenate([[0], breaks, [self.segment_count]]).tolist()
+        count = self.segment_count
+        if len(edges) == 2 and np.array_equal(self.draws, np.arange(1, count + 1)):
+            return [self.vertices[: count + 1]]  # every step up to the last draw: a view
         return [
-            np.concatenate([seg[a:b, 0], seg[b - 1 : b, 1]])
-            for a, b in itertools.pairwise(bounds.tolist())
+            np.concatenate([starts[a : a + 1], ends[a:b]]) for a, b in itertools.pairwise(edges)
         ]
 
     def fingerprint(self, digits: int = 6) -> str:
@@ -99,8 +150,8 @@ class Geometry:
             origin = np.asarray([bounds.xmin, bounds.ymin])
             unit = bounds.size or 1.0
             for points in (self.segments.reshape(-1, 2), self.leaves):
-                grid = np.rint((points - origin) / unit * 10**digits).astype("<i8")
-                digest.update(grid.tobytes())
+                grid = np.floor((points - origin) / unit * 10**digits + GRID_OFFSET)
+                digest.update(grid.astype("<i8").tobytes())
         return digest.hexdigest()
 
     def transformed(self, degrees: float, offset: tuple[float, float] = (0.0, 0.0)) -> Geometry:
@@ -115,7 +166,8 @@ class Geometry:
 
         start, end = move(np.asarray(self.start)), move(np.asarray(self.end))
         return Geometry(
-            move(self.segments),
+            move(self.vertices),
+            self.draws,
             move(self.leaves),
             (float(start[0]), float(start[1])),
             (float(end[0]), float(end[1])),

@@ -307,6 +307,8 @@ def divider_lengths(geometry: Geometry) -> tuple[np.ndarray, np.ndarray] | None:
         return None
     path = runs[0]
     ruler = 2 * float(np.median(np.hypot(*np.diff(path, axis=0).T)))
+    if ruler <= 0:
+        return None
     rulers, lengths = [], []
     while ruler <= bounds.size / 8:
         rulers.append(ruler)

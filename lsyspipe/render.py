@@ -57,9 +57,14 @@ def _frame(geometry: Geometry, style: Style) -> _Frame:
         return _Frame(size, size, 1.0, 0.0, 0.0, margin)
     extent = bounds.size or 1.0
     scale = (size - 2 * margin) / extent
-    width = max(1, math.ceil(bounds.width * scale + 2 * margin))
-    height = max(1, math.ceil(bounds.height * scale + 2 * margin))
+    width = max(1, _ceil(bounds.width * scale + 2 * margin))
+    height = max(1, _ceil(bounds.height * scale + 2 * margin))
     return _Frame(width, height, scale, bounds.xmin, bounds.ymax, margin)
+
+
+def _ceil(pixels: float) -> int:
+    """The whole pixels that hold ``pixels``, blind to float noise: 512.0000000001 is 512."""
+    return math.ceil(pixels - 1e-6)
 
 
 def svg_document(geometry: Geometry, style: Style, title: str = "", empty_note: str = "") -> str:

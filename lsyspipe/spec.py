@@ -63,7 +63,7 @@ class Action:
     """One turtle primitive: a ``kind`` of :data:`PRIMITIVE_ACTIONS`; ``degrees`` for ``turn``."""
 
     kind: str
-    degrees: float = 0.0
+    degrees: Number | None = None
 
 
 @dataclass(frozen=True)
@@ -541,7 +541,7 @@ class _Builder:
             return Action(raw)
         if isinstance(raw, dict) and "turn" in raw:
             degrees = self.number(raw["turn"], (*path, "turn"))
-            return None if degrees is None else Action("turn", degrees.value)
+            return None if degrees is None else Action("turn", degrees)
         return None
 
     def style(self, raw: Any) -> Style | None:

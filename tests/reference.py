@@ -70,7 +70,7 @@ def turtle_naive(spec: Spec, word: str, step: float) -> tuple[list, list]:
             elif kind == "reverse":
                 heading += 180
             elif kind == "turn":
-                heading += action.degrees
+                heading += action.degrees.value
             elif kind == "push":
                 stack.append((x, y, heading))
             elif kind == "pop":

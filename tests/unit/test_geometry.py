@@ -6,7 +6,7 @@ from lsyspipe.geometry import Geometry
 
 def square() -> Geometry:
     p = np.array([[0, 0], [1, 0], [1, 1], [0, 1], [0, 0]], dtype=float)
-    return Geometry(np.stack([p[:-1], p[1:]], axis=1), np.zeros((0, 2)))
+    return Geometry.from_segments(np.stack([p[:-1], p[1:]], axis=1))
 
 
 def test_length_and_bounds():
@@ -19,7 +19,7 @@ def test_length_and_bounds():
 def test_joined_segments_make_one_run_and_gaps_split_runs():
     g = square()
     assert [r.shape for r in g.runs()] == [(5, 2)]
-    gap = Geometry(np.array([[[0, 0], [1, 0]], [[2, 0], [3, 0]]], float), np.zeros((0, 2)))
+    gap = Geometry.from_segments(np.array([[[0, 0], [1, 0]], [[2, 0], [3, 0]]], float))
     assert [r.tolist() for r in gap.runs()] == [[[0, 0], [1, 0]], [[2, 0], [3, 0]]]
 
 
@@ -32,3 +32,22 @@ def test_transformed_rotates_and_translates():
 def test_empty_geometry():
     g = Geometry.empty()
     assert g.is_empty and g.length() == 0.0 and g.bounds() is None and g.runs() == []
+
+
+def test_a_path_ends_at_its_last_drawn_step_not_at_trailing_moves():
+    # Vertices after every step: F F then a move and a push that draw nothing.
+    vertices = np.array([[0, 0], [1, 0], [2, 0], [3, 0], [3, 0]], dtype=float)
+    g = Geometry(vertices, np.array([1, 2]), np.zeros((0, 2)))
+    assert [r.tolist() for r in g.runs()] == [[[0, 0], [1, 0], [2, 0]]]
+    assert g.bounds().xmax == 2.0
+
+
+def test_fingerprint_ignores_float_noise_on_exact_fractions_of_the_size():
+    # 1/128 of the size is 7812.5 millionths: on a rounding edge of a plain decimal grid.
+    def drawing(x: float) -> Geometry:
+        return Geometry.from_segments(np.array([[[0, 0], [x, 0]], [[x, 0], [1, 0]]], float))
+
+    exact = drawing(1 / 128).fingerprint()
+    assert drawing(1 / 128 + 1e-15).fingerprint() == exact
+    assert drawing(1 / 128 - 1e-15).fingerprint() == exact
+    assert drawing(1 / 128 + 1e-5).fingerprint() != exact

@@ -13,7 +13,7 @@ DRAGON = loads("name: d\naxiom: FX\nrules: {X: X+YF+, Y: -FX-Y}\nscale: 1/sqrt(2
 
 def polyline(points) -> Geometry:
     p = np.asarray(points, dtype=float)
-    return Geometry(np.stack([p[:-1], p[1:]], axis=1), np.zeros((0, 2)), tuple(p[0]), tuple(p[-1]))
+    return Geometry.from_segments(np.stack([p[:-1], p[1:]], axis=1))
 
 
 def test_area_of_the_unit_square_and_closure():
@@ -49,7 +49,7 @@ def test_divider_dimension_of_a_straight_line_is_one():
 
 
 def test_divider_does_not_apply_to_branching_drawings():
-    tree = Geometry(np.array([[[0, 0], [0, 1]], [[0, 0], [1, 0]]], float), np.zeros((0, 2)))
+    tree = Geometry.from_segments(np.array([[[0, 0], [0, 1]], [[0, 0], [1, 0]]], float))
     assert measure.divider_dimension(tree) is None
 
 

@@ -14,7 +14,7 @@ SVG = "{http://www.w3.org/2000/svg}"
 def l_shape() -> Geometry:
     # Up the y axis, then right along the top: an "Γ" in y-up coordinates.
     segments = np.array([[[0, 0], [0, 2]], [[0, 2], [1, 2]]], dtype=float)
-    return Geometry(segments, np.array([[1.0, 2.0]]))
+    return Geometry.from_segments(segments, np.array([[1.0, 2.0]]))
 
 
 def test_svg_flips_y_so_the_picture_is_not_mirrored():
@@ -61,3 +61,13 @@ def test_writes_are_atomic_and_leave_no_temporary_files(tmp_path):
     assert target.read_text() == "<svg></svg>"
     assert [p.name for p in target.parent.iterdir()] == ["a.svg"]
     assert target.stat().st_mode & 0o777 == 0o644
+
+
+def test_picture_size_does_not_jump_a_pixel_on_float_noise():
+    # Half as high as wide: 0.5 of the fitted width is a whole number of pixels.
+    sizes = set()
+    for height in (0.5, 0.5 + 1e-15):
+        segments = np.array([[[0, 0], [1, 0]], [[1, 0], [1, height]]], dtype=float)
+        root = ET.fromstring(svg_document(Geometry.from_segments(segments), Style(size=200)))
+        sizes.add((root.get("width"), root.get("height")))
+    assert len(sizes) == 1

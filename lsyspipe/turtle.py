@@ -1,18 +1,26 @@
 """The turtle: a word -> :class:`~lsyspipe.geometry.Geometry`, vectorised with numpy.
 
-Each symbol becomes zero or more primitive operations (draw, move, turn, push, pop, leaf).
+Each symbol stands for zero or more primitive operations (draw, move, turn, push, pop,
+leaf). Every distinct operation of a :class:`Program` has a one-byte id, so a word becomes
+its operations by one ``bytes.translate`` (when no symbol stands for more than one; else by
+``np.repeat``), symbols that do nothing dropped on the way.
+
 Without brackets the heading is a running sum of the turns and the position a running sum of
-the steps, so both are one ``cumsum``. With brackets, a ``]`` must bring the turtle back to
-the state of its ``[``. Both the heading and the position are sums, so the ``]`` is given a
-correction: minus what was added inside its branch at the branch's own depth (what deeper
-branches added they have already taken back). Sorting the operations stably by depth puts
-each branch's own operations side by side, where that sum is a difference of one more
-``cumsum``. No Python loop runs per symbol.
+the steps, so each is one ``cumsum``. Positions are complex numbers x + iy: one ``cumsum``
+gives both coordinates, and its memory is already the ``(N, 2)`` array of vertices.
+
+With brackets, a ``]`` must bring the turtle back to the state of its ``[``. Both the heading
+and the position are sums, so the ``]`` is given a correction: minus what was added inside
+its branch at the branch's own depth (what deeper branches added they have already taken
+back). Sorting the brackets stably by depth lines up each branch's own stretches of the
+word, where that sum is a difference of one more ``cumsum`` (:class:`_Branches`). No Python
+loop runs per symbol.
 
 When every turn is a whole multiple of one angle that divides 360 degrees (90 for the
 dragon, 5 for a plant turning 25 degrees from a heading of 65), headings are counted in
-integers of that angle and the directions come from a table: exact, and no cos or sin per
-step. Otherwise they are floats in degrees.
+integers of that angle and directions come from a table: exact, and no cos or sin per step.
+When a full turn is a number of units that divides 256 (4 for the dragon), headings are
+bytes, which wrap around by themselves.
 
 :func:`trace` follows a word from any :class:`State`, stack included, and returns the state
 it ends in, so a word too long to hold can be followed in pieces (:func:`trace_chunks`).
@@ -24,6 +32,7 @@ import math
 from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
+from functools import cached_property
 
 import numpy as np
 
@@ -42,9 +51,10 @@ __all__ = [
     "trace_chunks",
 ]
 
-# Operation codes; 0 means "does nothing" and is dropped. JUMP only starts a piece of a word
-# at a carried state (see _carried_prefix).
-NOTHING, DRAW, MOVE, TURN, PUSH, POP, LEAF, JUMP = range(8)
+# Operation kinds. JUMP only starts a piece of a word at a carried state (see _carried).
+DRAW, MOVE, TURN, PUSH, POP, LEAF, JUMP = range(1, 8)
+STEPS = (DRAW, MOVE)
+PLACES = (DRAW, MOVE, POP, LEAF, JUMP)  # operations after which the turtle may stand elsewhere
 
 DEFAULT_ACTIONS: Mapping[str, tuple[Action, ...]] = {
     "F": (Action("draw"),),
@@ -75,21 +85,21 @@ class State:
 
 @dataclass(frozen=True, eq=False)
 class Program:
-    """Per byte value, the operations it stands for: ``codes`` and ``degrees`` are flat pools,
-    ``first[b]``/``count[b]`` locate byte b's operations in them. ``unit`` is the largest
-    angle (degrees) that every turn is a whole multiple of and that divides 360, if any."""
+    """What each byte of a word makes the turtle do.
 
-    codes: np.ndarray
+    Operation i has kind ``kinds[i]`` and turns ``degrees[i]``; ``symbols[b]`` holds the
+    operation ids of byte b in order. ``unit`` is the largest angle (degrees) that every turn
+    is a whole multiple of and that divides 360, if any.
+    """
+
+    symbols: tuple[bytes, ...]
+    kinds: np.ndarray
     degrees: np.ndarray
-    first: np.ndarray
-    count: np.ndarray
     unit: Fraction | None
 
     def draws(self, symbol: str) -> int:
         """How many segments one ``symbol`` draws."""
-        b = ord(symbol)
-        ops = self.codes[self.first[b] : self.first[b] + self.count[b]]
-        return int(np.count_nonzero(ops == DRAW))
+        return sum(1 for i in self.symbols[ord(symbol)] if self.kinds[i] == DRAW)
 
     def segments_in(self, word: bytes) -> int:
         """How many segments ``word`` draws, counted without drawing it."""
@@ -97,28 +107,106 @@ class Program:
         draws = np.asarray([self.draws(chr(b)) for b in range(256)], dtype=np.int64)
         return int(tally @ draws)
 
+    @property
+    def directions(self) -> int:
+        """Headings in a full turn, counted in units (0 without a unit)."""
+        return 0 if self.unit is None else int(360 / self.unit)
+
+    def operations(self, word: bytes) -> bytes:
+        """The operation ids of ``word``, in order."""
+        if self._translation is not None:
+            table, silent = self._translation
+            return word.translate(table, silent)
+        symbols = np.frombuffer(word, dtype=np.uint8)
+        counts = self._counts[symbols]
+        pool = np.frombuffer(b"".join(self.symbols), dtype=np.uint8)
+        starts = np.cumsum(self._counts) - self._counts  # of each byte's ids in the pool
+        offsets = np.cumsum(counts) - counts  # of each symbol's ids in the result
+        source = np.repeat(starts[symbols] - offsets, counts) + np.arange(int(counts.sum()))
+        return pool[source].tobytes()
+
+    def symbol_at(self, word: bytes, operation: int) -> int:
+        """The position in ``word`` of the symbol that ``operation`` (an index into
+        :meth:`operations`) came from."""
+        ends = np.cumsum(self._counts[np.frombuffer(word, dtype=np.uint8)])
+        return int(np.searchsorted(ends, operation, side="right"))
+
+    def turns(self, operations: bytes, unit: Fraction | None) -> np.ndarray:
+        """Each operation's turn: in units modulo a full turn (bytes when that many
+        directions divide 256), or in degrees without a unit."""
+        ids = np.frombuffer(operations, dtype=np.uint8)
+        if unit is None:
+            turns: np.ndarray = self.degrees[ids]
+            return turns
+        directions = int(360 / unit)
+        units = np.rint(self.degrees / float(unit)).astype(np.int64) % directions
+        if 256 % directions == 0:  # writable, for the brackets' corrections
+            return np.frombuffer(bytearray(operations).translate(_table(units)), np.uint8)
+        small = np.int16 if directions <= 1 << 15 else np.int32
+        turns = units.astype(small)[ids]
+        return turns
+
+    def has(self, operations: bytes, kinds: tuple[int, ...]) -> bool:
+        """Whether ``operations`` holds one of ``kinds``."""
+        ids = np.flatnonzero(np.isin(self.kinds, kinds)).tolist()
+        return any(bytes((i,)) in operations for i in ids)
+
+    def mask(self, operations: bytes, kinds: tuple[int, ...]) -> np.ndarray:
+        """Whether each operation is of one of ``kinds``."""
+        table = _table(np.isin(self.kinds, kinds))
+        return np.frombuffer(operations.translate(table), dtype=bool)
+
+    def only(self, operations: bytes, kinds: tuple[int, ...]) -> bytes:
+        """The operations of ``kinds``, in order."""
+        others = bytes(i for i, kind in enumerate(self.kinds) if kind not in kinds)
+        return operations.translate(None, others)
+
+    def id_of(self, kind: int) -> int:
+        """The operation id of ``kind`` (PUSH, JUMP: every program has one)."""
+        return int(np.flatnonzero((self.kinds == kind) & (self.degrees == 0))[0])
+
+    @cached_property
+    def _counts(self) -> np.ndarray:
+        return np.asarray([len(s) for s in self.symbols], dtype=np.int64)
+
+    @cached_property
+    def _translation(self) -> tuple[bytes, bytes] | None:
+        """A translate table and the bytes it deletes, when no symbol has two operations."""
+        if max(len(s) for s in self.symbols) > 1:
+            return None
+        table = bytes(s[0] if s else 0 for s in self.symbols)
+        silent = bytes(b for b, s in enumerate(self.symbols) if not s)
+        return table, silent
+
+
+def _table(values: np.ndarray) -> bytes:
+    """A 256-byte translate table mapping id i to ``values[i]``."""
+    table = np.zeros(256, dtype=np.uint8)
+    table[: len(values)] = values
+    return table.tobytes()
+
 
 def program_for(spec: Spec) -> Program:
     """The turtle program of ``spec``: the default actions with its ``actions`` applied."""
     actions = {**DEFAULT_ACTIONS, **spec.actions}
-    codes: list[int] = []
-    degrees: list[float] = []
+    ids: dict[tuple[int, float], int] = {}
     exact: list[Fraction | None] = [Fraction(180), spec.heading.exact]
-    first = np.zeros(256, dtype=np.int64)
-    count = np.zeros(256, dtype=np.int64)
+    symbols = [b""] * 256
     for symbol, program in actions.items():
-        b = ord(symbol)
-        first[b] = len(codes)
+        sequence = []
         for action in program:
-            code, turn, turn_exact = _primitive(action, spec)
-            codes.append(code)
-            degrees.append(turn)
-            if code == TURN:
+            kind, turn, turn_exact = _primitive(action, spec)
+            sequence.append(ids.setdefault((kind, turn), len(ids)))
+            if kind == TURN:
                 exact.append(turn_exact)
-        count[b] = len(codes) - first[b]
-    return Program(
-        np.asarray(codes, np.int8), np.asarray(degrees, np.float64), first, count, _unit(exact)
-    )
+        symbols[ord(symbol)] = bytes(sequence)
+    for kind in (PUSH, JUMP):  # what re-entering a carried stack needs (see _reentry)
+        ids.setdefault((kind, 0.0), len(ids))
+    if len(ids) > 256:
+        raise InterpretError(f"{spec.name}: more than 256 different turtle operations")
+    kinds = np.asarray([kind for kind, _ in ids], dtype=np.uint8)
+    degrees = np.asarray([turn for _, turn in ids], dtype=np.float64)
+    return Program(tuple(symbols), kinds, degrees, _unit(exact))
 
 
 def _primitive(action: Action, spec: Spec) -> tuple[int, float, Fraction | None]:
@@ -204,72 +292,86 @@ def trace(
     ``[`` still open at the end is an error. ``offset`` is where ``word`` starts in a longer
     word, for error messages.
     """
-    symbols = np.frombuffer(word, dtype=np.uint8)
-    codes, turns, where = _operations(program, symbols)
-    push, pop = codes == PUSH, codes == POP
-    branched = bool(push.any() or pop.any())
-    jumps = None
-    carried = 0  # saved states of start.stack that this word re-entered
-    if branched:
-        depth = np.cumsum(push.astype(np.int64) - pop)
-        lowest = int(depth.min())
+    unit = program.unit
+    if unit is not None and not all(_whole(h, unit) for h in _stack_headings(start)):
+        unit = None  # a start heading off the unit's grid: count in degrees
+    directions = 0 if unit is None else int(360 / unit)
+    operations = program.operations(word)
+    branches = reentry = None
+    if program.has(operations, (PUSH, POP)):
+        branches = _Branches(program, operations)
+        lowest = int(branches.depth.min())
         if lowest < -len(start.stack):
-            i = int(where[np.argmax(depth < -len(start.stack))])
+            first = int(branches.at[np.argmax(branches.depth < -len(start.stack))])
+            at = program.symbol_at(word, first)
             raise InterpretError(
-                f"{chr(word[i])!r} at position {offset + i + 1} of the word "
-                f"pops an empty stack{_near(word, i)}"
+                f"{chr(word[at])!r} at position {offset + at + 1} of the word "
+                f"pops an empty stack{_near(word, at)}"
             )
         if lowest < 0:  # pops reach into states saved before this word
-            carried = -lowest
-            codes, turns, where, jumps = _carried_prefix(start, carried, codes, turns, where)
-            push, pop = codes == PUSH, codes == POP
-            depth = np.cumsum(push.astype(np.int64) - pop)
-    unit = program.unit
-    if unit is not None and not all(_whole(h, unit) for h in _headings(start)):
-        unit = None  # a start heading off the unit's grid: count in degrees
-    if unit is not None:
-        headings = _integer_headings(turns, unit, start, push, pop, depth if branched else None)
-        directions = int(360 / unit)
+            reentry = _Reentry(program, start, -lowest, unit)
+            operations = reentry.operations + operations
+            branches = _Branches(program, operations)
+    skipped = 0 if reentry is None else len(reentry.operations)
+
+    turns = program.turns(operations, unit)
+    if reentry is not None:
+        turns[reentry.jumps] = reentry.turns
+    if branches is not None:
+        branches.correct(turns, branches.at + 1, directions or None)
+    headings = _running_sum(turns, directions)  # after each operation, from the start
+    moves = _directions(headings[program.mask(operations, STEPS)], unit, start.heading) * step
+
+    # The turtle's vertices: where it stands after each operation that may move it (a push
+    # does not: it stands where it stood after the operation before).
+    places = program.only(operations, PLACES)
+    ends = np.zeros(0, dtype=np.int64)  # for each bracket, how many places come up to it
+    if branches is None and not program.has(operations, (MOVE, LEAF)):  # all draw
+        vertices = _positions(moves, start).view(np.float64).reshape(-1, 2)
+        draws = np.arange(1, moves.size + 1)
     else:
-        if branched:
-            turns = turns + _branch_corrections(turns, _order(depth, pop), push, pop)
-        headings = start.heading + np.cumsum(turns)
-        directions = 0
-
-    # Positions change only at steps; keep the operations that step, mark, branch or jump.
-    spatial = np.flatnonzero(codes != TURN)
-    s_codes = codes[spatial]
-    moves = np.flatnonzero((s_codes == DRAW) | (s_codes == MOVE))
-    dx = np.zeros(s_codes.size)
-    dy = np.zeros(s_codes.size)
-    cos, sin = _directions(headings[spatial[moves]], unit, directions)
-    dx[moves] = step * cos
-    dy[moves] = step * sin
-    if jumps is not None:
-        at = np.searchsorted(spatial, jumps[0])
-        dx[at], dy[at] = jumps[1], jumps[2]
-    if branched:
-        s_push, s_pop = s_codes == PUSH, s_codes == POP
-        order = _order(depth[spatial], s_pop)
-        dx += _branch_corrections(dx, order, s_push, s_pop)
-        dy += _branch_corrections(dy, order, s_push, s_pop)
-    vertices = np.empty((s_codes.size + 1, 2))
-    vertices[0] = (start.x, start.y)
-    np.cumsum(dx, out=vertices[1:, 0])
-    np.cumsum(dy, out=vertices[1:, 1])
-    vertices[1:, 0] += start.x
-    vertices[1:, 1] += start.y
-
-    draws = np.flatnonzero(s_codes == DRAW) + 1
-    leaves = vertices[np.flatnonzero(s_codes == LEAF) + 1]
-    end_heading = _degrees(headings[-1], unit) if headings.size else start.heading
+        # x and y apart: numpy gathers a float64 three times as fast as a complex128.
+        dx, dy = np.zeros(len(places)), np.zeros(len(places))
+        steps = np.flatnonzero(program.mask(places, STEPS))
+        dx[steps], dy[steps] = moves.real, moves.imag
+        if reentry is not None:  # its jumps are its first places
+            dx[: reentry.jumps.size] = reentry.displacement.real
+            dy[: reentry.jumps.size] = reentry.displacement.imag
+        if branches is not None:
+            with_pushes = program.only(operations, (*PLACES, PUSH))
+            brackets = np.flatnonzero(program.mask(with_pushes, (PUSH, POP)))
+            ends = brackets + 1 - np.cumsum(branches.is_push)
+            scratch = np.empty(dx.size + 1)
+            branches.correct(dx, ends, scratch=scratch)
+            branches.correct(dy, ends, scratch=scratch)
+        vertices = np.empty((dx.size + 1, 2))
+        for axis, (delta, origin) in enumerate(((dx, start.x), (dy, start.y))):
+            vertices[0, axis] = origin
+            np.cumsum(delta, out=vertices[1:, axis])
+            vertices[1:, axis] += origin
+        draws = np.flatnonzero(program.mask(places, (DRAW,))) + 1
+    leaves = vertices[np.flatnonzero(program.mask(places, (LEAF,))) + 1]
     end = (float(vertices[-1, 0]), float(vertices[-1, 1]))
-    stack: tuple[tuple[float, float, float], ...] = start.stack
-    if branched:
-        kept = start.stack[: len(start.stack) - carried]
-        stack = kept + _open_states(
-            codes, depth, spatial, vertices, headings, unit, word, where, offset, closed
-        )
+    end_heading = _degrees(headings[-1], unit, start.heading) if headings.size else start.heading
+
+    stack = start.stack
+    if branches is not None:
+        kept = start.stack[: len(start.stack) - (reentry.needed if reentry else 0)]
+        pushes = branches.open()  # among the [ and ], with vertices of their own
+        if closed and pushes.size:
+            at = program.symbol_at(word, int(branches.at[pushes[0]]) - skipped)
+            raise InterpretError(
+                f"{chr(word[at])!r} at position {offset + at + 1} of the word is "
+                f"never closed{_near(word, at)}"
+            )
+        where = vertices[ends[pushes]]
+        states = [
+            (x, y, _degrees(h, unit, start.heading))
+            for (x, y), h in zip(
+                where.tolist(), headings[branches.at[pushes]].tolist(), strict=True
+            )
+        ]
+        stack = kept + tuple(states)
     geometry = Geometry(
         vertices, draws, leaves, (start.x, start.y), end, start.heading, end_heading
     )
@@ -287,144 +389,156 @@ def trace_chunks(
         yield geometry, state
 
 
-def _operations(program: Program, symbols: np.ndarray) -> tuple[np.ndarray, ...]:
-    """The operation codes and turn degrees of a word, and each operation's symbol index."""
-    if program.count.max(initial=0) <= 1:  # one operation a symbol at most: a table look-up
-        where = np.flatnonzero(program.count[symbols])
-        source = program.first[symbols[where]]
-        return program.codes[source], program.degrees[source], where
-    counts = program.count[symbols]
-    total = int(counts.sum())
-    where = np.repeat(np.arange(symbols.size, dtype=np.int64), counts)
-    offsets = np.cumsum(counts) - counts
-    source = np.repeat(program.first[symbols] - offsets, counts) + np.arange(total, dtype=np.int64)
-    return program.codes[source], program.degrees[source], where
+class _Branches:
+    """The ``[`` and ``]`` of a run of operations, and how to make each ``]`` restore.
+
+    Between two brackets the turtle is at one depth: call what it adds to a sum there (turns,
+    steps) that stretch's *run*, and say the run belongs to the bracket that ends it, at the
+    depth before that bracket. A ``]`` must take back what its branch added at its own depth:
+    the runs that end at its branch's ``[`` children and at the ``]`` itself. Sorted stably by
+    that depth, those are exactly the runs after the ``]`` before it of the same depth, up to
+    itself, so one ``cumsum`` in that order gives every branch's total.
+    """
+
+    def __init__(self, program: Program, operations: bytes) -> None:
+        self.at = np.flatnonzero(program.mask(operations, (PUSH, POP)))
+        pops = program.mask(program.only(operations, (PUSH, POP)), (POP,))
+        change = 1 - 2 * pops.astype(np.int8)
+        self.is_push = ~pops
+        self.depth = np.cumsum(change, dtype=np.int32)  # after each bracket
+        before = self.depth - change  # the depth of the run that ends at each bracket
+        lowest = int(before.min(initial=0))
+        key = before - lowest
+        deepest = int(key.max(initial=0))
+        small = np.min_scalar_type(deepest)  # bytes or 16-bit keys sort by radix
+        self.order = np.argsort(key.astype(small), kind="stable")
+        ordered = key[self.order]
+        self.pops = np.flatnonzero(pops[self.order])  # in that order
+        self.targets = self.order[self.pops]  # the same pops, among the brackets
+        # Where each pop's depth begins in that order.
+        starts = np.searchsorted(ordered, np.arange(deepest + 1))
+        group = starts[ordered[self.pops]]
+        previous = np.concatenate([[-1], self.pops[:-1]])
+        # A branch's runs are (previous pop or group start, pop] in that order; as bounds of
+        # a running sum with a leading zero:
+        self.first = np.maximum(previous, group - 1) + 1
+        self.last = self.pops + 1
+
+    def correct(
+        self,
+        values: np.ndarray,
+        ends: np.ndarray,
+        modulus: int | None = None,
+        scratch: np.ndarray | None = None,
+    ) -> None:
+        """Give each ``]`` of ``values`` minus what its branch added at its own depth, modulo
+        ``modulus`` if given, in place: the running sum of ``values`` is then the value each
+        operation sees. ``ends[k]`` counts the values up to bracket k: up to and including a
+        ``]``, which adds nothing itself, and up to a ``[`` (which may be among them, adding
+        nothing, or not). ``scratch``, of ``values.size + 1``, saves allocating a running sum.
+        """
+        wide = values.dtype
+        if wide.kind != "f":  # whole units below ``modulus`` sum to at most size * modulus
+            wide = np.dtype(np.int32 if values.size * (modulus or 1 << 16) < 2**31 else np.int64)
+        # Few, large arrays, and no complex ones: each new array costs its pages, and numpy
+        # gathers a complex128 far slower than a float64.
+        running = np.empty(values.size + 1, dtype=wide) if scratch is None else scratch
+        running[0] = 0
+        np.cumsum(values, dtype=wide, out=running[1:])
+        at = running[ends]  # the running sum at each bracket
+        runs = at.copy()
+        runs[1:] -= at[:-1]  # what each run added
+        totals = np.empty(ends.size + 1, dtype=wide)
+        totals[0] = 0
+        np.cumsum(runs[self.order], out=totals[1:])  # over the runs in depth order
+        correction = totals[self.first] - totals[self.last]
+        if modulus is not None:
+            correction %= modulus
+        values[ends[self.targets] - 1] = correction
+
+    def open(self) -> np.ndarray:
+        """The ``[`` never closed (indices among the brackets), first to last."""
+        if self.depth[-1] <= 0:
+            return np.zeros(0, dtype=np.int64)
+        lowest_after = np.minimum.accumulate(self.depth[::-1])[::-1]
+        return np.flatnonzero(self.is_push & (lowest_after >= self.depth))
 
 
-def _carried_prefix(
-    start: State, needed: int, codes: np.ndarray, turns: np.ndarray, where: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]:
-    """Operations that re-enter the ``needed`` innermost saved states before the word: jump
+class _Reentry:
+    """Operations that re-enter the ``needed`` innermost saved states before a word: jump
     to each and push it, then jump back to the current state. A pop of the word that reaches
     below its own pushes then restores one of them, as the stack would."""
-    saved = start.stack[-needed:]
-    points = [*saved, (start.x, start.y, start.heading)]
-    prefix_codes, prefix_turns, jx, jy = [], [], [], []
-    x, y, heading = start.x, start.y, start.heading
-    for k, (px, py, ph) in enumerate(points):
-        prefix_codes.append(JUMP)
-        prefix_turns.append(ph - heading)
-        jx.append(px - x)
-        jy.append(py - y)
-        x, y, heading = px, py, ph
-        if k < len(saved):
-            prefix_codes.append(PUSH)
-            prefix_turns.append(0.0)
-    size = len(prefix_codes)
-    jump_at = np.flatnonzero(np.asarray(prefix_codes) == JUMP)
-    return (
-        np.concatenate([np.asarray(prefix_codes, np.int8), codes]),
-        np.concatenate([np.asarray(prefix_turns), turns]),
-        np.concatenate([np.full(size, -1, np.int64), where]),
-        (jump_at, np.asarray(jx), np.asarray(jy)),
-    )
+
+    def __init__(self, program: Program, start: State, needed: int, unit: Fraction | None):
+        self.needed = needed
+        saved = start.stack[-needed:]
+        jump, push = program.id_of(JUMP), program.id_of(PUSH)
+        self.operations = bytes([jump, push] * needed + [jump])
+        self.jumps = np.arange(0, 2 * needed + 1, 2)
+        turns, moves = [], []
+        x, y, heading = start.x, start.y, start.heading
+        for px, py, ph in [*saved, (start.x, start.y, start.heading)]:
+            turn = ph - heading
+            # In units, turns are kept in 0 .. directions - 1 like every other.
+            turns.append(round(turn / float(unit)) % int(360 / unit) if unit else turn)
+            moves.append(complex(px - x, py - y))
+            x, y, heading = px, py, ph
+        self.turns = np.asarray(turns)
+        self.displacement = np.asarray(moves, dtype=np.complex128)
 
 
-def _headings(start: State) -> list[float]:
+def _running_sum(turns: np.ndarray, directions: int) -> np.ndarray:
+    """The cumulative turn after each operation. Bytes wrap modulo 256 by themselves; whole
+    units, each below ``directions``, sum to at most ``size * directions``."""
+    if turns.dtype == np.uint8:
+        return np.cumsum(turns, dtype=np.uint8)
+    if turns.dtype.kind == "f":
+        return np.cumsum(turns)
+    wide = np.int32 if turns.size * directions < 2**31 else np.int64
+    return np.cumsum(turns, dtype=wide)
+
+
+def _positions(displacement: np.ndarray, start: State) -> np.ndarray:
+    """The start and the position after each displacement, as complex numbers."""
+    positions = np.empty(displacement.size + 1, dtype=np.complex128)
+    positions[0] = complex(start.x, start.y)
+    np.cumsum(displacement, out=positions[1:])
+    positions[1:] += positions[0]
+    return positions
+
+
+def _directions(headings: np.ndarray, unit: Fraction | None, start: float) -> np.ndarray:
+    """Unit vectors (complex) of the headings, counted from the ``start`` heading."""
+    if unit is None:
+        radians = np.deg2rad(np.mod(start + headings, 360.0))
+        return _clean(np.cos(radians)) + 1j * _clean(np.sin(radians))
+    directions = int(360 / unit)
+    first = round(start / float(unit))
+    turn = np.arange(directions) * (2 * np.pi / directions)
+    table = _clean(np.cos(turn)) + 1j * _clean(np.sin(turn))
+    table = np.roll(table, -first)  # table[k] faces k units from the start heading
+    if headings.dtype == np.uint8:  # 256 is a whole number of turns
+        wrapped: np.ndarray = np.resize(table, 256)[headings]
+        return wrapped
+    wrapped = table[headings % directions]
+    return wrapped
+
+
+def _degrees(heading: float, unit: Fraction | None, start: float) -> float:
+    """A heading of :func:`_running_sum` in degrees."""
+    if unit is None:
+        return start + float(heading)
+    directions = int(360 / unit)
+    return float((round(start / float(unit)) + int(heading)) % directions * unit)
+
+
+def _stack_headings(start: State) -> list[float]:
     return [start.heading, *(h for _, _, h in start.stack)]
 
 
 def _whole(heading: float, unit: Fraction) -> bool:
     steps = heading / float(unit)
     return abs(steps - round(steps)) < 1e-9
-
-
-def _integer_headings(
-    turns: np.ndarray,
-    unit: Fraction,
-    start: State,
-    push: np.ndarray,
-    pop: np.ndarray,
-    depth: np.ndarray | None,
-) -> np.ndarray:
-    """Headings after each operation, in whole units, reduced modulo a full turn."""
-    directions = int(360 / unit)
-    steps = np.rint(turns / float(unit)).astype(np.int64)
-    if depth is not None:
-        steps += _branch_corrections(steps, _order(depth, pop), push, pop)
-    headings = np.cumsum(steps)
-    headings += round(start.heading / float(unit))
-    headings %= directions
-    return headings
-
-
-def _directions(
-    headings: np.ndarray, unit: Fraction | None, directions: int
-) -> tuple[np.ndarray, np.ndarray]:
-    """cos and sin of the headings: a table of the unit's multiples, or computed."""
-    if unit is not None:
-        angles = np.arange(directions) * (2 * np.pi / directions)
-        return _clean(np.cos(angles))[headings], _clean(np.sin(angles))[headings]
-    radians = np.deg2rad(np.mod(headings, 360.0))
-    return _clean(np.cos(radians)), _clean(np.sin(radians))
-
-
-def _degrees(heading: float | np.integer, unit: Fraction | None) -> float:
-    return float(heading) * float(unit) if unit is not None else float(heading)
-
-
-def _order(depth: np.ndarray, pop: np.ndarray) -> np.ndarray:
-    """Operations sorted stably by the depth of the branch they belong to (a ``]`` belongs to
-    the branch it closes); small integers sort by radix."""
-    level = depth + pop
-    if level.size and level.max() < (1 << 16) and level.min() >= 0:
-        level = level.astype(np.uint16)
-    return np.argsort(level, kind="stable")
-
-
-def _branch_corrections(
-    values: np.ndarray, order: np.ndarray, push: np.ndarray, pop: np.ndarray
-) -> np.ndarray:
-    """For each pop, minus the sum of ``values`` over its branch's own operations."""
-    sorted_sum = np.cumsum(values[order])
-    is_push = push[order]
-    # In depth order each pop's push is the latest push before it.
-    positions = np.arange(order.size)
-    last_push = np.maximum.accumulate(np.where(is_push, positions, -1))
-    pops = np.flatnonzero(pop[order])
-    correction = np.zeros_like(values)
-    correction[order[pops]] = -(sorted_sum[pops] - sorted_sum[last_push[pops]])
-    return correction
-
-
-def _open_states(
-    codes: np.ndarray,
-    depth: np.ndarray,
-    spatial: np.ndarray,
-    vertices: np.ndarray,
-    headings: np.ndarray,
-    unit: Fraction | None,
-    word: bytes,
-    where: np.ndarray,
-    offset: int,
-    closed: bool,
-) -> tuple[tuple[float, float, float], ...]:
-    """The states saved at the word's pushes still open at its end, outermost first."""
-    suffix_min = np.minimum.accumulate(depth[::-1])[::-1]
-    open_pushes = np.flatnonzero((codes == PUSH) & (suffix_min >= depth))
-    if closed and open_pushes.size:
-        i = int(where[open_pushes[0]])
-        raise InterpretError(
-            f"{chr(word[i])!r} at position {offset + i + 1} of the word is "
-            f"never closed{_near(word, i)}"
-        )
-    # A push is a spatial operation: its vertex is where the turtle stood.
-    at = np.searchsorted(spatial, open_pushes) + 1
-    states = [
-        (float(vertices[a, 0]), float(vertices[a, 1]), _degrees(headings[p], unit))
-        for a, p in zip(at.tolist(), open_pushes.tolist(), strict=True)
-    ]
-    return tuple(states)
 
 
 def _near(word: bytes, i: int) -> str:

@@ -1,3 +1,4 @@
+import itertools
 import math
 
 import numpy as np
@@ -5,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from lsyspipe.rewrite import expand
-from lsyspipe.turtle import interpret, program_for
+from lsyspipe.turtle import State, interpret, program_for, trace_chunks
 
 from ..reference import turtle_naive
 from ..strategies import specs
@@ -62,3 +63,23 @@ def test_vectorised_turtle_equals_the_reference_turtle(spec, n):
     reference = np.asarray(segments, dtype=float).reshape(-1, 2, 2)
     size = 1 + (geometry.bounds().size if geometry.bounds() else 0)
     np.testing.assert_allclose(geometry.segments, reference, atol=1e-9 * size)
+
+
+@given(specs(stochastic=True), st.integers(0, 4), st.lists(st.floats(0, 1), max_size=6))
+def test_following_a_word_in_pieces_draws_what_the_whole_word_draws(spec, n, cuts):
+    word = expand(spec, n)
+    program = program_for(spec)
+    whole = interpret(spec, word, n)
+    edges = sorted({0, len(word), *(round(c * len(word)) for c in cuts)})
+    pieces = [word[a:b] for a, b in itertools.pairwise(edges)]
+    start = State(0.0, 0.0, spec.heading.value)
+    traced = list(trace_chunks(program, pieces, spec.step_at(n), start))
+    segments = np.concatenate([g.segments for g, _ in traced] + [np.zeros((0, 2, 2))])
+    leaves = np.concatenate([g.leaves for g, _ in traced] + [np.zeros((0, 2))])
+    size = 1 + (whole.bounds().size if whole.bounds() else 0)
+    np.testing.assert_allclose(segments, whole.segments, atol=1e-9 * size)
+    np.testing.assert_allclose(leaves, whole.leaves, atol=1e-9 * size)
+    end = traced[-1][1] if traced else start
+    assert end.stack == ()
+    assert math.isclose(end.x, whole.end[0], abs_tol=1e-9 * size)
+    assert math.isclose(end.y, whole.end[1], abs_tol=1e-9 * size)

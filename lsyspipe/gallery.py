@@ -27,7 +27,7 @@ from . import __version__, measure, rewrite, turtle, verify
 from .errors import LsysError
 from .files import write_atomic
 from .geometry import Geometry
-from .render import png_bytes, svg_document, svg_strip
+from .render import png_bytes, png_drawing, svg_document, svg_strip
 from .spec import Spec, Style, find_spec_files, load_spec
 
 __all__ = ["MANIFEST", "Entry", "GalleryResult", "build"]
@@ -146,14 +146,10 @@ def _render_spec(spec: Spec, folder: Path) -> dict[str, Any]:
     rows = measure.measure_drawings(spec, words, drawings)
     drawing = drawings[depth]
     style = _gallery_style(spec)
-    svg = svg_document(
-        drawing,
-        style,
-        title=f"{spec.display_title}, n = {depth}",
-        empty_note=f"{spec.display_title}: nothing to draw",
-    )
-    write_atomic(folder / f"{spec.name}.svg", svg)
-    write_atomic(folder / f"{spec.name}.png", png_bytes(svg))
+    note = f"{spec.display_title}: nothing to draw"
+    title = f"{spec.display_title}, n = {depth}"
+    write_atomic(folder / f"{spec.name}.svg", svg_document(drawing, style, title, note))
+    write_atomic(folder / f"{spec.name}.png", png_drawing(drawing, style, note))
     shown = list(range(min(depth, STRIP_DEPTH) + 1))
     strip = svg_strip(
         [drawings[n] for n in shown], replace(style, size=STRIP_PANEL), [f"n = {n}" for n in shown]

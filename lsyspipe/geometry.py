@@ -9,7 +9,6 @@ of the steps that drew: segment i runs from ``vertices[draws[i] - 1]`` to
 from __future__ import annotations
 
 import hashlib
-import itertools
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -81,15 +80,24 @@ class Geometry:
     def is_empty(self) -> bool:
         return self.segment_count == 0 and self.leaves.shape[0] == 0
 
+    @cached_property
+    def _every_step_draws(self) -> bool:
+        """Whether ``draws`` is 1..N: each vertex ends the segment from the one before."""
+        return self.segment_count == int(self.vertices.shape[0]) - 1
+
     @property
     def starts(self) -> np.ndarray:
         """Where each segment begins, ``(N, 2)``."""
+        if self._every_step_draws:
+            return self.vertices[:-1]
         starts: np.ndarray = self.vertices[self.draws - 1]
         return starts
 
     @property
     def ends(self) -> np.ndarray:
         """Where each segment ends, ``(N, 2)``."""
+        if self._every_step_draws:
+            return self.vertices[1:]
         ends: np.ndarray = self.vertices[self.draws]
         return ends
 
@@ -116,7 +124,7 @@ class Geometry:
         """The smallest axis-aligned box holding every drawn point; None if nothing is drawn."""
         if self.is_empty:
             return None
-        if self.segment_count == self.vertices.shape[0] - 1:  # every step drew: all vertices
+        if self._every_step_draws:
             parts = [self.vertices, self.leaves]
         else:
             parts = [self.starts, self.ends, self.leaves]
@@ -124,20 +132,36 @@ class Geometry:
         high = np.max([p.max(axis=0) for p in parts if p.size], axis=0)
         return Bounds(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
 
-    def runs(self) -> list[np.ndarray]:
-        """The segments as polylines ``(K_i, 2)``: a run continues while each segment starts
-        exactly where the one before ended."""
-        if self.segment_count == 0:
-            return []
+    @cached_property
+    def _run_starts(self) -> np.ndarray:
+        """The segments that do not start where the one before ended (segment 0 included)."""
+        if self._every_step_draws:
+            return np.zeros(min(1, self.segment_count), dtype=np.int64)
         starts, ends = self.starts, self.ends
         breaks = np.flatnonzero(np.any(starts[1:] != ends[:-1], axis=1)) + 1
-        edges = np.concatenate([[0], breaks, [self.segment_count]]).tolist()
+        return np.concatenate([np.zeros(min(1, self.segment_count), dtype=np.int64), breaks])
+
+    def paths(self) -> tuple[np.ndarray, np.ndarray]:
+        """The segments as polylines laid end to end: ``(points (P, 2), firsts)``, where
+        polyline k begins at ``points[firsts[k]]`` and runs to the next one's beginning. A
+        polyline continues while each segment starts exactly where the one before ended."""
+        if self._every_step_draws:
+            return self.vertices, self._run_starts.copy()
         count = self.segment_count
-        if len(edges) == 2 and np.array_equal(self.draws, np.arange(1, count + 1)):
-            return [self.vertices[: count + 1]]  # every step up to the last draw: a view
-        return [
-            np.concatenate([starts[a : a + 1], ends[a:b]]) for a, b in itertools.pairwise(edges)
-        ]
+        is_first = np.zeros(count, dtype=bool)
+        is_first[self._run_starts] = True
+        # Segment i's end goes after i ends and as many starts as have begun by then.
+        at = np.arange(count) + np.cumsum(is_first)
+        points = np.empty((count + self._run_starts.size, 2))
+        points[at] = self.ends
+        firsts = at[self._run_starts] - 1
+        points[firsts] = self.starts[self._run_starts]
+        return points, firsts
+
+    def runs(self) -> list[np.ndarray]:
+        """The polylines of :meth:`paths`, each ``(K_i, 2)``."""
+        points, firsts = self.paths()
+        return np.split(points, firsts[1:]) if firsts.size else []
 
     def fingerprint(self, digits: int = 6) -> str:
         """A hash of the drawing: every segment and leaf, in coordinates relative to the

@@ -124,18 +124,15 @@ def render(
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
     depth = spec.iterations if n is None else n
     geometry = draw(spec, depth, max_symbols)
-    svg = svg_document(
-        geometry,
-        spec.style,
-        title=f"{spec.display_title}, n = {depth}",
-        empty_note=f"{spec.display_title}: nothing to draw",
-    )
+    note = f"{spec.display_title}: nothing to draw"
     stem = Path(out_dir) / spec.name / f"{spec.name}-n{depth}"
     paths = []
     if "svg" in formats:
+        title = f"{spec.display_title}, n = {depth}"
+        svg = svg_document(geometry, spec.style, title=title, empty_note=note)
         paths.append(write_svg(stem.with_suffix(".svg"), svg))
     if "png" in formats:
-        paths.append(write_png(stem.with_suffix(".png"), svg))
+        paths.append(write_png(stem.with_suffix(".png"), geometry, spec.style, note))
     return Rendered(spec, depth, tuple(paths), geometry)
 
 

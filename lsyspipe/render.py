@@ -1,19 +1,28 @@
-"""Rendering: :class:`~lsyspipe.geometry.Geometry` -> SVG text -> PNG (cairosvg).
+"""Rendering: :class:`~lsyspipe.geometry.Geometry` -> SVG text, and -> PNG.
 
 The geometry is in y-up mathematical coordinates; the SVG's y axis points down, so y is
 flipped here and nowhere else, and no picture comes out mirrored. Coordinates are written as
 integers in tenths of a pixel (the ``viewBox`` is ten times the pixel size): compact, exact
 to well under a pixel, and fast to format. Each run of joined segments is one ``M ... L ...``
 in a single ``<path>``.
+
+A PNG of a drawing (:func:`png_drawing`) is drawn straight with cairo through cairocffi, the
+library cairosvg itself draws with: the same frame, the same integer coordinates, strokes and
+leaves as the SVG, so the pixels are those cairosvg makes of :func:`svg_document`, without
+writing and parsing the text. The path reaches cairo as one array that numpy fills, not one
+call per point. Pictures with text (strips, the note of an empty drawing) go through cairosvg
+(:func:`png_bytes`).
 """
 
 from __future__ import annotations
 
+import io
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from html import escape
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -22,7 +31,15 @@ from .files import write_atomic
 from .geometry import Geometry
 from .spec import Style
 
-__all__ = ["SUBPIXELS", "png_bytes", "svg_document", "svg_strip", "write_png", "write_svg"]
+__all__ = [
+    "SUBPIXELS",
+    "png_bytes",
+    "png_drawing",
+    "svg_document",
+    "svg_strip",
+    "write_png",
+    "write_svg",
+]
 
 #: Units of the SVG coordinates per pixel.
 SUBPIXELS = 10
@@ -140,11 +157,19 @@ def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -
 
 
 def _path_data(geometry: Geometry, frame: _Frame) -> str:
-    commands = []
-    for run in geometry.runs():
-        numbers = frame.units(run).ravel().tolist()
-        commands.append(f"M{numbers[0]} {numbers[1]}L" + " ".join(map(str, numbers[2:])))
-    return "".join(commands)
+    """``M x y x y ...`` for each polyline (after an ``M``, further pairs are line-tos).
+
+    All numbers are formatted at once; each polyline's ``M`` then takes the place of the
+    space before its first number, found from the numbers' digit counts."""
+    points, firsts = geometry.paths()
+    numbers = frame.units(points).ravel()  # never negative: inside the frame
+    text = bytearray(" ".join(map(str, numbers.tolist())), "ascii")
+    digits = np.ones(numbers.size, dtype=np.int64)
+    positive = numbers > 0
+    digits[positive] = np.floor(np.log10(numbers[positive])).astype(np.int64) + 1
+    offsets = np.cumsum(digits + 1) - (digits + 1)  # where each number begins
+    np.frombuffer(text, dtype=np.uint8)[offsets[2 * firsts[1:]] - 1] = ord("M")
+    return "M" + text.decode("ascii")
 
 
 def _circles(points: np.ndarray, frame: _Frame, radius: float) -> str:
@@ -167,9 +192,66 @@ def png_bytes(svg: str) -> bytes:
     return data
 
 
+def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes:
+    """The PNG of :func:`svg_document` of ``geometry`` (pixel for pixel what cairosvg makes
+    of it), drawn directly with cairo."""
+    if geometry.is_empty:  # the picture is a note: text, which cairosvg lays out
+        return png_bytes(svg_document(geometry, style, empty_note=empty_note))
+    import cairocffi as cairo  # what cairosvg draws with; imported only for a PNG
+
+    frame = _frame(geometry, style)
+    surface = cairo.ImageSurface(cairo.FORMAT_ARGB32, frame.width, frame.height)
+    context = cairo.Context(surface)
+    context.scale(1 / SUBPIXELS, 1 / SUBPIXELS)  # as the SVG's viewBox does
+    context.set_source_rgb(*_rgb(style.background))
+    context.paint()
+    if geometry.segment_count:
+        _append_path(cairo, context, geometry, frame)
+        context.set_line_width(style.stroke_width * SUBPIXELS)
+        context.set_line_cap(cairo.LINE_CAP_ROUND)
+        context.set_line_join(cairo.LINE_JOIN_ROUND)
+        context.set_source_rgb(*_rgb(style.stroke))
+        context.stroke()
+    if geometry.leaves.shape[0]:
+        radius = max(1, round(style.leaf_size * SUBPIXELS))
+        for x, y in frame.units(geometry.leaves).tolist():
+            context.new_sub_path()
+            context.arc(x, y, radius, 0, 2 * math.pi)
+        context.set_source_rgb(*_rgb(style.leaf_color))
+        context.fill()
+    out = io.BytesIO()
+    surface.write_to_png(out)
+    return out.getvalue()
+
+
+def _append_path(cairo: Any, context: Any, geometry: Geometry, frame: _Frame) -> None:
+    """Add the drawing's polylines to the context's path in one call: cairo's path data is
+    an array of 16-byte items, a header (kind, item count) before each point."""
+    points, firsts = geometry.paths()
+    data = np.zeros((2 * len(points), 2))
+    data[1::2] = frame.units(points)
+    headers = data[0::2].view(np.int32)  # the first two ints of each header item
+    headers[:, 0] = cairo.constants.PATH_LINE_TO
+    headers[firsts, 0] = cairo.constants.PATH_MOVE_TO
+    headers[:, 1] = 2  # a header and its point
+    path = cairo.ffi.new("cairo_path_t *")
+    path.status = cairo.constants.STATUS_SUCCESS
+    path.data = cairo.ffi.cast("cairo_path_data_t *", cairo.ffi.from_buffer(data))
+    path.num_data = data.shape[0]
+    cairo.cairo.cairo_append_path(context._pointer, path)
+
+
+def _rgb(color: str) -> tuple[float, float, float]:
+    """A CSS hex colour (#rgb or #rrggbb, as the schema allows) as cairo's 0..1 floats."""
+    digits = color.lstrip("#")
+    if len(digits) == 3:
+        digits = "".join(d * 2 for d in digits)
+    return tuple(int(digits[i : i + 2], 16) / 255 for i in (0, 2, 4))  # type: ignore[return-value]
+
+
 def write_svg(path: str | Path, svg: str) -> Path:
     return write_atomic(path, svg)
 
 
-def write_png(path: str | Path, svg: str) -> Path:
-    return write_atomic(path, png_bytes(svg))
+def write_png(path: str | Path, geometry: Geometry, style: Style, empty_note: str = "") -> Path:
+    return write_atomic(path, png_drawing(geometry, style, empty_note))

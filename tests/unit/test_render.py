@@ -5,7 +5,8 @@ import numpy as np
 from PIL import Image
 
 from lsyspipe.geometry import Geometry
-from lsyspipe.render import SUBPIXELS, png_bytes, svg_document, write_svg
+from lsyspipe.regress import RMS_TOLERANCE, compare_images
+from lsyspipe.render import SUBPIXELS, png_bytes, png_drawing, svg_document, write_svg
 from lsyspipe.spec import Style
 
 SVG = "{http://www.w3.org/2000/svg}"
@@ -71,3 +72,23 @@ def test_picture_size_does_not_jump_a_pixel_on_float_noise():
         root = ET.fromstring(svg_document(Geometry.from_segments(segments), Style(size=200)))
         sizes.add((root.get("width"), root.get("height")))
     assert len(sizes) == 1
+
+
+def test_polylines_are_one_moveto_each_and_line_tos_after_it():
+    gap = Geometry.from_segments(np.array([[[0, 0], [1, 0]], [[1, 0], [1, 1]], [[3, 0], [4, 0]]]))
+    d = ET.fromstring(svg_document(gap, Style(size=100))).find(f"{SVG}path").get("d")
+    first, second = d.split("M")[1:]
+    assert len(first.split()) == 6 and len(second.split()) == 4  # 3 points, then 2
+
+
+def test_direct_png_has_the_pixels_cairosvg_makes_of_the_svg():
+    tree = Geometry.from_segments(
+        np.array([[[0, 0], [0, 1]], [[0, 1], [-0.5, 1.7]], [[0, 1], [0.6, 1.5]]]),
+        np.array([[-0.5, 1.7], [0.6, 1.5]]),
+    )
+    style = Style(size=240, stroke="#336699", background="#fafafa", stroke_width=3)
+    via_svg = png_bytes(svg_document(tree, style))
+    direct = png_drawing(tree, style)
+    assert compare_images(via_svg, direct) <= RMS_TOLERANCE
+    pixels = np.asarray(Image.open(io.BytesIO(direct)).convert("RGB"))
+    assert (pixels == (0x33, 0x66, 0x99)).all(axis=2).any()  # the stroke colour is there

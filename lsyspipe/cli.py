@@ -82,9 +82,10 @@ def _parser() -> argparse.ArgumentParser:
     measure = commands.add_parser(
         "measure",
         help="measure length growth, dimensions, closure and area",
-        description="One row per iteration 0..N: word length, segments, drawn length, the "
-        "length ratio L(n+1)/L(n) measured and predicted by the growth matrix, and the area "
-        "of closed curves.",
+        description="One row per iteration 0..N: word length, segments and drawn length "
+        "(measured, and predicted by the growth matrix), the length ratio L(n+1)/L(n) "
+        "measured and predicted, the bounds, and the area of closed curves. Words over "
+        "16,777,216 symbols are followed in pieces in bounded memory (rows marked *).",
     )
     measure.add_argument("spec", metavar="SPEC", help="a spec file")
     measure.add_argument(
@@ -251,11 +252,16 @@ def _measure(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
     spec = pipeline.load(arguments.spec)
-    rows = pipeline.measure_spec(spec, arguments.max_n, arguments.dimension, arguments.max_symbols)
+    progress = _WordProgress(sys.stderr)
+    rows = pipeline.measure_spec(
+        spec, arguments.max_n, arguments.dimension, arguments.max_symbols, progress
+    )
+    progress.close()
     if arguments.json:
         print(json.dumps([row.as_json() for row in rows], indent=2))
         return 0
-    header = ["n", "symbols", "segments", "length", "L(n+1)/L(n)", "predicted"]
+    header = ["n", "symbols", "segments", "predicted", "length", "predicted"]
+    header += ["L(n+1)/L(n)", "predicted", "bounds"]
     if any(row.area is not None for row in rows):
         header += ["area", "area/area(0)"]
     if arguments.dimension:
@@ -263,12 +269,15 @@ def _measure(arguments: argparse.Namespace) -> int:
     table = [header]
     for row in rows:
         cells = [
-            str(row.n),
+            f"{row.n}{'*' if row.streamed else ''}",
             f"{row.symbols:,}",
             f"{row.segments:,}",
-            f"{row.length:.6g}",
+            "-" if row.predicted_segments is None else f"{row.predicted_segments:,}",
+            f"{row.length:.10g}",
+            _maybe(row.predicted_length, ".10g"),
             _maybe(row.length_ratio, ".10g"),
             row.predicted_length_ratio_exact or "-",
+            _bounds(row.bounds),
         ]
         if "area" in header:
             cells += [_maybe(row.area, ".6g"), _maybe(row.area_ratio, ".6f")]
@@ -276,10 +285,21 @@ def _measure(arguments: argparse.Namespace) -> int:
             for fit in (row.box_dimension, row.divider_dimension):
                 cells.append("-" if fit is None else f"{fit.value:.4f}")
         table.append(cells)
-    _print_table(table, right=range(len(header)))
+    _print_table(table, right=[i for i in range(len(header)) if header[i] != "bounds"])
+    if any(row.streamed for row in rows):
+        print(
+            "* followed in pieces, never held whole (no dimensions at that depth)",
+            file=sys.stderr,
+        )
     if not rows[-1].segments:
         print(f"note: {spec.name} draws nothing", file=sys.stderr)
     return 0
+
+
+def _bounds(bounds: Any) -> str:
+    if bounds is None:
+        return "-"
+    return f"[{bounds.xmin:.4g}, {bounds.xmax:.4g}] x [{bounds.ymin:.4g}, {bounds.ymax:.4g}]"
 
 
 def _verify(arguments: argparse.Namespace) -> int:
@@ -342,6 +362,29 @@ class _Progress:
         filled = width * done // total
         bar = "#" * filled + "-" * (width - filled)
         self.stream.write(f"\r[{bar}] {done}/{total} {entry.name:<28.28}")
+        self.stream.flush()
+        self.shown = True
+
+    def close(self) -> None:
+        if self.shown:
+            self.stream.write("\n")
+            self.shown = False
+
+
+class _WordProgress:
+    """How much of a long word has been followed: a bar on a terminal, else nothing."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+        self.shown = False
+
+    def __call__(self, n: int, done: int, total: int) -> None:
+        if not self.stream.isatty():
+            return
+        width = 30
+        filled = width * done // max(total, 1)
+        bar = "#" * filled + "-" * (width - filled)
+        self.stream.write(f"\rn = {n}: [{bar}] {done:,} of {total:,} symbols")
         self.stream.flush()
         self.shown = True
 

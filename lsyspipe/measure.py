@@ -8,20 +8,24 @@ of a node-rewriting system) is ``None`` with a reason, never an invented number.
 
 from __future__ import annotations
 
+import dataclasses
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
 
 import numpy as np
 
 from . import growth, rewrite, turtle
-from .geometry import Geometry
+from .errors import ExpansionLimitError, InterpretError
+from .geometry import Bounds, Geometry
 from .spec import Spec
 
 __all__ = [
     "CLOSURE_TOLERANCE",
+    "STREAM_ABOVE",
     "DimensionFit",
+    "Drawing",
     "Row",
     "SimilarityDimension",
     "area",
@@ -29,6 +33,7 @@ __all__ = [
     "divider_dimension",
     "divider_lengths",
     "drawn_segments",
+    "follow",
     "is_closed",
     "measure",
     "measure_drawings",
@@ -38,6 +43,12 @@ __all__ = [
 
 #: A curve is closed when its end is within this fraction of its size from its start.
 CLOSURE_TOLERANCE = 1e-9
+
+#: Words longer than this are followed in pieces (:func:`follow`), never drawn whole.
+STREAM_ABOVE = 1 << 24
+
+#: ``progress(n, symbols followed, symbols in the word)``, called as a long word is followed.
+Progress = Callable[[int, int, int], None]
 
 
 @dataclass(frozen=True)
@@ -76,13 +87,24 @@ class Row:
     area_ratio: float | None = None
     box_dimension: DimensionFit | None = None
     divider_dimension: DimensionFit | None = None
+    predicted_segments: int | None = None
+    predicted_length: float | None = None
+    bounds: Bounds | None = None
+    streamed: bool = False
 
     def as_json(self) -> dict[str, object]:
+        bounds = self.bounds
         data: dict[str, object] = {
             "n": self.n,
             "symbols": self.symbols,
             "segments": self.segments,
+            "predicted_segments": self.predicted_segments,
             "length": self.length,
+            "predicted_length": self.predicted_length,
+            "bounds": None
+            if bounds is None
+            else [bounds.xmin, bounds.ymin, bounds.xmax, bounds.ymax],
+            "streamed": self.streamed,
             "length_ratio": self.length_ratio,
             "predicted_length_ratio": self.predicted_length_ratio,
             "predicted_length_ratio_exact": self.predicted_length_ratio_exact,
@@ -107,21 +129,67 @@ class Row:
         return data
 
 
+@dataclass(frozen=True)
+class Drawing:
+    """What is measured of one iteration's drawing. ``geometry`` is kept when dimensions are
+    to be fitted from it; a ``streamed`` word was never drawn whole (it has an area when it
+    is one closed path, and no dimension)."""
+
+    symbols: int
+    segments: int
+    length: float
+    bounds: Bounds | None
+    closed: bool
+    area: float | None
+    geometry: Geometry | None = None
+    streamed: bool = False
+
+    @classmethod
+    def of(cls, symbols: int, geometry: Geometry) -> Drawing:
+        closed = is_closed(geometry)
+        return cls(
+            symbols,
+            geometry.segment_count,
+            geometry.length(),
+            geometry.bounds(),
+            closed,
+            area(geometry) if closed else None,
+            geometry,
+        )
+
+
 def measure(
     spec: Spec,
     max_n: int | None = None,
     dimension: bool = False,
     max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    progress: Progress | None = None,
 ) -> list[Row]:
-    """One :class:`Row` per iteration 0..max_n (default the spec's ``iterations``)."""
+    """One :class:`Row` per iteration 0..max_n (default the spec's ``iterations``).
+
+    Words longer than :data:`STREAM_ABOVE` symbols are followed in pieces in bounded memory
+    (deterministic specs); the length ratio of the last row needs iteration max_n + 1, which
+    is measured when it is within ``max_symbols``.
+    """
     last = spec.iterations if max_n is None else max_n
-    rewrite.check_budget(spec, last + 1, max_symbols)
+    rewrite.check_budget(spec, last, max_symbols)
+    try:
+        rewrite.check_budget(spec, last + 1, max_symbols)
+        depths = last + 2
+    except ExpansionLimitError:
+        depths = last + 1
     program = turtle.program_for(spec)
-    words = list(rewrite.iterate(spec, last + 1, max_symbols))
-    geometries = [
-        turtle.run(program, w, spec.step_at(n), spec.heading.value) for n, w in enumerate(words)
-    ]
-    return measure_drawings(spec, words, geometries, dimension)
+    drawings = []
+    for n in range(depths):
+        if not spec.stochastic and growth.word_length(spec, n) > STREAM_ABOVE:
+            drawings.append(follow(spec, n, program, max_symbols, progress))
+            continue
+        word = rewrite.expand(spec, n, max_symbols)
+        geometry = turtle.run(program, word, spec.step_at(n), spec.heading.value)
+        drawing = Drawing.of(len(word), geometry)
+        # Keep the geometry only to fit dimensions: the rest is measured already.
+        drawings.append(drawing if dimension else dataclasses.replace(drawing, geometry=None))
+    return _rows(spec, drawings, dimension, last)
 
 
 def measure_drawings(
@@ -129,31 +197,122 @@ def measure_drawings(
 ) -> list[Row]:
     """The rows of iterations 0..len(words) - 2 from their words and drawings (the last one
     only serves the length ratio of the one before)."""
+    drawings = [Drawing.of(len(w), g) for w, g in zip(words, geometries, strict=True)]
+    return _rows(spec, drawings, dimension, len(words) - 2)
+
+
+def _rows(spec: Spec, drawings: Sequence[Drawing], dimension: bool, last: int) -> list[Row]:
     rows: list[Row] = []
-    for n in range(len(words) - 1):
-        g, following = geometries[n], geometries[n + 1]
-        length = g.length()
+    for n in range(last + 1):
+        d = drawings[n]
+        following = drawings[n + 1] if n + 1 < len(drawings) else None
         predicted = None if spec.stochastic else predicted_length_ratio(spec, n)
-        closed = is_closed(g)
-        enclosed = area(g) if closed else None
-        first = rows[0].area if rows else enclosed
+        segments = None if spec.stochastic else drawn_segments(spec, n)
+        first = rows[0].area if rows else d.area
+        geometry = d.geometry if dimension else None
         rows.append(
             Row(
                 n=n,
-                symbols=len(words[n]),
-                segments=g.segment_count,
-                length=length,
-                length_ratio=following.length() / length if length else None,
+                symbols=d.symbols,
+                segments=d.segments,
+                length=d.length,
+                length_ratio=following.length / d.length if following and d.length else None,
                 predicted_length_ratio=None if predicted is None else float(predicted[0]),
                 predicted_length_ratio_exact=None if predicted is None else predicted[1],
-                closed=closed,
-                area=enclosed,
-                area_ratio=enclosed / first if enclosed is not None and first else None,
-                box_dimension=box_dimension(g) if dimension else None,
-                divider_dimension=divider_dimension(g) if dimension else None,
+                closed=d.closed,
+                area=d.area,
+                area_ratio=d.area / first if d.area is not None and first else None,
+                box_dimension=box_dimension(geometry) if geometry else None,
+                divider_dimension=divider_dimension(geometry) if geometry else None,
+                predicted_segments=segments,
+                predicted_length=None if segments is None else segments * spec.step_at(n),
+                bounds=d.bounds,
+                streamed=d.streamed,
             )
         )
     return rows
+
+
+def follow(
+    spec: Spec,
+    n: int,
+    program: turtle.Program | None = None,
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    progress: Progress | None = None,
+    chunk: int = rewrite.DEFAULT_CHUNK,
+) -> Drawing:
+    """Measure iteration ``n`` of a deterministic spec without holding its word or drawing:
+    the word is expanded in pieces and the turtle follows them one after another, carrying
+    its state and stack across, while the totals are added up."""
+    program = program or turtle.program_for(spec)
+    total = growth.word_length(spec, n)
+    start = turtle.State(0.0, 0.0, spec.heading.value)
+    totals = _Totals()
+    state, followed = start, 0
+    for piece, is_last in _with_last(rewrite.expand_chunks(spec, n, chunk, max_symbols)):
+        geometry, state = turtle.trace(
+            program, piece, spec.step_at(n), state, closed=is_last, offset=followed
+        )
+        totals.add(geometry)
+        followed += len(piece)
+        if progress:
+            progress(n, followed, total)
+    if state.stack:
+        raise InterpretError(f"{len(state.stack)} '[' of the word are never closed")
+    return totals.drawing(followed)
+
+
+def _with_last(pieces: Iterator[bytes]) -> Iterator[tuple[bytes, bool]]:
+    current = next(pieces, None)
+    while current is not None:
+        following = next(pieces, None)
+        yield current, following is None
+        current = following
+
+
+class _Totals:
+    """Length, bounds, closure and shoelace sum of a drawing met piece by piece."""
+
+    def __init__(self) -> None:
+        self.segments = 0
+        self.length = 0.0
+        self.low = np.full(2, np.inf)
+        self.high = np.full(2, -np.inf)
+        self.first: np.ndarray | None = None  # where the first segment starts
+        self.last: np.ndarray | None = None  # where the last segment ends
+        self.one_path = True
+        self.shoelace = 0.0
+
+    def add(self, geometry: Geometry) -> None:
+        bounds = geometry.bounds()
+        if bounds is not None:
+            self.low = np.minimum(self.low, [bounds.xmin, bounds.ymin])
+            self.high = np.maximum(self.high, [bounds.xmax, bounds.ymax])
+        if not geometry.segment_count:
+            return
+        self.segments += geometry.segment_count
+        self.length += geometry.length()
+        runs = geometry.runs()
+        path = runs[0]
+        if len(runs) > 1 or (self.last is not None and not np.array_equal(path[0], self.last)):
+            self.one_path = False
+        if self.one_path:
+            x, y = path[:, 0], path[:, 1]
+            self.shoelace += float(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1]))
+        if self.first is None:
+            self.first = path[0].copy()
+        self.last = runs[-1][-1].copy()
+
+    def drawing(self, symbols: int) -> Drawing:
+        if not np.isfinite(self.low).all():
+            return Drawing(symbols, 0, 0.0, None, False, None, streamed=True)
+        bounds = Bounds(*self.low.tolist(), *self.high.tolist())
+        closed = False
+        if self.first is not None and self.last is not None:
+            gap = math.hypot(*(self.last - self.first))
+            closed = gap <= CLOSURE_TOLERANCE * bounds.size
+        enclosed = abs(self.shoelace) / 2 if closed and self.one_path else None
+        return Drawing(symbols, self.segments, self.length, bounds, closed, enclosed, streamed=True)
 
 
 def drawn_segments(spec: Spec, n: int) -> int:
@@ -205,7 +364,8 @@ def is_closed(geometry: Geometry) -> bool:
     bounds = geometry.bounds()
     if bounds is None or geometry.segment_count == 0:
         return False
-    first, last = geometry.segments[0, 0], geometry.segments[-1, 1]
+    first = geometry.vertices[geometry.draws[0] - 1]
+    last = geometry.vertices[geometry.draws[-1]]
     gap = math.hypot(last[0] - first[0], last[1] - first[1])
     return gap <= CLOSURE_TOLERANCE * bounds.size
 

@@ -141,9 +141,10 @@ def measure_spec(
     max_n: int | None = None,
     dimension: bool = False,
     max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    progress: measure.Progress | None = None,
 ) -> list[measure.Row]:
     """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
-    return measure.measure(spec, max_n, dimension, max_symbols)
+    return measure.measure(spec, max_n, dimension, max_symbols, progress)
 
 
 def verify_paths(

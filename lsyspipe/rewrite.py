@@ -25,9 +25,19 @@ from .errors import ExpansionLimitError
 from .growth import max_word_length, word_length
 from .spec import Rule, Spec
 
-__all__ = ["DEFAULT_MAX_SYMBOLS", "check_budget", "expand", "expand_word", "iterate"]
+__all__ = [
+    "DEFAULT_CHUNK",
+    "DEFAULT_MAX_SYMBOLS",
+    "check_budget",
+    "expand",
+    "expand_chunks",
+    "expand_word",
+    "iterate",
+]
 
 DEFAULT_MAX_SYMBOLS = 200_000_000
+#: Symbols per piece of :func:`expand_chunks`.
+DEFAULT_CHUNK = 1 << 22
 
 # Past this depth a refusal names the first iteration over the budget, not the size at n.
 _EXACT_REPORT_UP_TO = 10_000
@@ -90,6 +100,66 @@ def expand_word(word: bytes, rules: dict[str, str], n: int) -> bytes:
             s: b"".join([level[c] for c in table[s]]) if s in table else level[s] for s in symbols
         }
     return b"".join([level[c] for s in word for c in table.get(s, (s,))])
+
+
+def expand_chunks(
+    spec: Spec,
+    n: int,
+    chunk: int = DEFAULT_CHUNK,
+    max_symbols: int = DEFAULT_MAX_SYMBOLS,
+) -> Iterator[bytes]:
+    """The word of a deterministic ``spec`` after ``n`` iterations, in consecutive pieces of
+    about ``chunk`` symbols (at most twice that), never holding the whole word.
+
+    The word is the derivation tree's leaves in order: a symbol after k iterations is its
+    successor's symbols after k - 1. The walk goes down that tree until a subtree's word is
+    at most ``chunk`` long, which it joins (and remembers: the same few subtrees recur).
+    """
+    if spec.stochastic:
+        raise ValueError("stochastic words depend on every position: expand them whole")
+    if n < 0:
+        raise ValueError("n must be at least 0")
+    check_budget(spec, n, max_symbols)
+    text_rules = {s: r.successors[0] for s, r in spec.rules.items()}
+    rules = {ord(s): successor.encode("ascii") for s, successor in text_rules.items()}
+    sizes = _subtree_sizes(rules, n)
+    joined: dict[tuple[int, int], bytes] = {}  # few: each symbol's words just under `chunk`
+    pending: list[bytes] = []
+    held = 0
+    # Depth-first, left to right: a stack of (symbols still to visit, their depth).
+    stack: list[tuple[Iterator[int], int]] = [(iter(spec.axiom.encode("ascii")), n)]
+    while stack:
+        symbols, depth = stack[-1]
+        symbol = next(symbols, None)
+        if symbol is None:
+            stack.pop()
+            continue
+        if symbol not in rules or depth == 0:
+            piece = bytes((symbol,))
+        elif sizes[depth][symbol] > chunk:
+            stack.append((iter(rules[symbol]), depth - 1))
+            continue
+        else:
+            piece = joined.get((symbol, depth), b"")
+            if not piece:
+                piece = expand_word(bytes((symbol,)), text_rules, depth)
+                joined[(symbol, depth)] = piece
+        pending.append(piece)
+        held += len(piece)
+        if held >= chunk:
+            yield b"".join(pending)
+            pending, held = [], 0
+    if pending:
+        yield b"".join(pending)
+
+
+def _subtree_sizes(rules: Mapping[int, bytes], n: int) -> list[dict[int, int]]:
+    """``sizes[k][b]``: the length of the word of byte b (with a rule) after k iterations."""
+    sizes = [dict.fromkeys(rules, 1)]
+    for _ in range(n):
+        below = sizes[-1]
+        sizes.append({s: sum(below.get(c, 1) for c in successor) for s, successor in rules.items()})
+    return sizes
 
 
 def _expand_stochastic(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:

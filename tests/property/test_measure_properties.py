@@ -1,4 +1,5 @@
 import math
+from dataclasses import astuple
 from fractions import Fraction
 from itertools import pairwise
 
@@ -70,3 +71,28 @@ def test_snowflake_area_ratio_tends_to_eight_fifths():
     assert all(g > 0 for g in gaps)
     # Each step adds 4/9 of the previous step's area: the gap to 8/5 shrinks by 4/9.
     assert all(math.isclose(float(b / a), 4 / 9, rel_tol=1e-6) for a, b in pairwise(gaps))
+
+
+@given(specs(), st.integers(0, 4), st.integers(1, 64))
+def test_measuring_a_word_in_pieces_equals_measuring_it_whole(spec, n, chunk):
+    word = expand(spec, n)
+    whole = measure.Drawing.of(len(word), interpret(spec, word, n))
+    pieces = measure.follow(spec, n, chunk=chunk)
+    assert pieces.streamed and (pieces.symbols, pieces.segments) == (len(word), whole.segments)
+    assert math.isclose(pieces.length, whole.length, rel_tol=1e-9, abs_tol=1e-12)
+    assert pieces.closed == whole.closed
+    if whole.bounds is None:
+        assert pieces.bounds is None
+        return
+    size = 1 + whole.bounds.size
+    for a, b in zip(astuple(pieces.bounds), astuple(whole.bounds), strict=True):
+        assert math.isclose(a, b, abs_tol=1e-9 * size)
+    assert (pieces.area is None) == (whole.area is None)
+    if whole.area is not None:
+        assert math.isclose(pieces.area, whole.area, rel_tol=1e-9, abs_tol=1e-9 * size**2)
+
+
+def test_the_snowflake_streamed_keeps_its_area():
+    rows = {row.n: row for row in measure.measure(SNOWFLAKE, 5)}
+    streamed = measure.follow(SNOWFLAKE, 5, chunk=100)
+    assert streamed.closed and math.isclose(streamed.area, rows[5].area, rel_tol=1e-12)

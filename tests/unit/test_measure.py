@@ -6,6 +6,7 @@ import pytest
 from lsyspipe import measure
 from lsyspipe.geometry import Geometry
 from lsyspipe.spec import loads
+from lsyspipe.turtle import interpret
 
 SNOWFLAKE = loads("name: s\naxiom: F--F--F\nrules: {F: F+F--F+F}\nangle: 60\nscale: 1/3")
 DRAGON = loads("name: d\naxiom: FX\nrules: {X: X+YF+, Y: -FX-Y}\nscale: 1/sqrt(2)")
@@ -93,3 +94,13 @@ def test_measuring_an_empty_drawing_says_so_with_nothing_invented():
     rows = measure.measure(algae, 3, dimension=True)
     assert [r.symbols for r in rows] == [1, 2, 3, 5]
     assert all(r.segments == 0 and r.length_ratio is None and r.box_dimension is None for r in rows)
+
+
+def test_a_streamed_drawing_that_jumps_is_closed_but_encloses_no_area():
+    # Out along two steps, then back by a move and a step: it ends where it began.
+    spec = loads("name: j\naxiom: FF|fF\nrules: {}")
+    whole = measure.Drawing.of(5, interpret(spec, b"FF|fF", 0))
+    streamed = measure.follow(spec, 0, chunk=1)
+    assert whole.closed and streamed.closed
+    assert whole.area is None and streamed.area is None
+    assert streamed.segments == 3 and streamed.length == 3.0

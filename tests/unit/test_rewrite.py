@@ -1,7 +1,7 @@
 import pytest
 
 from lsyspipe.errors import ExpansionLimitError
-from lsyspipe.rewrite import check_budget, expand, expand_word, iterate
+from lsyspipe.rewrite import check_budget, expand, expand_chunks, expand_word, iterate
 from lsyspipe.spec import loads
 
 from ..reference import expand_naive, expand_stochastic_naive
@@ -85,3 +85,25 @@ STOCHASTIC_TEXT = (
 
 def test_iterate_gives_every_depth_in_order():
     assert list(iterate(KOCH, 2)) == [expand(KOCH, n) for n in range(3)]
+
+
+@pytest.mark.parametrize("chunk", [1, 3, 50, 10_000])
+def test_chunks_join_to_the_word_and_stay_near_their_size(chunk):
+    word = expand(DRAGON, 12)
+    pieces = list(expand_chunks(DRAGON, 12, chunk))
+    assert b"".join(pieces) == word
+    assert all(len(p) < 2 * chunk for p in pieces)
+    assert all(len(p) >= chunk for p in pieces[:-1])
+
+
+def test_chunks_of_an_erasing_system_and_of_the_axiom():
+    erasing = loads("name: e\naxiom: AB\nrules: {A: AAB, B: ''}")
+    assert b"".join(expand_chunks(erasing, 6, 4)) == expand(erasing, 6)
+    assert list(expand_chunks(erasing, 0, 4)) == [b"AB"]
+
+
+def test_chunks_are_refused_for_stochastic_rules_and_over_the_budget():
+    with pytest.raises(ValueError, match="stochastic"):
+        next(expand_chunks(STOCHASTIC, 3))
+    with pytest.raises(ExpansionLimitError):
+        next(expand_chunks(DRAGON, 40, max_symbols=10**9))

@@ -109,7 +109,7 @@ class Geometry:
     def lengths(self) -> np.ndarray:
         """The length of each segment."""
         delta = self.ends - self.starts
-        lengths: np.ndarray = np.hypot(delta[:, 0], delta[:, 1])
+        lengths: np.ndarray = np.sqrt(np.einsum("ij,ij->i", delta, delta))
         return lengths
 
     def length(self) -> float:
@@ -128,9 +128,15 @@ class Geometry:
             parts = [self.vertices, self.leaves]
         else:
             parts = [self.starts, self.ends, self.leaves]
-        low = np.min([p.min(axis=0) for p in parts if p.size], axis=0)
-        high = np.max([p.max(axis=0) for p in parts if p.size], axis=0)
-        return Bounds(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
+        # Column by column: numpy reduces a strided column far faster than along axis 0.
+        x = [p[:, 0] for p in parts if p.size]
+        y = [p[:, 1] for p in parts if p.size]
+        return Bounds(
+            min(float(c.min()) for c in x),
+            min(float(c.min()) for c in y),
+            max(float(c.max()) for c in x),
+            max(float(c.max()) for c in y),
+        )
 
     @cached_property
     def _run_starts(self) -> np.ndarray:

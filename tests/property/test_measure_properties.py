@@ -53,7 +53,7 @@ def test_measuring_never_crashes_on_a_valid_spec(spec, n):
     rows = measure.measure(spec, n, dimension=True)
     assert [row.n for row in rows] == list(range(n + 1))
     for row in rows:
-        assert row.segments >= 0 and row.symbols >= 1
+        assert row.segments >= 0 and row.symbols >= 0  # an erasing rule may leave nothing
         assert (row.length_ratio is None) == (row.length == 0)
 
 

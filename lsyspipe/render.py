@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import io
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from html import escape
 from pathlib import Path
@@ -45,6 +45,8 @@ __all__ = [
 SUBPIXELS = 10
 #: The blank border around the drawing, as a fraction of the image's longer side.
 MARGIN = 0.02
+#: Points formatted or handed to cairo at a time.
+_BLOCK = 1 << 20
 
 
 @dataclass(frozen=True)
@@ -159,17 +161,29 @@ def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -
 def _path_data(geometry: Geometry, frame: _Frame) -> str:
     """``M x y x y ...`` for each polyline (after an ``M``, further pairs are line-tos).
 
-    All numbers are formatted at once; each polyline's ``M`` then takes the place of the
-    space before its first number, found from the numbers' digit counts."""
+    A block of points at a time, its numbers formatted at once; each polyline's ``M`` then
+    takes the place of the space before its first number, found from the digit counts."""
+    parts = []
+    for units, first in _blocks(geometry, frame):
+        numbers = units.ravel()  # never negative: inside the frame
+        text = bytearray(" " + " ".join(map(str, numbers.tolist())), "ascii")
+        digits = np.ones(numbers.size, dtype=np.int64)
+        positive = numbers > 0
+        digits[positive] = np.floor(np.log10(numbers[positive])).astype(np.int64) + 1
+        separators = np.cumsum(digits + 1) - (digits + 1)  # the space before each number
+        np.frombuffer(text, dtype=np.uint8)[separators[0::2][first]] = ord("M")
+        parts.append(text)
+    return b"".join(parts).decode("ascii")
+
+
+def _blocks(geometry: Geometry, frame: _Frame) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """The drawing's polylines as integer SVG units, a block of points at a time, with
+    whether each point begins a polyline: memory stays bounded for any drawing."""
     points, firsts = geometry.paths()
-    numbers = frame.units(points).ravel()  # never negative: inside the frame
-    text = bytearray(" ".join(map(str, numbers.tolist())), "ascii")
-    digits = np.ones(numbers.size, dtype=np.int64)
-    positive = numbers > 0
-    digits[positive] = np.floor(np.log10(numbers[positive])).astype(np.int64) + 1
-    offsets = np.cumsum(digits + 1) - (digits + 1)  # where each number begins
-    np.frombuffer(text, dtype=np.uint8)[offsets[2 * firsts[1:]] - 1] = ord("M")
-    return "M" + text.decode("ascii")
+    is_first = np.zeros(len(points), dtype=bool)
+    is_first[firsts] = True
+    for low in range(0, len(points), _BLOCK):
+        yield frame.units(points[low : low + _BLOCK]), is_first[low : low + _BLOCK]
 
 
 def _circles(points: np.ndarray, frame: _Frame, radius: float) -> str:
@@ -225,20 +239,20 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
 
 
 def _append_path(cairo: Any, context: Any, geometry: Geometry, frame: _Frame) -> None:
-    """Add the drawing's polylines to the context's path in one call: cairo's path data is
-    an array of 16-byte items, a header (kind, item count) before each point."""
-    points, firsts = geometry.paths()
-    data = np.zeros((2 * len(points), 2))
-    data[1::2] = frame.units(points)
-    headers = data[0::2].view(np.int32)  # the first two ints of each header item
-    headers[:, 0] = cairo.constants.PATH_LINE_TO
-    headers[firsts, 0] = cairo.constants.PATH_MOVE_TO
-    headers[:, 1] = 2  # a header and its point
-    path = cairo.ffi.new("cairo_path_t *")
-    path.status = cairo.constants.STATUS_SUCCESS
-    path.data = cairo.ffi.cast("cairo_path_data_t *", cairo.ffi.from_buffer(data))
-    path.num_data = data.shape[0]
-    cairo.cairo.cairo_append_path(context._pointer, path)
+    """Add the drawing's polylines to the context's path, a block of points per call:
+    cairo's path data is an array of 16-byte items, a header (kind, item count) before each
+    point. A polyline that goes on into the next block goes on in cairo's path too."""
+    for units, first in _blocks(geometry, frame):
+        data = np.zeros((2 * len(units), 2))
+        data[1::2] = units
+        headers = data[0::2].view(np.int32)  # the first two ints of each header item
+        headers[:, 0] = np.where(first, cairo.constants.PATH_MOVE_TO, cairo.constants.PATH_LINE_TO)
+        headers[:, 1] = 2  # a header and its point
+        path = cairo.ffi.new("cairo_path_t *")
+        path.status = cairo.constants.STATUS_SUCCESS
+        path.data = cairo.ffi.cast("cairo_path_data_t *", cairo.ffi.from_buffer(data))
+        path.num_data = data.shape[0]
+        cairo.cairo.cairo_append_path(context._pointer, path)
 
 
 def _rgb(color: str) -> tuple[float, float, float]:

@@ -4,6 +4,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 from PIL import Image
 
+from lsyspipe import render
 from lsyspipe.geometry import Geometry
 from lsyspipe.regress import RMS_TOLERANCE, compare_images
 from lsyspipe.render import SUBPIXELS, png_bytes, png_drawing, svg_document, write_svg
@@ -92,3 +93,15 @@ def test_direct_png_has_the_pixels_cairosvg_makes_of_the_svg():
     assert compare_images(via_svg, direct) <= RMS_TOLERANCE
     pixels = np.asarray(Image.open(io.BytesIO(direct)).convert("RGB"))
     assert (pixels == (0x33, 0x66, 0x99)).all(axis=2).any()  # the stroke colour is there
+
+
+def test_drawings_are_the_same_however_many_points_go_at_a_time(monkeypatch):
+    gap = Geometry.from_segments(
+        np.array([[[0, 0], [1, 0]], [[1, 0], [1, 1]], [[1, 1], [2, 1]], [[3, 0], [4, 0]]])
+    )
+    style = Style(size=120)
+    whole_svg, whole_png = svg_document(gap, style), png_drawing(gap, style)
+    for block in (1, 2, 3):
+        monkeypatch.setattr(render, "_BLOCK", block)
+        assert svg_document(gap, style) == whole_svg
+        assert png_drawing(gap, style) == whole_png

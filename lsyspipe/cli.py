@@ -297,9 +297,13 @@ def _measure(arguments: argparse.Namespace) -> int:
 
 
 def _bounds(bounds: Any) -> str:
+    """``[xmin, xmax] x [ymin, ymax]``, float noise far below the drawing's size shown as 0."""
     if bounds is None:
         return "-"
-    return f"[{bounds.xmin:.4g}, {bounds.xmax:.4g}] x [{bounds.ymin:.4g}, {bounds.ymax:.4g}]"
+    values = [bounds.xmin, bounds.xmax, bounds.ymin, bounds.ymax]
+    noise = 1e-12 * max(abs(v) for v in values)
+    a, b, c, d = (0.0 if abs(v) <= noise else v for v in values)
+    return f"[{a:.4g}, {b:.4g}] x [{c:.4g}, {d:.4g}]"
 
 
 def _verify(arguments: argparse.Namespace) -> int:

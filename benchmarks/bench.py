@@ -1,0 +1,563 @@
+"""lsyspipe's benchmarks: each stage against a plain baseline, in one run, as one table.
+
+For every case (a bundled spec at a depth) it times lsyspipe's expansion, interpretation,
+length measurement, SVG writing and PNG rendering, and the same work done the plain way by
+the baselines kept here: the character loop (``next += rules.get(c, c)``), a Python turtle
+loop, a Python sum of segment lengths, an SVG of one ``<line>`` per segment, and
+``cairosvg.svg2png`` of that SVG. If ``node`` and ``npm`` are on the machine it also times
+the npm package ``lindenmayer`` expanding the same words, installed into a temporary folder.
+
+Times are medians of several runs (one for a run that takes seconds); peak memory is how far
+a run of lsyspipe's own raises the process's resident memory over what it held before (the
+kernel's high-water mark, reset before the run: Linux). The machine is noisy: read the
+ratios, not the seconds.
+
+    python benchmarks/bench.py [--quick] [--json PATH] [--only NAME ...] [--repeat N]
+
+``tox -e bench`` runs it and writes the table as JSON too. The checks at the end compare the
+ratios with the project's targets; they inform, they do not fail the run.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import platform
+import random
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from lsyspipe import pipeline, regress, render, rewrite, turtle
+from lsyspipe.spec import Spec, Style
+
+ROOT = Path(__file__).resolve().parent.parent
+SPECS = ROOT / "specs"
+
+CASES = [
+    ("koch-curve", 11),
+    ("koch-curve", 13),
+    ("heighway-dragon", 20),
+    ("heighway-dragon", 22),
+    ("fractal-plant", 8),
+    ("fractal-plant", 10),
+    ("binary-tree", 14),
+    ("stochastic-plant", 11),
+]
+QUICK_CASES = [
+    ("koch-curve", 4),
+    ("heighway-dragon", 8),
+    ("fractal-plant", 4),
+    ("binary-tree", 6),
+    ("stochastic-plant", 4),
+]
+#: The PNGs are this many pixels on their longer side.
+PNG_SIZE = 2048
+#: Beyond these the baselines would take minutes and gigabytes; they are not run.
+BASELINE_TURTLE_SYMBOLS = 20_000_000
+BASELINE_IMAGE_SEGMENTS = 1_100_000
+#: A baseline run longer than this many seconds is not repeated.
+SLOW = 5.0
+#: (stage, spec, n, the least ratio): the project's performance targets.
+TARGETS = [
+    ("expansion", "heighway-dragon", 22, 20.0),
+    ("expansion", "koch-curve", 11, 20.0),
+    ("expansion", "fractal-plant", 8, 20.0),
+    ("interpretation", "heighway-dragon", 22, 10.0),
+    ("interpretation", "fractal-plant", 10, 5.0),
+    ("png", "heighway-dragon", 20, 4.0),
+]
+LINDENMAYER = "lindenmayer@1.5.4"
+
+
+@dataclass
+class Row:
+    """One stage of one case."""
+
+    case: str
+    stage: str
+    seconds: float
+    runs: int
+    peak_mb: float | None = None
+    baseline_seconds: float | None = None
+    baseline_runs: int = 0
+    lindenmayer_seconds: float | None = None
+    note: str = ""
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def ratio(self) -> float | None:
+        if self.baseline_seconds is None or not self.seconds:
+            return None
+        return self.baseline_seconds / self.seconds
+
+
+# --- The baselines: the plain way, one symbol or one segment at a time. -------------------
+
+
+def char_loop(axiom: str, rules: dict[str, str], n: int) -> str:
+    """Expansion as tutorials write it."""
+    word = axiom
+    for _ in range(n):
+        following = ""
+        for c in word:
+            following += rules.get(c, c)
+        word = following
+    return word
+
+
+def char_loop_stochastic(
+    axiom: str, rules: dict[str, tuple[list[str], list[float]]], n: int, seed: int
+) -> str:
+    """Stochastic expansion as tutorials write it: ``random.choices`` per symbol."""
+    generator = random.Random(seed)
+    word = axiom
+    for _ in range(n):
+        following = ""
+        for c in word:
+            if c in rules:
+                successors, weights = rules[c]
+                following += generator.choices(successors, weights)[0]
+            else:
+                following += c
+        word = following
+    return word
+
+
+def turtle_loop(
+    word: str,
+    actions: dict[str, list[tuple[str, float]]],
+    angle: float,
+    heading: float,
+    step: float,
+) -> tuple[list[tuple[float, float, float, float]], list[tuple[float, float]]]:
+    """A Python turtle: one symbol, then one action, at a time; segments as tuples."""
+    x = y = 0.0
+    h = math.radians(heading)
+    turn = math.radians(angle)
+    stack: list[tuple[float, float, float]] = []
+    segments: list[tuple[float, float, float, float]] = []
+    leaves: list[tuple[float, float]] = []
+    for c in word:
+        for kind, degrees in actions.get(c, ()):
+            if kind == "draw":
+                nx, ny = x + step * math.cos(h), y + step * math.sin(h)
+                segments.append((x, y, nx, ny))
+                x, y = nx, ny
+            elif kind == "move":
+                x, y = x + step * math.cos(h), y + step * math.sin(h)
+            elif kind == "left":
+                h += turn
+            elif kind == "right":
+                h -= turn
+            elif kind == "reverse":
+                h += math.pi
+            elif kind == "turn":
+                h += math.radians(degrees)
+            elif kind == "push":
+                stack.append((x, y, h))
+            elif kind == "pop":
+                x, y, h = stack.pop()
+            elif kind == "leaf":
+                leaves.append((x, y))
+    return segments, leaves
+
+
+def length_loop(segments: list[tuple[float, float, float, float]]) -> float:
+    return sum(math.hypot(x1 - x0, y1 - y0) for x0, y0, x1, y1 in segments)
+
+
+def one_element_svg(segments: list[tuple[float, float, float, float]], style: Style) -> str:
+    """An SVG of one ``<line>`` per segment, fitted like lsyspipe's."""
+    xs = [v for s in segments for v in (s[0], s[2])]
+    ys = [v for s in segments for v in (s[1], s[3])]
+    xmin, xmax, ymin, ymax = min(xs), max(xs), min(ys), max(ys)
+    margin = 0.02 * style.size + style.stroke_width + 1
+    scale = (style.size - 2 * margin) / (max(xmax - xmin, ymax - ymin) or 1)
+    width = math.ceil((xmax - xmin) * scale + 2 * margin)
+    height = math.ceil((ymax - ymin) * scale + 2 * margin)
+    lines = [
+        f'<line x1="{(x0 - xmin) * scale + margin:.2f}" y1="{(ymax - y0) * scale + margin:.2f}" '
+        f'x2="{(x1 - xmin) * scale + margin:.2f}" y2="{(ymax - y1) * scale + margin:.2f}"/>'
+        for x0, y0, x1, y1 in segments
+    ]
+    return (
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}">'
+        f'<rect width="100%" height="100%" fill="{style.background}"/>'
+        f'<g stroke="{style.stroke}" stroke-width="{style.stroke_width}" '
+        f'stroke-linecap="round">{"".join(lines)}</g></svg>'
+    )
+
+
+# --- Timing. --------------------------------------------------------------------------------
+
+
+@dataclass
+class Timing:
+    seconds: float  # the median
+    runs: int
+    peak_mb: float | None  # of the first run
+    result: Any
+
+
+def timed(work: Callable[[], Any], repeat: int) -> Timing:
+    """The median time of ``work`` over ``repeat`` runs (one if a run is slow), the peak
+    memory of its first run, and its last result."""
+    times: list[float] = []
+    result, peak = None, None
+    for run in range(repeat):
+        result = None  # let the last result go before the next run
+        before = _reset_peak() if run == 0 else None
+        start = time.perf_counter()
+        result = work()
+        times.append(time.perf_counter() - start)
+        if before is not None:
+            high = _status("VmHWM")
+            peak = None if high is None else max(0, high - before) / 1e3
+        if times[-1] > SLOW:
+            break
+    return Timing(statistics.median(times), len(times), peak, result)
+
+
+def _reset_peak() -> int | None:
+    """Reset the kernel's high-water mark of resident memory (Linux); the memory held now
+    in kB, or None where that cannot be done."""
+    before = _status("VmRSS")
+    try:
+        Path("/proc/self/clear_refs").write_text("5")
+    except OSError:
+        return None
+    return before
+
+
+def _status(key: str) -> int | None:
+    """A ``/proc/self/status`` figure in kB (Linux), else None."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith(key + ":"):
+                return int(line.split()[1])
+    except OSError:
+        return None
+    return None
+
+
+# --- lindenmayer (npm). --------------------------------------------------------------------
+
+_NODE_SCRIPT = """
+const LSystem = require('lindenmayer');
+const job = JSON.parse(process.argv[2]);
+const times = [];
+let length = 0;
+for (let r = 0; r < job.repeat; r++) {
+  const system = new LSystem({axiom: job.axiom, productions: job.productions});
+  const start = process.hrtime.bigint();
+  length = system.iterate(job.n).length;
+  times.push(Number(process.hrtime.bigint() - start) / 1e9);
+  if (times[times.length - 1] > job.slow) break;
+}
+console.log(JSON.stringify({length, times}));
+"""
+
+
+class Lindenmayer:
+    """The npm package, installed into a temporary folder; ``None`` times when not run."""
+
+    def __init__(self) -> None:
+        self.folder: Path | None = None
+        self.reason = ""
+        node, npm = shutil.which("node"), shutil.which("npm")
+        if not (node and npm):
+            self.reason = "not run: node and npm are not both installed"
+            return
+        folder = Path(tempfile.mkdtemp(prefix="lsyspipe-bench-npm-"))
+        done = subprocess.run(
+            [npm, "install", "--no-audit", "--no-fund", "--prefix", str(folder), LINDENMAYER],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        if done.returncode:
+            self.reason = f"not run: npm install failed ({done.stderr.strip()[-200:]})"
+            shutil.rmtree(folder, ignore_errors=True)
+            return
+        (folder / "bench.js").write_text(_NODE_SCRIPT)
+        self.folder = folder
+
+    def expand(self, spec: Spec, n: int, repeat: int) -> tuple[float | None, str]:
+        if self.folder is None:
+            return None, self.reason
+        productions: dict[str, Any] = {}
+        for symbol, rule in spec.rules.items():
+            if rule.stochastic:
+                choices = zip(rule.successors, rule.weights, strict=True)
+                productions[symbol] = {
+                    "successors": [{"weight": w, "successor": s} for s, w in choices]
+                }
+            else:
+                productions[symbol] = rule.successors[0]
+        job = {"axiom": spec.axiom, "productions": productions, "n": n}
+        job |= {"repeat": repeat, "slow": SLOW}
+        try:
+            done = subprocess.run(
+                ["node", str(self.folder / "bench.js"), json.dumps(job)],
+                capture_output=True,
+                text=True,
+                timeout=600,
+                cwd=self.folder,
+            )
+        except subprocess.TimeoutExpired:
+            return None, "lindenmayer: over 10 minutes"
+        if done.returncode:
+            error = "out of memory" if "heap out of memory" in done.stderr else "failed"
+            return None, f"lindenmayer: {error}"
+        result = json.loads(done.stdout)
+        return statistics.median(result["times"]), ""
+
+    def close(self) -> None:
+        if self.folder is not None:
+            shutil.rmtree(self.folder, ignore_errors=True)
+
+
+# --- The cases. -------------------------------------------------------------------------------
+
+
+def run_case(
+    name: str, n: int, repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None]
+) -> list[Row]:
+    spec = pipeline.load(SPECS / f"{name}.yaml")
+    case = f"{name} n={n}"
+    few = min(repeat, 3)  # runs of a baseline
+
+    def ours(stage: str, work: Callable[[], Any]) -> tuple[Row, Any]:
+        log(f"{case}: {stage}")
+        timing = timed(work, repeat)
+        return Row(case, stage, timing.seconds, timing.runs, timing.peak_mb), timing.result
+
+    def against(row: Row, work: Callable[[], Any], runs: int = few) -> Any:
+        timing = timed(work, runs)
+        row.baseline_seconds, row.baseline_runs = timing.seconds, timing.runs
+        return timing.result
+
+    # Expansion, against the character loop and a copy of the same bytes.
+    expansion, word = ours("expansion", lambda: rewrite.expand(spec, n, 10**10))
+    copy = timed(lambda: bytearray(word), max(repeat, 5)).seconds
+    expansion.extra |= {"symbols": len(word), "copy_seconds": copy}
+    ratio = expansion.seconds / copy
+    expansion.note = f"{len(word):,} symbols; copying them {copy * 1e3:.1f} ms ({ratio:.1f}x)"
+    if spec.stochastic:
+        choices = {s: (list(r.successors), list(r.weights)) for s, r in spec.rules.items()}
+        text = against(expansion, lambda: char_loop_stochastic(spec.axiom, choices, n, spec.seed))
+    else:
+        plain = {s: r.successors[0] for s, r in spec.rules.items()}
+        text = against(expansion, lambda: char_loop(spec.axiom, plain, n))
+        if text.encode("ascii") != word:
+            raise AssertionError(f"{case}: the character loop made another word")
+    del text
+    expansion.lindenmayer_seconds, reason = npm.expand(spec, n, few)
+    if reason:
+        expansion.note += f"; {reason}"
+
+    # Interpretation, against the Python turtle loop.
+    program = turtle.program_for(spec)
+    step, heading = spec.step_at(n), spec.heading.value
+    interpretation, geometry = ours(
+        "interpretation", lambda: turtle.run(program, word, step, heading)
+    )
+    interpretation.note = f"{geometry.segment_count:,} segments"
+    segments: list[tuple[float, float, float, float]] | None = None
+    if len(word) <= BASELINE_TURTLE_SYMBOLS:
+        actions = {
+            symbol: [(a.kind, a.degrees.value if a.degrees else 0.0) for a in symbol_actions]
+            for symbol, symbol_actions in {**turtle.DEFAULT_ACTIONS, **spec.actions}.items()
+        }
+        text = word.decode("ascii")
+        segments, _ = against(
+            interpretation, lambda: turtle_loop(text, actions, spec.angle.value, heading, step)
+        )
+        reference = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
+        size = (geometry.bounds().size if geometry.bounds() else 0) or 1.0
+        worst = float(np.abs(reference - geometry.segments).max()) / size if reference.size else 0.0
+        interpretation.extra["max_difference_over_size"] = worst
+        interpretation.note += f"; coordinates agree with the loop's to {worst:.1e} of the size"
+    else:
+        interpretation.note += f"; loop not run (over {BASELINE_TURTLE_SYMBOLS:,} symbols)"
+    word = b""  # no stage below needs it: let it go
+
+    # Measuring the drawn length.
+    measuring, length = ours("length", geometry.length)
+    measuring.note = f"L = {length:.10g}"
+    if segments is not None:
+        against(measuring, lambda: length_loop(segments))
+
+    # SVG writing, against one element per segment.
+    style = Style(**{**asdict(spec.style), "size": PNG_SIZE})
+    svg_path = out / f"{name}-{n}.svg"
+    svg_row, _ = ours(
+        "svg", lambda: render.write_svg(svg_path, render.svg_document(geometry, style))
+    )
+    svg_row.note = f"{svg_path.stat().st_size / 1e6:.1f} MB"
+    plain_svg = None
+    if segments is not None and len(segments) <= BASELINE_IMAGE_SEGMENTS:
+        plain_path = out / f"{name}-{n}-plain.svg"
+
+        def write_plain() -> str:
+            text = one_element_svg(segments, style)
+            plain_path.write_text(text)
+            return text
+
+        plain_svg = against(svg_row, write_plain)
+        svg_row.note += f" (one element per segment: {plain_path.stat().st_size / 1e6:.1f} MB)"
+
+    # PNG rendering, against cairosvg of one element per segment.
+    png_row, png = ours("png", lambda: render.png_drawing(geometry, style))
+    png_row.note = f"{PNG_SIZE} px"
+    if plain_svg is not None:
+        import cairosvg
+
+        against(png_row, lambda: cairosvg.svg2png(bytestring=plain_svg.encode("ascii")), 2)
+        rms = regress.compare_images(render.png_bytes(render.svg_document(geometry, style)), png)
+        png_row.extra["rms_against_cairosvg"] = rms
+        tolerance = regress.RMS_TOLERANCE
+        png_row.note += f"; RMS {rms:.2f} against cairosvg of lsyspipe's SVG (at most {tolerance})"
+    else:
+        png_row.note += f"; baseline not run (over {BASELINE_IMAGE_SEGMENTS:,} segments)"
+    return [expansion, interpretation, measuring, svg_row, png_row]
+
+
+# --- Output. ----------------------------------------------------------------------------------
+
+
+def _seconds(value: float | None) -> str:
+    if value is None:
+        return "-"
+    return f"{value * 1e3:.1f} ms" if value < 1 else f"{value:.2f} s"
+
+
+def table(rows: list[Row]) -> str:
+    header = ["case", "stage", "lsyspipe", "peak MB", "baseline", "ratio", "lindenmayer", "notes"]
+    lines = [header]
+    for row in rows:
+        lines.append(
+            [
+                row.case,
+                row.stage,
+                _seconds(row.seconds),
+                "-" if row.peak_mb is None else f"{row.peak_mb:.0f}",
+                _seconds(row.baseline_seconds),
+                "-" if row.ratio is None else f"{row.ratio:.1f}x",
+                _seconds(row.lindenmayer_seconds) if row.stage == "expansion" else "",
+                row.note,
+            ]
+        )
+    widths = [max(len(line[i]) for line in lines) for i in range(len(header) - 1)]
+    out = []
+    for line in lines:
+        padded = zip(line[:-1], widths, strict=True)
+        cells = [c.ljust(w) if i < 2 else c.rjust(w) for i, (c, w) in enumerate(padded)]
+        out.append("  ".join([*cells, line[-1]]).rstrip())
+    return "\n".join(out)
+
+
+def checks(rows: list[Row]) -> list[str]:
+    found = {(r.stage, r.case): r for r in rows}
+    lines = []
+    for stage, name, n, least in TARGETS:
+        row = found.get((stage, f"{name} n={n}"))
+        if row is None or row.ratio is None:
+            continue
+        verdict = "ok" if row.ratio >= least else "BELOW TARGET"
+        lines.append(
+            f"{stage} {name} n={n}: {row.ratio:.1f}x the baseline (target {least:g}x) {verdict}"
+        )
+    for row in rows:
+        symbols, copy = row.extra.get("symbols", 0), row.extra.get("copy_seconds")
+        if row.stage == "expansion" and symbols >= 100_000_000 and copy:
+            ratio = row.seconds / copy
+            verdict = "ok" if ratio <= 10 else "BELOW TARGET"
+            lines.append(
+                f"expansion {row.case}: {ratio:.1f}x a copy of its {symbols:,} symbols "
+                f"(target within 10x) {verdict}"
+            )
+    return lines
+
+
+def machine() -> dict[str, Any]:
+    import cairocffi
+
+    return {
+        "date": time.strftime("%Y-%m-%d"),
+        "platform": platform.platform(),
+        "processor": platform.machine(),
+        "cpus": os.cpu_count(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "cairo": cairocffi.cairo_version_string(),
+    }
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--quick", action="store_true", help="small cases only (a smoke test)")
+    parser.add_argument("--only", nargs="*", metavar="NAME", help="only these specs")
+    parser.add_argument("--repeat", type=int, default=5, help="runs per timing (default 5)")
+    parser.add_argument("--json", type=Path, default=None, metavar="PATH", help="also write JSON")
+    parser.add_argument("--no-npm", action="store_true", help="do not run lindenmayer")
+    arguments = parser.parse_args(argv)
+
+    cases = QUICK_CASES if arguments.quick else CASES
+    if arguments.only:
+        cases = [c for c in cases if c[0] in arguments.only]
+
+    def log(text: str) -> None:
+        if sys.stderr.isatty():
+            print(f"... {text}", file=sys.stderr, flush=True)
+
+    npm = Lindenmayer() if not arguments.no_npm else None
+    rows: list[Row] = []
+    try:
+        with tempfile.TemporaryDirectory(prefix="lsyspipe-bench-") as folder:
+            for name, n in cases:
+                rows += run_case(name, n, arguments.repeat, npm or _NoNpm(), Path(folder), log)
+    finally:
+        if npm is not None:
+            npm.close()
+    about = machine()
+    print(
+        f"lsyspipe benchmarks, {about['date']}: {about['platform']}, {about['cpus']} CPUs, "
+        f"Python {about['python']}, numpy {about['numpy']}, cairo {about['cairo']}"
+    )
+    print(table(rows))
+    print()
+    for line in checks(rows):
+        print(line)
+    if arguments.json:
+        arguments.json.parent.mkdir(parents=True, exist_ok=True)
+        data = {
+            "machine": about,
+            "rows": [{**asdict(r), "ratio": r.ratio} for r in rows],
+            "checks": checks(rows),
+        }
+        arguments.json.write_text(json.dumps(data, indent=2) + "\n")
+        print(f"\nwritten: {arguments.json}")
+    return 0
+
+
+class _NoNpm(Lindenmayer):
+    def __init__(self) -> None:
+        self.folder = None
+        self.reason = "lindenmayer not run (--no-npm)"
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -341,9 +341,8 @@ def trace(
             with_pushes = program.only(operations, (*PLACES, PUSH))
             brackets = np.flatnonzero(program.mask(with_pushes, (PUSH, POP)))
             ends = brackets + 1 - np.cumsum(branches.is_push)
-            scratch = np.empty(dx.size + 1)
-            branches.correct(dx, ends, scratch=scratch)
-            branches.correct(dy, ends, scratch=scratch)
+            branches.correct(dx, ends)
+            branches.correct(dy, ends)
         vertices = np.empty((dx.size + 1, 2))
         for axis, (delta, origin) in enumerate(((dx, start.x), (dy, start.y))):
             vertices[0, axis] = origin
@@ -424,36 +423,32 @@ class _Branches:
         self.first = np.maximum(previous, group - 1) + 1
         self.last = self.pops + 1
 
-    def correct(
-        self,
-        values: np.ndarray,
-        ends: np.ndarray,
-        modulus: int | None = None,
-        scratch: np.ndarray | None = None,
-    ) -> None:
+    def correct(self, values: np.ndarray, ends: np.ndarray, modulus: int | None = None) -> None:
         """Give each ``]`` of ``values`` minus what its branch added at its own depth, modulo
         ``modulus`` if given, in place: the running sum of ``values`` is then the value each
         operation sees. ``ends[k]`` counts the values up to bracket k: up to and including a
         ``]``, which adds nothing itself, and up to a ``[`` (which may be among them, adding
-        nothing, or not). ``scratch``, of ``values.size + 1``, saves allocating a running sum.
-        """
-        wide = values.dtype
-        if wide.kind != "f":  # whole units below ``modulus`` sum to at most size * modulus
-            wide = np.dtype(np.int32 if values.size * (modulus or 1 << 16) < 2**31 else np.int64)
-        # Few, large arrays, and no complex ones: each new array costs its pages, and numpy
-        # gathers a complex128 far slower than a float64.
-        running = np.empty(values.size + 1, dtype=wide) if scratch is None else scratch
-        running[0] = 0
-        np.cumsum(values, dtype=wide, out=running[1:])
-        at = running[ends]  # the running sum at each bracket
-        runs = at.copy()
-        runs[1:] -= at[:-1]  # what each run added
-        totals = np.empty(ends.size + 1, dtype=wide)
-        totals[0] = 0
-        np.cumsum(runs[self.order], out=totals[1:])  # over the runs in depth order
-        correction = totals[self.first] - totals[self.last]
-        if modulus is not None:
-            correction %= modulus
+        nothing, or not).
+
+        Whole numbers are summed by differences of one running sum: exact. Floats are summed
+        stretch by stretch (``np.add.reduceat``): a difference of two running sums over the
+        whole word would lose the digits that the long sums carry."""
+        if values.dtype.kind == "f":
+            runs = _stretch_sums(values, ends)
+            ordered = runs[self.order]
+            correction = -_stretch_sums(ordered, self.last, self.first)
+        else:  # whole units below ``modulus`` sum to at most size * modulus
+            wide = np.int32 if values.size * (modulus or 1 << 16) < 2**31 else np.int64
+            running = np.zeros(values.size + 1, dtype=wide)
+            np.cumsum(values, dtype=wide, out=running[1:])
+            at = running[ends]  # the running sum at each bracket
+            runs = at.copy()
+            runs[1:] -= at[:-1]  # what each run added
+            totals = np.zeros(ends.size + 1, dtype=wide)
+            np.cumsum(runs[self.order], out=totals[1:])  # over the runs in depth order
+            correction = totals[self.first] - totals[self.last]
+            if modulus is not None:
+                correction %= modulus
         values[ends[self.targets] - 1] = correction
 
     def open(self) -> np.ndarray:
@@ -462,6 +457,23 @@ class _Branches:
             return np.zeros(0, dtype=np.int64)
         lowest_after = np.minimum.accumulate(self.depth[::-1])[::-1]
         return np.flatnonzero(self.is_push & (lowest_after >= self.depth))
+
+
+def _stretch_sums(
+    values: np.ndarray, ends: np.ndarray, starts: np.ndarray | None = None
+) -> np.ndarray:
+    """The sums of ``values[starts[k]:ends[k]]``; by default each stretch starts where the one
+    before ended (the first at 0). Stretches may be empty, never overlap, and go in order."""
+    if starts is None:
+        starts = np.concatenate([[0], ends[:-1]])
+    # reduceat sums from each index to the next: give it starts and ends interleaved, and a
+    # zero at the end so that no index is past the array.
+    bounds = np.empty(2 * starts.size, dtype=np.int64)
+    bounds[0::2], bounds[1::2] = starts, ends
+    padded = np.concatenate([values, np.zeros(1, values.dtype)])
+    sums = np.add.reduceat(padded, bounds)[0::2]
+    sums[starts == ends] = 0  # reduceat gives the element itself for an empty stretch
+    return sums
 
 
 class _Reentry:

@@ -76,3 +76,13 @@ def test_custom_turn_action():
     geometry = interpret(spec, b"FlF", 0)
     end = geometry.segments[1, 1]
     np.testing.assert_allclose(end, [1 + np.cos(np.radians(85)), np.sin(np.radians(85))])
+
+
+def test_a_long_bracketed_word_keeps_its_digits():
+    # 1.6 million symbols: branch sums taken as differences of long running sums lost about
+    # 1e-9 of the drawing's size here; summed stretch by stretch they keep ~1e-12.
+    word = expand(PLANT, 9)
+    geometry = interpret(PLANT, word, 9)
+    segments, _ = turtle_naive(PLANT, word.decode(), PLANT.step_at(9))
+    worst = np.abs(geometry.segments - np.asarray(segments)).max()
+    assert worst < 1e-10 * geometry.bounds().size

@@ -142,29 +142,32 @@ def turtle_loop(
     heading: float,
     step: float,
 ) -> tuple[list[tuple[float, float, float, float]], list[tuple[float, float]]]:
-    """A Python turtle: one symbol, then one action, at a time; segments as tuples."""
+    """A Python turtle: one symbol, then one action, at a time; segments as tuples. The
+    heading is kept in degrees, as turtle tutorials do, which also keeps it exact for
+    whole-degree angles (in radians, millions of float additions drift)."""
     x = y = 0.0
-    h = math.radians(heading)
-    turn = math.radians(angle)
+    h = heading
     stack: list[tuple[float, float, float]] = []
     segments: list[tuple[float, float, float, float]] = []
     leaves: list[tuple[float, float]] = []
     for c in word:
         for kind, degrees in actions.get(c, ()):
             if kind == "draw":
-                nx, ny = x + step * math.cos(h), y + step * math.sin(h)
+                r = math.radians(h)
+                nx, ny = x + step * math.cos(r), y + step * math.sin(r)
                 segments.append((x, y, nx, ny))
                 x, y = nx, ny
             elif kind == "move":
-                x, y = x + step * math.cos(h), y + step * math.sin(h)
+                r = math.radians(h)
+                x, y = x + step * math.cos(r), y + step * math.sin(r)
             elif kind == "left":
-                h += turn
+                h += angle
             elif kind == "right":
-                h -= turn
+                h -= angle
             elif kind == "reverse":
-                h += math.pi
+                h += 180.0
             elif kind == "turn":
-                h += math.radians(degrees)
+                h += degrees
             elif kind == "push":
                 stack.append((x, y, h))
             elif kind == "pop":

@@ -349,46 +349,19 @@ def _gallery(arguments: argparse.Namespace) -> int:
     return 1 if result.failed else 0
 
 
-class _Progress:
-    """A progress bar on a terminal; one plain line per spec otherwise (logs, CI)."""
+class _Bar:
+    """A progress bar redrawn in place on a terminal line; ``close`` ends the line."""
 
     def __init__(self, stream: TextIO) -> None:
         self.stream = stream
         self.tty = stream.isatty()
         self.shown = False
 
-    def __call__(self, entry: Any, done: int, total: int) -> None:
-        status = "ok" if entry.ok else "FAILED"
-        if not self.tty:
-            print(f"[{done}/{total}] {entry.name} {status}", file=self.stream)
-            return
-        width = 30
-        filled = width * done // total
-        bar = "#" * filled + "-" * (width - filled)
-        self.stream.write(f"\r[{bar}] {done}/{total} {entry.name:<28.28}")
-        self.stream.flush()
-        self.shown = True
-
-    def close(self) -> None:
-        if self.shown:
-            self.stream.write("\n")
-            self.shown = False
-
-
-class _WordProgress:
-    """How much of a long word has been followed: a bar on a terminal, else nothing."""
-
-    def __init__(self, stream: TextIO) -> None:
-        self.stream = stream
-        self.shown = False
-
-    def __call__(self, n: int, done: int, total: int) -> None:
-        if not self.stream.isatty():
-            return
+    def show(self, text: str, done: int, total: int) -> None:
         width = 30
         filled = width * done // max(total, 1)
         bar = "#" * filled + "-" * (width - filled)
-        self.stream.write(f"\rn = {n}: [{bar}] {done:,} of {total:,} symbols")
+        self.stream.write(f"\r{text.format(bar=f'[{bar}]')}")
         self.stream.flush()
         self.shown = True
 
@@ -396,6 +369,25 @@ class _WordProgress:
         if self.shown:
             self.stream.write("\n")
             self.shown = False
+
+
+class _Progress(_Bar):
+    """Specs done: a bar on a terminal; one plain line per spec otherwise (logs, CI)."""
+
+    def __call__(self, entry: Any, done: int, total: int) -> None:
+        if self.tty:
+            self.show(f"{{bar}} {done}/{total} {entry.name:<28.28}", done, total)
+        else:
+            status = "ok" if entry.ok else "FAILED"
+            print(f"[{done}/{total}] {entry.name} {status}", file=self.stream)
+
+
+class _WordProgress(_Bar):
+    """How much of a long word has been followed: a bar on a terminal, else nothing."""
+
+    def __call__(self, n: int, done: int, total: int) -> None:
+        if self.tty:
+            self.show(f"n = {n}: {{bar}} {done:,} of {total:,} symbols", done, total)
 
 
 def _maybe(value: float | None, form: str) -> str:

@@ -7,7 +7,8 @@ its operations by one ``bytes.translate`` (when no symbol stands for more than o
 
 Without brackets the heading is a running sum of the turns and the position a running sum of
 the steps, so each is one ``cumsum``. Positions are complex numbers x + iy: one ``cumsum``
-gives both coordinates, and its memory is already the ``(N, 2)`` array of vertices.
+gives both coordinates, and its memory is already the ``(N, 2)`` array of vertices (with
+brackets, x and y are summed apart: numpy gathers floats faster).
 
 With brackets, a ``]`` must bring the turtle back to the state of its ``[``. Both the heading
 and the position are sums, so the ``]`` is given a correction: minus what was added inside
@@ -322,33 +323,8 @@ def trace(
     headings = _running_sum(turns, directions)  # after each operation, from the start
     moves = _directions(headings[program.mask(operations, STEPS)], unit, start.heading) * step
 
-    # The turtle's vertices: where it stands after each operation that may move it (a push
-    # does not: it stands where it stood after the operation before).
     places = program.only(operations, PLACES)
-    ends = np.zeros(0, dtype=np.int64)  # for each bracket, how many places come up to it
-    if branches is None and not program.has(operations, (MOVE, LEAF)):  # all draw
-        vertices = _positions(moves, start).view(np.float64).reshape(-1, 2)
-        draws = np.arange(1, moves.size + 1)
-    else:
-        # x and y apart: numpy gathers a float64 three times as fast as a complex128.
-        dx, dy = np.zeros(len(places)), np.zeros(len(places))
-        steps = np.flatnonzero(program.mask(places, STEPS))
-        dx[steps], dy[steps] = moves.real, moves.imag
-        if reentry is not None:  # its jumps are its first places
-            dx[: reentry.jumps.size] = reentry.displacement.real
-            dy[: reentry.jumps.size] = reentry.displacement.imag
-        if branches is not None:
-            with_pushes = program.only(operations, (*PLACES, PUSH))
-            brackets = np.flatnonzero(program.mask(with_pushes, (PUSH, POP)))
-            ends = brackets + 1 - np.cumsum(branches.is_push)
-            branches.correct(dx, ends)
-            branches.correct(dy, ends)
-        vertices = np.empty((dx.size + 1, 2))
-        for axis, (delta, origin) in enumerate(((dx, start.x), (dy, start.y))):
-            vertices[0, axis] = origin
-            np.cumsum(delta, out=vertices[1:, axis])
-            vertices[1:, axis] += origin
-        draws = np.flatnonzero(program.mask(places, (DRAW,))) + 1
+    vertices, draws, ends = _vertices(program, operations, places, moves, start, branches, reentry)
     leaves = vertices[np.flatnonzero(program.mask(places, (LEAF,))) + 1]
     end = (float(vertices[-1, 0]), float(vertices[-1, 1]))
     end_heading = _degrees(headings[-1], unit, start.heading) if headings.size else start.heading
@@ -356,7 +332,7 @@ def trace(
     stack = start.stack
     if branches is not None:
         kept = start.stack[: len(start.stack) - (reentry.needed if reentry else 0)]
-        pushes = branches.open()  # among the [ and ], with vertices of their own
+        pushes = branches.open()  # indices among the brackets
         if closed and pushes.size:
             at = program.symbol_at(word, int(branches.at[pushes[0]]) - skipped)
             raise InterpretError(
@@ -375,6 +351,43 @@ def trace(
         vertices, draws, leaves, (start.x, start.y), end, start.heading, end_heading
     )
     return geometry, State(end[0], end[1], end_heading, stack)
+
+
+def _vertices(
+    program: Program,
+    operations: bytes,
+    places: bytes,
+    moves: np.ndarray,
+    start: State,
+    branches: _Branches | None,
+    reentry: _Reentry | None,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where the turtle stands after each of its ``places`` (the operations that may move it:
+    a push does not), from its ``moves`` (complex steps); the indices of the vertices that
+    end a drawn segment; and for each bracket, how many places come up to it."""
+    if branches is None and not program.has(operations, (MOVE, LEAF)):  # all draw
+        vertices = _positions(moves, start).view(np.float64).reshape(-1, 2)
+        return vertices, np.arange(1, moves.size + 1), np.zeros(0, dtype=np.int64)
+    # x and y apart: numpy gathers a float64 three times as fast as a complex128.
+    dx, dy = np.zeros(len(places)), np.zeros(len(places))
+    steps = np.flatnonzero(program.mask(places, STEPS))
+    dx[steps], dy[steps] = moves.real, moves.imag
+    if reentry is not None:  # its jumps are its first places
+        dx[: reentry.jumps.size] = reentry.displacement.real
+        dy[: reentry.jumps.size] = reentry.displacement.imag
+    ends = np.zeros(0, dtype=np.int64)
+    if branches is not None:
+        with_pushes = program.only(operations, (*PLACES, PUSH))
+        brackets = np.flatnonzero(program.mask(with_pushes, (PUSH, POP)))
+        ends = brackets + 1 - np.cumsum(branches.is_push)
+        branches.correct(dx, ends)
+        branches.correct(dy, ends)
+    vertices = np.empty((dx.size + 1, 2))
+    for axis, (delta, origin) in enumerate(((dx, start.x), (dy, start.y))):
+        vertices[0, axis] = origin
+        np.cumsum(delta, out=vertices[1:, axis])
+        vertices[1:, axis] += origin
+    return vertices, np.flatnonzero(program.mask(places, (DRAW,))) + 1, ends
 
 
 def trace_chunks(

@@ -477,14 +477,20 @@ def _stretch_sums(
 ) -> np.ndarray:
     """The sums of ``values[starts[k]:ends[k]]``; by default each stretch starts where the one
     before ended (the first at 0). Stretches may be empty, never overlap, and go in order."""
-    if starts is None:
+    sums = np.zeros(ends.size, dtype=values.dtype)
+    if not ends.size or not ends[-1]:
+        return sums
+    if starts is None:  # back to back: reduceat sums from each start to the next
         starts = np.concatenate([[0], ends[:-1]])
-    # reduceat sums from each index to the next: give it starts and ends interleaved, and a
-    # zero at the end so that no index is past the array.
-    bounds = np.empty(2 * starts.size, dtype=np.int64)
-    bounds[0::2], bounds[1::2] = starts, ends
-    padded = np.concatenate([values, np.zeros(1, values.dtype)])
-    sums = np.add.reduceat(padded, bounds)[0::2]
+        within = values[: ends[-1]]
+        # Stretches that start at the very end are empty, and reduceat cannot take them.
+        live = int(np.searchsorted(starts, within.size))
+        sums[:live] = np.add.reduceat(within, starts[:live])
+    else:  # with gaps: starts and ends interleaved, and a zero so that no index is past it
+        bounds = np.empty(2 * ends.size, dtype=np.int64)
+        bounds[0::2], bounds[1::2] = starts, ends
+        padded = np.concatenate([values, np.zeros(1, values.dtype)])
+        sums[:] = np.add.reduceat(padded, bounds)[0::2]
     sums[starts == ends] = 0  # reduceat gives the element itself for an empty stretch
     return sums
 

@@ -4,7 +4,7 @@ import pytest
 from lsyspipe.errors import InterpretError
 from lsyspipe.rewrite import expand
 from lsyspipe.spec import loads
-from lsyspipe.turtle import interpret
+from lsyspipe.turtle import _stretch_sums, interpret
 
 from ..reference import turtle_naive
 
@@ -86,3 +86,11 @@ def test_a_long_bracketed_word_keeps_its_digits():
     segments, _ = turtle_naive(PLANT, word.decode(), PLANT.step_at(9))
     worst = np.abs(geometry.segments - np.asarray(segments)).max()
     assert worst < 1e-10 * geometry.bounds().size
+
+
+def test_stretch_sums_with_empty_stretches_anywhere():
+    values = np.array([1.0, 2.0, 3.0, 4.0])
+    assert _stretch_sums(values, np.array([0, 2, 2, 4, 4])).tolist() == [0, 3, 0, 7, 0]
+    assert _stretch_sums(values, np.array([1, 4]), np.array([1, 3])).tolist() == [0, 4]
+    assert _stretch_sums(values, np.array([0, 0])).tolist() == [0, 0]
+    assert _stretch_sums(values, np.zeros(0, dtype=np.int64)).size == 0

@@ -136,14 +136,15 @@ def expand_chunks(
             continue
         if symbol not in rules or depth == 0:
             piece = bytes((symbol,))
+        elif not sizes[depth][symbol]:  # erased by then
+            continue
         elif sizes[depth][symbol] > chunk:
             stack.append((iter(rules[symbol]), depth - 1))
             continue
         else:
             piece = joined.get((symbol, depth), b"")
             if not piece:
-                piece = expand_word(bytes((symbol,)), text_rules, depth)
-                joined[(symbol, depth)] = piece
+                piece = joined[(symbol, depth)] = expand_word(bytes((symbol,)), text_rules, depth)
         pending.append(piece)
         held += len(piece)
         if held >= chunk:

@@ -24,13 +24,14 @@ When a full turn is a number of units that divides 256 (4 for the dragon), headi
 bytes, which wrap around by themselves.
 
 :func:`trace` follows a word from any :class:`State`, stack included, and returns the state
-it ends in, so a word too long to hold can be followed in pieces (:func:`trace_chunks`).
+it ends in, so a word too long to hold can be followed in pieces (as
+:func:`lsyspipe.measure.follow` does).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cached_property
@@ -49,7 +50,6 @@ __all__ = [
     "program_for",
     "run",
     "trace",
-    "trace_chunks",
 ]
 
 # Operation kinds. JUMP only starts a piece of a word at a carried state (see _carried).
@@ -388,17 +388,6 @@ def _vertices(
         np.cumsum(delta, out=vertices[1:, axis])
         vertices[1:, axis] += origin
     return vertices, np.flatnonzero(program.mask(places, (DRAW,))) + 1, ends
-
-
-def trace_chunks(
-    program: Program, chunks: Iterable[bytes], step: float, start: State
-) -> Iterator[tuple[Geometry, State]]:
-    """:func:`trace` over consecutive pieces of one word, each from where the last ended."""
-    state, offset = start, 0
-    for chunk in chunks:
-        geometry, state = trace(program, chunk, step, state, offset=offset)
-        offset += len(chunk)
-        yield geometry, state
 
 
 class _Branches:

@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from lsyspipe.rewrite import expand
-from lsyspipe.turtle import State, interpret, program_for, trace_chunks
+from lsyspipe.turtle import State, interpret, program_for, trace
 
 from ..reference import turtle_naive
 from ..strategies import specs
@@ -73,7 +73,11 @@ def test_following_a_word_in_pieces_draws_what_the_whole_word_draws(spec, n, cut
     edges = sorted({0, len(word), *(round(c * len(word)) for c in cuts)})
     pieces = [word[a:b] for a, b in itertools.pairwise(edges)]
     start = State(0.0, 0.0, spec.heading.value)
-    traced = list(trace_chunks(program, pieces, spec.step_at(n), start))
+    traced, state, offset = [], start, 0
+    for piece in pieces:
+        geometry, state = trace(program, piece, spec.step_at(n), state, offset=offset)
+        traced.append((geometry, state))
+        offset += len(piece)
     segments = np.concatenate([g.segments for g, _ in traced] + [np.zeros((0, 2, 2))])
     leaves = np.concatenate([g.leaves for g, _ in traced] + [np.zeros((0, 2))])
     size = 1 + (whole.bounds().size if whole.bounds() else 0)

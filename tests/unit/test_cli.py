@@ -190,3 +190,20 @@ def test_gallery_check_and_update_through_the_cli(capsys, tmp_path):
     ]
     assert run(capsys, "gallery", str(specs), "-o", out, "--update")[0] == 0
     assert run(capsys, "gallery", str(specs), "-o", out, "--check")[0] == 0
+
+
+def test_measure_follows_long_words_in_pieces_and_matches_the_growth_matrix(capsys, monkeypatch):
+    from lsyspipe import measure
+
+    monkeypatch.setattr(measure, "STREAM_ABOVE", 1000)  # words over 1,000 symbols
+    code, out, err = run(
+        capsys, "measure", str(SPECS / "fractal-plant.yaml"), "--max-n", "5", "--json"
+    )
+    rows = json.loads(out)
+    assert code == 0 and [r["streamed"] for r in rows] == [False] * 4 + [True] * 2
+    for row in rows:
+        assert row["segments"] == row["predicted_segments"]
+        assert row["length"] == pytest.approx(row["predicted_length"], rel=1e-12)
+    code, out, err = run(capsys, "measure", str(SPECS / "fractal-plant.yaml"), "--max-n", "5")
+    marked = [line.split()[0] for line in out.splitlines()[1:]]
+    assert marked == ["0", "1", "2", "3", "4*", "5*"] and "followed in pieces" in err

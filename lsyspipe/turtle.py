@@ -369,13 +369,24 @@ def _vertices(
         vertices = _positions(moves, start).view(np.float64).reshape(-1, 2)
         return vertices, np.arange(1, moves.size + 1), np.zeros(0, dtype=np.int64)
     # x and y apart: numpy gathers a float64 three times as fast as a complex128.
-    dx, dy = np.zeros(len(places)), np.zeros(len(places))
     steps = np.flatnonzero(program.mask(places, STEPS))
-    dx[steps], dy[steps] = moves.real, moves.imag
-    if reentry is not None:  # its jumps are its first places
-        dx[: reentry.jumps.size] = reentry.displacement.real
-        dy[: reentry.jumps.size] = reentry.displacement.imag
+    jumps = np.zeros(0, dtype=np.complex128) if reentry is None else reentry.displacement
     ends = np.zeros(0, dtype=np.int64)
+    if branches is None:
+        quantum = 1.0
+        dx, dy = np.zeros(len(places)), np.zeros(len(places))
+    else:
+        # Whole multiples of a quantum far below the step: sums of them are exact, so each ]
+        # takes back exactly what its branch added, however long the running sums (which
+        # hold at most `reach`, below 2^61 quanta). Each move is rounded once.
+        reach = float(np.abs(moves.real).sum() + np.abs(moves.imag).sum())
+        reach += float(np.abs(jumps.real).sum() + np.abs(jumps.imag).sum())
+        quantum = reach / 2**61 or 1.0
+        dx, dy = np.zeros(len(places), np.int64), np.zeros(len(places), np.int64)
+        moves = np.rint(moves / quantum)
+        jumps = np.rint(jumps / quantum)
+    dx[steps], dy[steps] = moves.real, moves.imag
+    dx[: jumps.size], dy[: jumps.size] = jumps.real, jumps.imag  # a reentry's first places
     if branches is not None:
         with_pushes = program.only(operations, (*PLACES, PUSH))
         brackets = np.flatnonzero(program.mask(with_pushes, (PUSH, POP)))
@@ -385,7 +396,10 @@ def _vertices(
     vertices = np.empty((dx.size + 1, 2))
     for axis, (delta, origin) in enumerate(((dx, start.x), (dy, start.y))):
         vertices[0, axis] = origin
-        np.cumsum(delta, out=vertices[1:, axis])
+        if delta.dtype.kind == "i":  # summed exactly in quanta, then scaled
+            np.multiply(np.cumsum(delta), quantum, out=vertices[1:, axis])
+        else:
+            np.cumsum(delta, out=vertices[1:, axis])
         vertices[1:, axis] += origin
     return vertices, np.flatnonzero(program.mask(places, (DRAW,))) + 1, ends
 
@@ -440,7 +454,8 @@ class _Branches:
             ordered = runs[self.order]
             correction = -_stretch_sums(ordered, self.last, self.first)
         else:  # whole units below ``modulus`` sum to at most size * modulus
-            wide = np.int32 if values.size * (modulus or 1 << 16) < 2**31 else np.int64
+            small = modulus is not None and values.size * modulus < 2**31
+            wide = np.int32 if small else np.int64
             running = np.zeros(values.size + 1, dtype=wide)
             np.cumsum(values, dtype=wide, out=running[1:])
             at = running[ends]  # the running sum at each bracket

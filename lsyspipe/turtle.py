@@ -14,8 +14,9 @@ With brackets, a ``]`` must bring the turtle back to the state of its ``[``. Bot
 and the position are sums, so the ``]`` is given a correction: minus what was added inside
 its branch at the branch's own depth (what deeper branches added they have already taken
 back). Sorting the brackets stably by depth lines up each branch's own stretches of the
-word, where that sum is a difference of one more ``cumsum`` (:class:`_Branches`). No Python
-loop runs per symbol.
+word, where that sum is a difference of one more ``cumsum`` (:class:`_Branches`). Those sums
+are taken in whole numbers (heading units, and positions in tiny fixed quanta), so a ``]``
+takes back exactly what its branch added. No Python loop runs per symbol.
 
 When every turn is a whole multiple of one angle that divides 360 degrees (90 for the
 dragon, 5 for a plant turning 25 degrees from a heading of 65), headings are counted in

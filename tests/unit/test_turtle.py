@@ -79,8 +79,8 @@ def test_custom_turn_action():
 
 
 def test_a_long_bracketed_word_keeps_its_digits():
-    # 1.6 million symbols: branch sums taken as differences of long running sums lost about
-    # 1e-9 of the drawing's size here; summed stretch by stretch they keep ~1e-12.
+    # 1.6 million symbols: branch sums taken as differences of long float running sums lost
+    # about 1e-9 of the drawing's size here; in whole quanta they are exact.
     word = expand(PLANT, 9)
     geometry = interpret(PLANT, word, 9)
     segments, _ = turtle_naive(PLANT, word.decode(), PLANT.step_at(9))

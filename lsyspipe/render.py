@@ -9,9 +9,9 @@ in a single ``<path>``.
 A PNG of a drawing (:func:`png_drawing`) is drawn straight with cairo through cairocffi, the
 library cairosvg itself draws with: the same frame, the same integer coordinates, strokes and
 leaves as the SVG, so the pixels are those cairosvg makes of :func:`svg_document`, without
-writing and parsing the text. The path reaches cairo as one array that numpy fills, not one
-call per point. Pictures with text (strips, the note of an empty drawing) go through cairosvg
-(:func:`png_bytes`).
+writing and parsing the text. The path reaches cairo in arrays that numpy fills, a million
+points at a time, not one call per point. Pictures with text (strips, the note of an empty
+drawing) go through cairosvg (:func:`png_bytes`).
 """
 
 from __future__ import annotations
@@ -207,8 +207,9 @@ def png_bytes(svg: str) -> bytes:
 
 
 def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes:
-    """The PNG of :func:`svg_document` of ``geometry`` (pixel for pixel what cairosvg makes
-    of it), drawn directly with cairo."""
+    """The PNG of :func:`svg_document` of ``geometry``, drawn directly with cairo: what
+    cairosvg makes of the SVG (the same pixels on the bundled specs; round leaves differ by
+    an RMS of 0.1)."""
     if geometry.is_empty:  # the picture is a note: text, which cairosvg lays out
         return png_bytes(svg_document(geometry, style, empty_note=empty_note))
     import cairocffi as cairo  # what cairosvg draws with; imported only for a PNG

@@ -101,6 +101,16 @@ class Geometry:
         ends: np.ndarray = self.vertices[self.draws]
         return ends
 
+    def first_point(self) -> np.ndarray:
+        """Where the first segment starts (there must be one)."""
+        point: np.ndarray = self.vertices[self.draws[0] - 1]
+        return point
+
+    def last_point(self) -> np.ndarray:
+        """Where the last segment ends (there must be one)."""
+        point: np.ndarray = self.vertices[self.draws[-1]]
+        return point
+
     @cached_property
     def segments(self) -> np.ndarray:
         """The segments as ``(N, 2, 2)``: segment, start/end, x/y."""
@@ -163,6 +173,11 @@ class Geometry:
         firsts = at[self._run_starts] - 1
         points[firsts] = self.starts[self._run_starts]
         return points, firsts
+
+    def path(self) -> np.ndarray | None:
+        """The drawing as one polyline ``(K, 2)`` if its segments join end to end, else None."""
+        points, firsts = self.paths()
+        return points if firsts.size == 1 else None
 
     def runs(self) -> list[np.ndarray]:
         """The polylines of :meth:`paths`, each ``(K_i, 2)``."""

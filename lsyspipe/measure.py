@@ -292,16 +292,14 @@ class _Totals:
             return
         self.segments += geometry.segment_count
         self.length += geometry.length()
-        runs = geometry.runs()
-        path = runs[0]
-        if len(runs) > 1 or (self.last is not None and not np.array_equal(path[0], self.last)):
+        path = geometry.path()
+        if path is None or (self.last is not None and not np.array_equal(path[0], self.last)):
             self.one_path = False
-        if self.one_path:
-            x, y = path[:, 0], path[:, 1]
-            self.shoelace += float(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1]))
+        if self.one_path and path is not None:
+            self.shoelace += _shoelace(path)
         if self.first is None:
-            self.first = path[0].copy()
-        self.last = runs[-1][-1].copy()
+            self.first = geometry.first_point().copy()
+        self.last = geometry.last_point().copy()
 
     def drawing(self, symbols: int) -> Drawing:
         if not np.isfinite(self.low).all():
@@ -309,8 +307,7 @@ class _Totals:
         bounds = Bounds(*self.low.tolist(), *self.high.tolist())
         closed = False
         if self.first is not None and self.last is not None:
-            gap = math.hypot(*(self.last - self.first))
-            closed = gap <= CLOSURE_TOLERANCE * bounds.size
+            closed = _returns(self.first, self.last, bounds)
         enclosed = abs(self.shoelace) / 2 if closed and self.one_path else None
         return Drawing(symbols, self.segments, self.length, bounds, closed, enclosed, streamed=True)
 
@@ -364,19 +361,27 @@ def is_closed(geometry: Geometry) -> bool:
     bounds = geometry.bounds()
     if bounds is None or geometry.segment_count == 0:
         return False
-    first = geometry.vertices[geometry.draws[0] - 1]
-    last = geometry.vertices[geometry.draws[-1]]
-    gap = math.hypot(last[0] - first[0], last[1] - first[1])
+    return _returns(geometry.first_point(), geometry.last_point(), bounds)
+
+
+def _returns(first: np.ndarray, last: np.ndarray, bounds: Bounds) -> bool:
+    """Whether ``last`` is within :data:`CLOSURE_TOLERANCE` of the size from ``first``."""
+    gap = math.hypot(float(last[0] - first[0]), float(last[1] - first[1]))
     return gap <= CLOSURE_TOLERANCE * bounds.size
 
 
 def area(geometry: Geometry) -> float | None:
     """The area enclosed by a closed drawing made of one run (shoelace formula), else None."""
-    runs = geometry.runs()
-    if len(runs) != 1 or not is_closed(geometry):
+    path = geometry.path()
+    if path is None or not is_closed(geometry):
         return None
-    x, y = runs[0][:, 0], runs[0][:, 1]
-    return float(abs(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1])) / 2)
+    return abs(_shoelace(path)) / 2
+
+
+def _shoelace(path: np.ndarray) -> float:
+    """Twice the signed area swept by a polyline ``(K, 2)`` about the origin."""
+    x, y = path[:, 0], path[:, 1]
+    return float(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1]))
 
 
 def _fit(log_x: np.ndarray, log_y: np.ndarray) -> tuple[float, float]:
@@ -461,11 +466,10 @@ def divider_lengths(geometry: Geometry) -> tuple[np.ndarray, np.ndarray] | None:
     """Rulers r and the lengths L(r) a divider measures with them; None unless the drawing is
     one connected path. Rulers run from twice the median segment to an eighth of the
     drawing's size, by factors of sqrt(2)."""
-    runs = geometry.runs()
+    path = geometry.path()
     bounds = geometry.bounds()
-    if len(runs) != 1 or bounds is None:
+    if path is None or bounds is None:
         return None
-    path = runs[0]
     ruler = 2 * float(np.median(np.hypot(*np.diff(path, axis=0).T)))
     if ruler <= 0:
         return None

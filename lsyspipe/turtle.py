@@ -109,11 +109,6 @@ class Program:
         draws = np.asarray([self.draws(chr(b)) for b in range(256)], dtype=np.int64)
         return int(tally @ draws)
 
-    @property
-    def directions(self) -> int:
-        """Headings in a full turn, counted in units (0 without a unit)."""
-        return 0 if self.unit is None else int(360 / self.unit)
-
     def operations(self, word: bytes) -> bytes:
         """The operation ids of ``word``, in order."""
         if self._translation is not None:

@@ -276,9 +276,11 @@ console.log(JSON.stringify({length, times}));
 class Lindenmayer:
     """The npm package, installed into a temporary folder; ``None`` times when not run."""
 
-    def __init__(self) -> None:
+    def __init__(self, wanted: bool = True) -> None:
         self.folder: Path | None = None
-        self.reason = ""
+        self.reason = "" if wanted else "lindenmayer not run (--no-npm)"
+        if not wanted:
+            return
         node, npm = shutil.which("node"), shutil.which("npm")
         if not (node and npm):
             self.reason = "not run: node and npm are not both installed"
@@ -526,15 +528,14 @@ def main(argv: list[str] | None = None) -> int:
         if sys.stderr.isatty():
             print(f"... {text}", file=sys.stderr, flush=True)
 
-    npm = Lindenmayer() if not arguments.no_npm else None
+    npm = Lindenmayer(wanted=not arguments.no_npm)
     rows: list[Row] = []
     try:
         with tempfile.TemporaryDirectory(prefix="lsyspipe-bench-") as folder:
             for name, n in cases:
-                rows += run_case(name, n, arguments.repeat, npm or _NoNpm(), Path(folder), log)
+                rows += run_case(name, n, arguments.repeat, npm, Path(folder), log)
     finally:
-        if npm is not None:
-            npm.close()
+        npm.close()
     about = machine()
     print(
         f"lsyspipe benchmarks, {about['date']}: {about['platform']}, {about['cpus']} CPUs, "
@@ -542,24 +543,19 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(table(rows))
     print()
-    for line in checks(rows):
+    verdicts = checks(rows)
+    for line in verdicts:
         print(line)
     if arguments.json:
         arguments.json.parent.mkdir(parents=True, exist_ok=True)
         data = {
             "machine": about,
             "rows": [{**asdict(r), "ratio": r.ratio} for r in rows],
-            "checks": checks(rows),
+            "checks": verdicts,
         }
         arguments.json.write_text(json.dumps(data, indent=2) + "\n")
         print(f"\nwritten: {arguments.json}")
     return 0
-
-
-class _NoNpm(Lindenmayer):
-    def __init__(self) -> None:
-        self.folder = None
-        self.reason = "lindenmayer not run (--no-npm)"
 
 
 if __name__ == "__main__":

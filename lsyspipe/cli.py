@@ -230,7 +230,8 @@ def _expand(arguments: argparse.Namespace) -> int:
         print(json.dumps(pipeline.counts(spec, n, arguments.max_symbols)))
     else:
         word = pipeline.expand(spec, n, arguments.max_symbols)
-        sys.stdout.write(word.decode("ascii") + "\n")
+        text = word.decode("ascii") if isinstance(word, bytes) else word.text()
+        sys.stdout.write(text + "\n")
     return 0
 
 

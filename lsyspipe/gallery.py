@@ -138,11 +138,8 @@ def _render_one(file: str, staging: str) -> Entry:
 
 def _render_spec(spec: Spec, folder: Path) -> dict[str, Any]:
     depth = spec.iterations
-    program = turtle.program_for(spec)
     words = list(rewrite.iterate(spec, depth + 1))
-    drawings = [
-        turtle.run(program, w, spec.step_at(n), spec.heading.value) for n, w in enumerate(words)
-    ]
+    drawings = [turtle.interpret(spec, w, n) for n, w in enumerate(words)]
     rows = measure.measure_drawings(spec, words, drawings)
     drawing = drawings[depth]
     style = _gallery_style(spec)

@@ -4,6 +4,10 @@ The turtle's path is kept as its vertices, where it stood after each step, and t
 of the steps that drew: segment i runs from ``vertices[draws[i] - 1]`` to
 ``vertices[draws[i]]``. A curve of N segments costs N + 1 points, not 2N, and the
 ``(N, 2, 2)`` array of segments is built only when asked for.
+
+Drawings made with ABOP's drawing symbols carry more: each segment's width (a multiple of
+the style's stroke width) and colour (an index into the style's palette), and filled
+polygons; plain drawings leave these empty, and measurement never looks at them.
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ from functools import cached_property
 
 import numpy as np
 
-__all__ = ["GRID_OFFSET", "Bounds", "Geometry"]
+__all__ = ["GRID_OFFSET", "Bounds", "Geometry", "Polygon"]
 
 #: Where a fingerprint's grid cells begin, in cells. Drawings are full of coordinates that
 #: are exact halves, quarters, ... of their size; rounding those to the nearest cell would
@@ -45,9 +49,18 @@ class Bounds:
 
 
 @dataclass(frozen=True, eq=False)
+class Polygon:
+    """A filled polygon, ``points (K, 2)``, in colour ``color`` of the palette."""
+
+    points: np.ndarray
+    color: int = 0
+
+
+@dataclass(frozen=True, eq=False)
 class Geometry:
     """Drawn segments (``vertices`` and ``draws``, or :attr:`segments`), leaf points
-    ``(M, 2)``, and where the turtle started and ended (position and heading in degrees)."""
+    ``(M, 2)``, and where the turtle started and ended (position and heading in degrees);
+    per segment ``widths`` and ``colors`` where they vary, and ``polygons``."""
 
     vertices: np.ndarray
     draws: np.ndarray
@@ -56,6 +69,14 @@ class Geometry:
     end: tuple[float, float] = (0.0, 0.0)
     start_heading: float = 0.0
     end_heading: float = 0.0
+    widths: np.ndarray | None = None
+    colors: np.ndarray | None = None
+    polygons: tuple[Polygon, ...] = ()
+
+    @property
+    def styled(self) -> bool:
+        """Whether segments differ in width or colour, or there are polygons."""
+        return self.widths is not None or self.colors is not None or bool(self.polygons)
 
     @classmethod
     def from_segments(cls, segments: np.ndarray, leaves: np.ndarray | None = None) -> Geometry:
@@ -78,7 +99,7 @@ class Geometry:
 
     @property
     def is_empty(self) -> bool:
-        return self.segment_count == 0 and self.leaves.shape[0] == 0
+        return self.segment_count == 0 and self.leaves.shape[0] == 0 and not self.polygons
 
     @cached_property
     def _every_step_draws(self) -> bool:
@@ -128,7 +149,10 @@ class Geometry:
 
     def points(self) -> np.ndarray:
         """Every segment end point and leaf, ``(K, 2)``."""
-        return np.concatenate([self.starts, self.ends, self.leaves])
+        return np.concatenate([self.starts, self.ends, self.leaves, *self._polygon_points()])
+
+    def _polygon_points(self) -> list[np.ndarray]:
+        return [polygon.points for polygon in self.polygons]
 
     def bounds(self) -> Bounds | None:
         """The smallest axis-aligned box holding every drawn point; None if nothing is drawn."""
@@ -138,6 +162,7 @@ class Geometry:
             parts = [self.vertices, self.leaves]
         else:
             parts = [self.starts, self.ends, self.leaves]
+        parts += self._polygon_points()
         # Column by column: numpy reduces a strided column far faster than along axis 0.
         x = [p[:, 0] for p in parts if p.size]
         y = [p[:, 1] for p in parts if p.size]
@@ -194,9 +219,15 @@ class Geometry:
         if bounds is not None:
             origin = np.asarray([bounds.xmin, bounds.ymin])
             unit = bounds.size or 1.0
-            for points in (self.segments.reshape(-1, 2), self.leaves):
+            for points in (self.segments.reshape(-1, 2), self.leaves, *self._polygon_points()):
                 grid = np.floor((points - origin) / unit * 10**digits + GRID_OFFSET)
                 digest.update(grid.astype("<i8").tobytes())
+        if self.widths is not None:
+            digest.update(b"widths" + np.round(self.widths, digits).astype("<f8").tobytes())
+        if self.colors is not None:
+            digest.update(b"colors" + self.colors.astype("<i8").tobytes())
+        for polygon in self.polygons:
+            digest.update(f"polygon {len(polygon.points)} {polygon.color};".encode())
         return digest.hexdigest()
 
     def transformed(self, degrees: float, offset: tuple[float, float] = (0.0, 0.0)) -> Geometry:
@@ -218,4 +249,7 @@ class Geometry:
             (float(end[0]), float(end[1])),
             self.start_heading + degrees,
             self.end_heading + degrees,
+            self.widths,
+            self.colors,
+            tuple(Polygon(move(p.points), p.color) for p in self.polygons),
         )

@@ -16,7 +16,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from . import growth, rewrite, turtle
+from . import growth, pen, rewrite, turtle
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
 from .spec import Spec
@@ -178,22 +178,36 @@ def measure(
         depths = last + 2
     except ExpansionLimitError:
         depths = last + 1
+    streamable = spec.predictable and not pen.needs_pen(spec, turtle.actions_for(spec))
     program = turtle.program_for(spec)
     drawings = []
-    for n in range(depths):
-        if not spec.stochastic and growth.word_length(spec, n) > STREAM_ABOVE:
+    for n, word in enumerate(_words(spec, depths - 1, max_symbols)):
+        if streamable and growth.word_length(spec, n) > STREAM_ABOVE:
             drawings.append(follow(spec, n, program, max_symbols, progress))
             continue
-        word = rewrite.expand(spec, n, max_symbols)
-        geometry = turtle.run(program, word, spec.step_at(n), spec.heading.value)
+        if word is None:
+            word = rewrite.expand(spec, n, max_symbols)
+        geometry = turtle.interpret(spec, word, n)
         drawing = Drawing.of(len(word), geometry)
         # Keep the geometry only to fit dimensions: the rest is measured already.
         drawings.append(drawing if dimension else dataclasses.replace(drawing, geometry=None))
     return _rows(spec, drawings, dimension, last)
 
 
+def _words(spec: Spec, n: int, max_symbols: int) -> Iterator[rewrite.Word | None]:
+    """The words of iterations 0..n where each comes from the one before (specs with
+    context or parameters); None where :func:`rewrite.expand` makes it (or follows it)."""
+    if spec.general:
+        yield from rewrite.iterate(spec, n, max_symbols)
+    else:
+        yield from (None for _ in range(n + 1))
+
+
 def measure_drawings(
-    spec: Spec, words: Sequence[bytes], geometries: Sequence[Geometry], dimension: bool = False
+    spec: Spec,
+    words: Sequence[rewrite.Word],
+    geometries: Sequence[Geometry],
+    dimension: bool = False,
 ) -> list[Row]:
     """The rows of iterations 0..len(words) - 2 from their words and drawings (the last one
     only serves the length ratio of the one before)."""
@@ -206,8 +220,8 @@ def _rows(spec: Spec, drawings: Sequence[Drawing], dimension: bool, last: int) -
     for n in range(last + 1):
         d = drawings[n]
         following = drawings[n + 1] if n + 1 < len(drawings) else None
-        predicted = None if spec.stochastic else predicted_length_ratio(spec, n)
-        segments = None if spec.stochastic else drawn_segments(spec, n)
+        predicted = predicted_length_ratio(spec, n) if spec.predictable else None
+        segments = drawn_segments(spec, n) if spec.predictable else None
         first = rows[0].area if rows else d.area
         geometry = d.geometry if dimension else None
         rows.append(
@@ -337,6 +351,10 @@ def similarity_dimension(spec: Spec) -> SimilarityDimension:
     segment and its successor draws the same number N of segments."""
     if spec.stochastic:
         return SimilarityDimension(None, "stochastic rules have no single generator")
+    if spec.general:
+        return SimilarityDimension(
+            None, "rules with context or parameters have no single generator"
+        )
     if not 0 < spec.scale.value < 1:
         return SimilarityDimension(None, f"scale {spec.scale.text} does not shrink")
     program = turtle.program_for(spec)

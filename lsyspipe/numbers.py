@@ -12,6 +12,14 @@ Fraction(1, 3)
 Fraction(64, 1)
 >>> round(parse_number("log(4)/log(3)").value, 6)
 1.26186
+
+Parametric L-systems need conditions and fast arithmetic over module parameters:
+``parse_expression(text, variables, conditions=True)`` also admits comparisons and ``and``,
+``or``, ``not`` (``&&`` and ``||`` as ABOP writes them), and :meth:`Expression.compile` turns
+a checked expression into a float function of its variables, built once from the same tree.
+
+>>> parse_expression("l < 8 && w > 1", ("l", "w"), conditions=True).compile()(2.0, 3.0)
+True
 """
 
 from __future__ import annotations
@@ -22,12 +30,14 @@ import operator
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
+from typing import Any
 
 from .errors import ExpressionError
 
 __all__ = [
     "CONSTANTS",
     "FUNCTIONS",
+    "Compiled",
     "Expression",
     "Number",
     "Value",
@@ -36,6 +46,8 @@ __all__ = [
 ]
 
 Value = Fraction | float
+#: A compiled expression: its variables' values, in order, to a float (a bool for a condition).
+Compiled = Callable[..., float]
 
 #: The largest integer exponent evaluated exactly; beyond it an expression is refused, so that
 #: ``"9^9^9"`` cannot make a number with hundreds of millions of digits.
@@ -71,6 +83,14 @@ _BINARY: Mapping[type[ast.operator], Callable[[Value, Value], Value]] = {
     ast.Mult: operator.mul,
     ast.Div: operator.truediv,
 }
+_COMPARE: Mapping[type[ast.cmpop], Callable[[float, float], bool]] = {
+    ast.Lt: operator.lt,
+    ast.LtE: operator.le,
+    ast.Gt: operator.gt,
+    ast.GtE: operator.ge,
+    ast.Eq: operator.eq,
+    ast.NotEq: operator.ne,
+}
 
 
 @dataclass(frozen=True)
@@ -81,6 +101,25 @@ class Expression:
     variables: tuple[str, ...]
     tree: ast.expr = field(repr=False, compare=False)
     source: str = field(repr=False, compare=False)
+
+    def compile(self) -> Compiled:
+        """A function of the variables' values (positionally, in the order of
+        ``variables``) computing in floats; raises :class:`ExpressionError` on a division by
+        zero or a value out of a function's domain."""
+        slots = {name: i for i, name in enumerate(self.variables)}
+        function = _compile(self.tree, slots)
+        text = self.text
+
+        def evaluate(*values: float) -> float:
+            try:
+                result: float = function(values)
+                return result
+            except ZeroDivisionError:
+                raise ExpressionError(f"division by zero in {text!r}") from None
+            except (OverflowError, ValueError) as error:
+                raise ExpressionError(f"{text!r} cannot be evaluated: {error}") from None
+
+        return evaluate
 
     def evaluate(self, **values: int | Value) -> Value:
         """The value for the given variables: a Fraction where exact, a float otherwise."""
@@ -108,18 +147,23 @@ class Number:
         return self.value
 
 
-def parse_expression(text: str, variables: tuple[str, ...] = ()) -> Expression:
-    """Parse and check ``text``; raise :class:`ExpressionError` saying what is not allowed."""
+def parse_expression(
+    text: str, variables: tuple[str, ...] = (), conditions: bool = False
+) -> Expression:
+    """Parse and check ``text``; raise :class:`ExpressionError` saying what is not allowed.
+    With ``conditions``, comparisons and ``and``/``or``/``not`` are allowed too."""
     if len(text) > MAX_TEXT:
         raise ExpressionError(f"expression longer than {MAX_TEXT} characters")
     # "^" is written for powers, as mathematicians do; "**" gives it the right precedence
     # and associativity (2^3^2 == 2^9).
     source = text.strip().replace("^", "**")
+    if conditions:
+        source = source.replace("&&", " and ").replace("||", " or ")
     try:
         tree = ast.parse(source, mode="eval").body
     except SyntaxError:
         raise ExpressionError(f"{text!r} is not a valid expression") from None
-    _check(tree, source, text, variables)
+    _check(tree, source, text, variables, conditions)
     return Expression(text=text, variables=variables, tree=tree, source=source)
 
 
@@ -141,8 +185,14 @@ def parse_number(raw: int | float | str) -> Number:
     return Number(raw, value, None)
 
 
-def _check(node: ast.expr, source: str, text: str, variables: tuple[str, ...]) -> None:
+def _check(
+    node: ast.expr, source: str, text: str, variables: tuple[str, ...], conditions: bool = False
+) -> None:
     """Refuse every node outside the whitelist, naming it; ``text`` is what the user wrote."""
+
+    def check(child: ast.expr) -> None:
+        _check(child, source, text, variables, conditions)
+
     match node:
         case ast.Constant(value=value) if type(value) in (int, float):
             return
@@ -154,16 +204,26 @@ def _check(node: ast.expr, source: str, text: str, variables: tuple[str, ...]) -
                 f"unknown name {name!r} in {text!r} (names allowed: {', '.join(allowed)})"
             )
         case ast.UnaryOp(op=ast.UAdd() | ast.USub(), operand=operand):
-            _check(operand, source, text, variables)
+            check(operand)
         case ast.BinOp(
             op=ast.Add() | ast.Sub() | ast.Mult() | ast.Div() | ast.Pow(), left=left, right=right
         ):
-            _check(left, source, text, variables)
-            _check(right, source, text, variables)
+            check(left)
+            check(right)
         case ast.Call(func=ast.Name(id=name), args=[arg], keywords=[]) if name in FUNCTIONS:
-            _check(arg, source, text, variables)
+            check(arg)
         case ast.Call(func=ast.Name(id=name)) if name in FUNCTIONS:
             raise ExpressionError(f"{name}() takes exactly one argument, in {text!r}")
+        case ast.Compare(left=left, ops=ops, comparators=rest) if conditions and all(
+            type(op) in _COMPARE for op in ops
+        ):
+            for child in (left, *rest):
+                check(child)
+        case ast.BoolOp(values=values) if conditions:
+            for child in values:
+                check(child)
+        case ast.UnaryOp(op=ast.Not(), operand=operand) if conditions:
+            check(operand)
         case ast.Call():
             raise ExpressionError(
                 f"unknown function in {text!r} (functions allowed: {', '.join(sorted(FUNCTIONS))})"
@@ -209,3 +269,56 @@ def _power(base: Value, exponent: Value, text: str) -> Value:
     if base < 0:
         raise ExpressionError("a negative number to a fractional power has no real value")
     return math.pow(float(base), float(exponent))
+
+
+def _compile(node: ast.expr, slots: Mapping[str, int]) -> Callable[[tuple[float, ...]], Any]:
+    """A closure evaluating a checked tree in floats, from the variables' values."""
+    match node:
+        case ast.Constant(value=int() | float() as value):
+            constant = float(value)
+            return lambda values: constant
+        case ast.Name(id=name) if name in slots:
+            slot = slots[name]
+            return lambda values: values[slot]
+        case ast.Name(id=name):
+            constant = CONSTANTS[name]
+            return lambda values: constant
+        case ast.UnaryOp(op=ast.USub(), operand=operand):
+            inner = _compile(operand, slots)
+            return lambda values: -inner(values)
+        case ast.UnaryOp(op=ast.Not(), operand=operand):
+            inner = _compile(operand, slots)
+            return lambda values: not inner(values)
+        case ast.UnaryOp(operand=operand):
+            return _compile(operand, slots)
+        case ast.BinOp(op=ast.Pow(), left=left, right=right):
+            base, exponent = _compile(left, slots), _compile(right, slots)
+            return lambda values: _float_power(base(values), exponent(values))
+        case ast.BinOp(op=op, left=left, right=right):
+            apply, a, b = _BINARY[type(op)], _compile(left, slots), _compile(right, slots)
+            return lambda values: apply(a(values), b(values))
+        case ast.Call(func=ast.Name(id=name), args=[arg]):
+            function, inner = FUNCTIONS[name], _compile(arg, slots)
+            return lambda values: float(function(inner(values)))
+        case ast.Compare(left=left, ops=ops, comparators=rest):
+            terms = [_compile(child, slots) for child in (left, *rest)]
+            tests = [_COMPARE[type(op)] for op in ops]
+
+            def compare(values: tuple[float, ...]) -> bool:
+                held = [term(values) for term in terms]
+                return all(t(a, b) for t, a, b in zip(tests, held, held[1:], strict=False))
+
+            return compare
+        case ast.BoolOp(op=ast.And(), values=children):
+            parts = [_compile(child, slots) for child in children]
+            return lambda values: all(part(values) for part in parts)
+        case ast.BoolOp(values=children):
+            parts = [_compile(child, slots) for child in children]
+            return lambda values: any(part(values) for part in parts)
+    raise ExpressionError(f"cannot compile {ast.dump(node)}")  # unreachable after _check
+
+
+def _float_power(base: float, exponent: float) -> float:
+    if base < 0 and not float(exponent).is_integer():
+        raise ValueError("a negative number to a fractional power has no real value")
+    return math.pow(base, exponent)

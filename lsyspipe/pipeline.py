@@ -74,7 +74,7 @@ def validate(paths: Iterable[str | Path] = (DEFAULT_SPECS,)) -> Validation:
     return Validation(tuple(specs), tuple(problems), len(files), tuple(failed))
 
 
-def expand(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> bytes:
+def expand(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> rewrite.Word:
     """The word after ``n`` iterations (refused past ``max_symbols``)."""
     return rewrite.expand(spec, n, max_symbols)
 
@@ -82,12 +82,14 @@ def expand(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -
 def counts(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:
     """How many of each symbol the word after ``n`` iterations holds.
 
-    Deterministic systems are answered exactly by the growth matrix, without expanding, for
-    any n; stochastic ones count the expanded word.
+    Deterministic context-free systems are answered exactly by the growth matrix, without
+    expanding, for any n; the others count the expanded word (modules by their symbol).
     """
-    if not spec.stochastic:
+    if spec.predictable:
         return {s: c for s, c in growth.symbol_counts(spec, n).items() if c}
-    return dict(sorted(Counter(expand(spec, n, max_symbols).decode("ascii")).items()))
+    word = expand(spec, n, max_symbols)
+    symbols = word.decode("ascii") if isinstance(word, bytes) else word.symbols
+    return dict(sorted(Counter(symbols).items()))
 
 
 def draw(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> Geometry:

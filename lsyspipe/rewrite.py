@@ -11,8 +11,16 @@ chosen for the symbol at position i of iteration k depends only on (seed, k, i) 
 fixed integer hash (SplitMix64), so the same spec gives the same word on every machine and
 Python version.
 
+Context-sensitive and parametric rules (:mod:`lsyspipe.modules`) are applied module by
+module, left to right: a context rule is tried before a context-free one, then file order;
+the first whose context, arity and condition hold is applied; stochastic choices use the
+same (seed, k, i) numbers. Their words are ``bytes`` again when the spec has no parameters,
+a :class:`~lsyspipe.modules.ModuleWord` when it has.
+
 Before any work the growth matrix predicts the size (for stochastic rules, an upper bound)
-and :class:`~lsyspipe.errors.ExpansionLimitError` refuses a word over the budget.
+and :class:`~lsyspipe.errors.ExpansionLimitError` refuses a word over the budget. Rules
+with contexts or conditions need not apply, so their bound is checked one iteration ahead,
+from the word in hand: a condition that stops growth is never refused for what it stops.
 """
 
 from __future__ import annotations
@@ -23,6 +31,7 @@ import numpy as np
 
 from .errors import ExpansionLimitError
 from .growth import max_word_length, word_length
+from .modules import ModuleWord, Production, match_left, match_right, partners
 from .spec import Rule, Spec
 
 __all__ = [
@@ -35,6 +44,9 @@ __all__ = [
     "iterate",
 ]
 
+#: What :func:`expand` gives: bytes, or modules with parameters for a parametric spec.
+Word = bytes | ModuleWord
+
 DEFAULT_MAX_SYMBOLS = 200_000_000
 #: Symbols per piece of :func:`expand_chunks`.
 DEFAULT_CHUNK = 1 << 22
@@ -46,7 +58,10 @@ _MASK = (1 << 64) - 1
 
 
 def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> int:
-    """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``."""
+    """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``.
+    Specs with context or parameters are checked as they expand instead (returns 0)."""
+    if spec.general:
+        return 0
     longest, where = max_word_length(spec, n, stop_above=max_symbols)
     if longest <= max_symbols:
         return longest
@@ -61,10 +76,12 @@ def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> 
     )
 
 
-def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> bytes:
+def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Word:
     """The word of ``spec`` after ``n`` iterations."""
     if n < 0:
         raise ValueError("n must be at least 0")
+    if spec.general:
+        return _general(spec, _expand_modules(spec, n, max_symbols))
     check_budget(spec, n, max_symbols)
     axiom = spec.axiom.encode("ascii")
     if spec.stochastic:
@@ -72,8 +89,16 @@ def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> bytes:
     return expand_word(axiom, {s: r.successors[0] for s, r in spec.rules.items()}, n)
 
 
-def iterate(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Iterator[bytes]:
+def iterate(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Iterator[Word]:
     """The words of iterations ``0..n`` in order (stochastic words as :func:`expand` gives)."""
+    if spec.general:  # each word from the one before
+        assert spec.axiom_word is not None
+        word = spec.axiom_word
+        yield _general(spec, word)
+        for k in range(1, n + 1):
+            word = _rewrite_modules(spec, word, k, max_symbols)
+            yield _general(spec, word)
+        return
     check_budget(spec, n, max_symbols)
     for k in range(n + 1):
         yield expand(spec, k, max_symbols)
@@ -115,8 +140,8 @@ def expand_chunks(
     successor's symbols after k - 1. The walk goes down that tree until a subtree's word is
     at most ``chunk`` long, which it joins (and remembers: the same few subtrees recur).
     """
-    if spec.stochastic:
-        raise ValueError("stochastic words depend on every position: expand them whole")
+    if spec.stochastic or spec.general:
+        raise ValueError("only deterministic context-free words are expanded in pieces")
     if n < 0:
         raise ValueError("n must be at least 0")
     check_budget(spec, n, max_symbols)
@@ -161,6 +186,108 @@ def _subtree_sizes(rules: Mapping[int, bytes], n: int) -> list[dict[int, int]]:
         below = sizes[-1]
         sizes.append({s: sum(below.get(c, 1) for c in successor) for s, successor in rules.items()})
     return sizes
+
+
+def _general(spec: Spec, word: ModuleWord) -> Word:
+    return word if spec.parametric else word.symbols.encode("ascii")
+
+
+def _expand_modules(spec: Spec, n: int, max_symbols: int) -> ModuleWord:
+    assert spec.axiom_word is not None
+    word = spec.axiom_word
+    for k in range(1, n + 1):
+        word = _rewrite_modules(spec, word, k, max_symbols)
+    return word
+
+
+def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> ModuleWord:
+    """Iteration ``k``: every module of ``word`` rewritten by the first production that
+    applies to it (see the module's docstring), or kept."""
+    table = _productions_by_symbol(spec.productions)
+    bound = sum(
+        max([1, *(len(s) for p in table.get(c, ()) for s in p.successors)]) for c in word.symbols
+    )
+    if bound > max_symbols:
+        raise ExpansionLimitError(
+            f"{spec.name}: the word at n={k} could have up to {bound:,} symbols (its "
+            f"{len(word):,} modules at n={k - 1}, each rewritten by its longest rule), over "
+            f"the budget of {max_symbols:,}; lower -n or raise --max-symbols",
+            predicted=bound,
+            budget=max_symbols,
+        )
+    symbols, args, ignore = word.symbols, word.args, spec.ignore
+    context = any(p.has_context for p in spec.productions)
+    partner = partners(symbols) if context else []
+    chance = (
+        _uniform(spec.seed, k, np.arange(len(symbols), dtype=np.uint64)).tolist()
+        if spec.stochastic
+        else []
+    )
+    out_symbols: list[str] = []
+    out_args: list[tuple[float, ...]] = []
+    for i, symbol in enumerate(symbols):
+        for production in table.get(symbol, ()):
+            values = _bind(production, symbols, args, partner, i, ignore)
+            if values is None:
+                continue
+            choice = 0
+            if production.stochastic:
+                weights = np.asarray(production.weights)
+                bounds = np.cumsum(weights)[:-1] / weights.sum()
+                choice = int(np.searchsorted(bounds, chance[i], side="right"))
+            for template in production.successors[choice]:
+                out_symbols.append(template.symbol)
+                out_args.append(tuple(f(*values) for f in template.args))
+            break
+        else:
+            out_symbols.append(symbol)
+            out_args.append(args[i])
+    return ModuleWord("".join(out_symbols), tuple(out_args))
+
+
+def _productions_by_symbol(productions: tuple[Production, ...]) -> dict[str, list[Production]]:
+    table: dict[str, list[Production]] = {}
+    for production in productions:
+        table.setdefault(production.strict.symbol, []).append(production)
+    return table
+
+
+def _bind(
+    production: Production,
+    symbols: str,
+    args: tuple[tuple[float, ...], ...],
+    partner: list[int],
+    i: int,
+    ignore: str,
+) -> list[float] | None:
+    """The values of the production's parameters where it applies at ``i``, else None."""
+    if len(args[i]) != len(production.strict.params):
+        return None
+    left: list[int] = []
+    right: list[int] = []
+    if production.left:
+        found = match_left(symbols, partner, i, production.left, ignore)
+        if found is None:
+            return None
+        left = found[::-1]
+    if production.right:
+        found = match_right(symbols, partner, i, production.right, ignore)
+        if found is None:
+            return None
+        right = found
+    patterns = [
+        *production.left,
+        production.strict,
+        *(p for p in production.right if p.symbol not in "[]"),
+    ]
+    values: list[float] = []
+    for at, pattern in zip([*left, i, *right], patterns, strict=True):
+        if len(args[at]) != len(pattern.params):
+            return None
+        values += args[at]
+    if production.condition is not None and not production.condition(*values):
+        return None
+    return values
 
 
 def _expand_stochastic(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:

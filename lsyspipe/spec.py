@@ -6,8 +6,8 @@ Three passes, each reporting *every* mistake it finds, located at a line and col
    10^9 strings when walked), tags other than the plain YAML types, duplicate keys and keys that
    are not strings, and files over :data:`MAX_FILE_BYTES`;
 2. the JSON Schema in ``schemas/lsystem.schema.json`` (the one source of truth of the format);
-3. what a schema cannot say: one-character ASCII symbols, numeric expressions, the file stem
-   equal to ``name``.
+3. what a schema cannot say: one-character ASCII symbols, numeric expressions, rule keys
+   with contexts and parameters (:mod:`lsyspipe.modules`), the file stem equal to ``name``.
 
 Typed objects are built only once all three passes found nothing.
 """
@@ -18,7 +18,7 @@ import json
 import types
 import unicodedata
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import cache
 from importlib import resources
 from pathlib import Path
@@ -28,6 +28,16 @@ import jsonschema
 import yaml
 
 from .errors import ExpressionError, Problem, SpecSyntaxError, SpecValidationError
+from .modules import (
+    ModuleWord,
+    Pattern,
+    Production,
+    Template,
+    is_parametric,
+    parse_modules,
+    parse_predecessor,
+    parse_successor,
+)
 from .numbers import Expression, Number, parse_expression, parse_number
 
 __all__ = [
@@ -46,7 +56,27 @@ __all__ = [
 
 MAX_FILE_BYTES = 1 << 20
 
-PRIMITIVE_ACTIONS = ("draw", "move", "left", "right", "reverse", "push", "pop", "leaf", "turn")
+#: Primitives written as a name; ``width`` sets the width to a module's argument, or
+#: multiplies it by ``render.width_factor`` without one.
+NAMED_ACTIONS = (
+    "draw",
+    "move",
+    "left",
+    "right",
+    "reverse",
+    "push",
+    "pop",
+    "leaf",
+    "width",
+    "next_color",
+    "begin_polygon",
+    "vertex",
+    "end_polygon",
+    "cut",
+)
+#: Primitives written as ``{kind: number}``.
+VALUED_ACTIONS = ("turn", "scale_step", "width", "scale_width", "color", "color_shift")
+PRIMITIVE_ACTIONS = tuple(dict.fromkeys((*NAMED_ACTIONS, *VALUED_ACTIONS)))
 
 # Tags a plain YAML document resolves to; anything else (``!!python/object``, ``!custom``,
 # ``!!binary``) is refused rather than constructed.
@@ -58,12 +88,21 @@ _PLAIN_TAGS = {
 Path_ = tuple[str | int, ...]
 
 
+def _frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
+    return types.MappingProxyType(dict(items or {}))
+
+
 @dataclass(frozen=True)
 class Action:
-    """One turtle primitive: a ``kind`` of :data:`PRIMITIVE_ACTIONS`; ``degrees`` for ``turn``."""
+    """One turtle primitive: a ``kind`` of :data:`PRIMITIVE_ACTIONS`, and the number of the
+    ``{kind: number}`` forms (degrees for ``turn``)."""
 
     kind: str
-    degrees: Number | None = None
+    value: Number | None = None
+
+    @property
+    def degrees(self) -> Number | None:
+        return self.value
 
 
 @dataclass(frozen=True)
@@ -89,6 +128,13 @@ class Style:
     size: int = 1024
     leaf_color: str = "#2a9d8f"
     leaf_size: float = 3.0
+    palette: tuple[str, ...] = ()
+    width_factor: float = 0.5**0.5
+
+    @property
+    def colors(self) -> tuple[str, ...]:
+        """The colours a drawing's colour indices count through (the stroke alone by default)."""
+        return self.palette or (self.stroke,)
 
 
 @dataclass(frozen=True)
@@ -105,14 +151,11 @@ class Expectations:
 
     length_ratio: Number | None = None
     segments: Expression | None = None
+    segments_at: Mapping[int, int] = field(default_factory=lambda: types.MappingProxyType({}))
     similarity_dimension: Number | None = None
     box_dimension: BoxDimension | None = None
     closed: bool | None = None
     area_ratio: Number | None = None
-
-
-def _frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
-    return types.MappingProxyType(dict(items or {}))
 
 
 @dataclass(frozen=True)
@@ -134,6 +177,10 @@ class Spec:
     style: Style = field(default_factory=Style)
     expect: Expectations = field(default_factory=Expectations)
     source: str | None = None
+    productions: tuple[Production, ...] = ()
+    ignore: str = ""
+    parametric: bool = False
+    axiom_word: ModuleWord | None = None
 
     @property
     def display_title(self) -> str:
@@ -141,7 +188,31 @@ class Spec:
 
     @property
     def stochastic(self) -> bool:
-        return any(rule.stochastic for rule in self.rules.values())
+        return any(rule.stochastic for rule in self.rules.values()) or any(
+            p.stochastic for p in self.productions
+        )
+
+    @property
+    def general(self) -> bool:
+        """Whether the spec has context-sensitive or parametric rules: then ``productions``
+        holds every rule (context rules first) and words are rewritten module by module."""
+        return self.parametric or bool(self.productions)
+
+    @property
+    def predictable(self) -> bool:
+        """Whether the growth matrix gives its counts exactly: deterministic and context-free,
+        without parameters."""
+        return not self.general and not self.stochastic
+
+    def symbols(self) -> str:
+        """Every symbol the axiom and the rules can produce, sorted, without repeats."""
+        found = set(self.axiom if self.axiom_word is None else self.axiom_word.symbols)
+        for rule in self.rules.values():
+            found |= {rule.symbol, *"".join(rule.successors)}
+        for production in self.productions:
+            found.add(production.strict.symbol)
+            found |= {t.symbol for successor in production.successors for t in successor}
+        return "".join(sorted(found))
 
     def step_at(self, n: int) -> float:
         """The step length used to draw iteration ``n``: ``step * scale**n``."""
@@ -408,10 +479,10 @@ class _Builder:
             self.fail(
                 ("name",), f"{name!r} differs from the file name {self.stem!r}: they must be equal"
             )
-        axiom = self.word(data.get("axiom"), ("axiom",))
-        if axiom == "" and data["axiom"]:  # the schema reports an empty string itself
-            self.fail(("axiom",), "the axiom has no symbols, only white space")
-        rules = self.rules(data.get("rules"))
+        parametric = _written_with_parameters(data)
+        axiom, axiom_word = self.axiom(data.get("axiom"), parametric)
+        ignore = self.ignore(data.get("ignore", ""))
+        found = self.rules(data.get("rules"), parametric)
         numbers = {
             key: self.number(data.get(key, default), (key,))
             for key, default in (("angle", 90), ("heading", 0), ("step", 1), ("scale", 1))
@@ -425,8 +496,11 @@ class _Builder:
         expect = self.expectations(data.get("expect"))
         if not self.typed or self.problems or not isinstance(name, str) or axiom is None:
             return None
-        if rules is None:
+        if found is None or ignore is None:
             return None
+        rules, productions = found
+        if (productions or parametric) and axiom_word is None:
+            axiom_word = ModuleWord(axiom, ((),) * len(axiom))
         if actions is None or style is None or expect is None or None in numbers.values():
             return None
         return Spec(
@@ -445,7 +519,47 @@ class _Builder:
             style=style,
             expect=expect,
             source=self.document.file,
+            productions=tuple(productions),
+            ignore=ignore,
+            parametric=parametric,
+            axiom_word=axiom_word,
         )
+
+    def axiom(self, raw: Any, parametric: bool) -> tuple[str | None, ModuleWord | None]:
+        """The axiom's symbols, and its modules with their values in a parametric spec."""
+        path = ("axiom",)
+        if not isinstance(raw, str):
+            return None, None
+        if not parametric:
+            axiom = self.word(raw, path)
+            if axiom == "" and raw:  # the schema reports an empty string itself
+                self.fail(path, "the axiom has no symbols, only white space")
+            return axiom, None
+        try:
+            modules = parse_modules(raw)
+            args = tuple(tuple(parse_number(a).value for a in values) for _, values in modules)
+        except ExpressionError as error:
+            self.fail(path, str(error))
+            return None, None
+        if not modules:
+            self.fail(path, "the axiom has no symbols, only white space")
+            return None, None
+        symbols = "".join(symbol for symbol, _ in modules)
+        return symbols, ModuleWord(symbols, args)
+
+    def ignore(self, raw: Any) -> str | None:
+        if not isinstance(raw, str):
+            return None
+        symbols = self.word(raw, ("ignore",))
+        if symbols is None:
+            return None
+        if set(symbols) & set("[]()"):
+            self.fail(
+                ("ignore",),
+                "brackets and parentheses give a word its shape: they cannot be ignored",
+            )
+            return None
+        return "".join(dict.fromkeys(symbols))
 
     def word(self, raw: Any, path: Path_) -> str | None:
         """The symbols of ``raw`` with white space removed, or None after a problem."""
@@ -475,36 +589,119 @@ class _Builder:
                 self.fail(path, f"{what} key must be a single symbol, not {key!r}", key=True)
         return None
 
-    def rules(self, raw: Any) -> dict[str, Rule] | None:
+    def rules(self, raw: Any, parametric: bool) -> tuple[dict[str, Rule], list[Production]] | None:
+        """The context-free rules and, where any rule has a context or the spec parameters,
+        every rule as a :class:`~lsyspipe.modules.Production` (context rules first)."""
         if not isinstance(raw, dict):
             return None
         rules: dict[str, Rule] = {}
+        productions: list[Production] = []
         ok = True
         for key, value in raw.items():
             path = ("rules", key)
-            symbol = self.symbol(key, path, "a rule's")
-            if symbol is not None and symbol in rules:
-                self.fail(path, f"a second rule for the symbol {symbol!r}", key=True)
-                symbol = None
-            if isinstance(value, str):
-                choices = [(self.word(value, path), 1.0)]
-            elif isinstance(value, list) and self.typed:
-                choices = [
-                    (self.word(c.get("successor"), (*path, i, "successor")), c.get("weight", 1.0))
-                    for i, c in enumerate(value)
-                    if isinstance(c, dict)
-                ]
-            else:
-                choices = [(None, 1.0)]
-            if symbol is None or any(word is None for word, _ in choices):
+            production = self.predecessor(key, path, parametric)
+            choices = self.successor_texts(value, path)
+            if production is None or choices is None:
                 ok = False
                 continue
-            rules[symbol] = Rule(
-                symbol,
-                tuple(word for word, _ in choices if word is not None),
-                tuple(float(weight) for _, weight in choices),
-            )
-        return rules if ok else None
+            successors = [
+                self.successor(text, where, production.variables, parametric)
+                for text, where, _ in choices
+            ]
+            if any(successor is None for successor in successors):
+                ok = False
+                continue
+            weights = tuple(weight for _, _, weight in choices)
+            if parametric or production.has_context:
+                templates = tuple(
+                    tuple(map(Template, t)) if isinstance(t, str) else t
+                    for t in successors
+                    if t is not None
+                )
+                productions.append(replace(production, successors=templates, weights=weights))
+                continue
+            symbol = production.strict.symbol
+            if symbol in rules:
+                self.fail(path, f"a second rule for the symbol {symbol!r}", key=True)
+                ok = False
+                continue
+            words = tuple(t for t in successors if isinstance(t, str))
+            rules[symbol] = Rule(symbol, words, weights)
+        if not ok:
+            return None
+        if productions and not parametric:  # the context-free rules join them, as productions
+            for rule in rules.values():
+                productions.append(
+                    Production(
+                        key=rule.symbol,
+                        strict=Pattern(rule.symbol),
+                        successors=tuple(tuple(map(Template, w)) for w in rule.successors),
+                        weights=rule.weights,
+                    )
+                )
+        productions.sort(key=lambda p: not p.has_context)  # stable: file order within each
+        return (rules, productions) if self.conflicts(productions) else None
+
+    def predecessor(self, key: str, path: Path_, parametric: bool) -> Production | None:
+        compact = "".join(key.split())
+        if not parametric and len(compact) > 1 and not set(compact) & set("<>"):
+            self.fail(path, f"a rule's key must be a single symbol, not {key!r}", key=True)
+            return None
+        try:
+            production = parse_predecessor(key, parametric)
+        except ExpressionError as error:
+            self.fail(path, str(error), key=True)
+            return None
+        symbols = "".join(p.symbol for p in (*production.left, production.strict))
+        symbols += "".join(p.symbol for p in production.right)
+        if self.word(symbols, path) is None:
+            return None
+        return production
+
+    def successor_texts(self, value: Any, path: Path_) -> list[tuple[str, Path_, float]] | None:
+        """Each successor's text, where it is written, and its weight."""
+        if isinstance(value, str):
+            return [(value, path, 1.0)]
+        if isinstance(value, list) and self.typed:
+            choices = [
+                (c.get("successor"), (*path, i, "successor"), float(c.get("weight", 1.0)))
+                for i, c in enumerate(value)
+                if isinstance(c, dict)
+            ]
+            if all(isinstance(text, str) for text, _, _ in choices):
+                return choices  # type: ignore[return-value]
+        return None
+
+    def successor(
+        self, text: str, path: Path_, variables: tuple[str, ...], parametric: bool
+    ) -> str | tuple[Template, ...] | None:
+        """A successor: its symbols, or as templates in a parametric spec."""
+        if not parametric:
+            return self.word(text, path)
+        try:
+            return parse_successor(text, variables)
+        except ExpressionError as error:
+            self.fail(path, str(error))
+            return None
+
+    def conflicts(self, productions: list[Production]) -> bool:
+        """Refuse two rules that would both apply somewhere, where neither has a condition
+        and no order between them is defined (a context rule over a context-free one is)."""
+        ok = True
+        for k, later in enumerate(productions):
+            for earlier in productions[:k]:
+                if _overlap(earlier, later):
+                    line = self.document.locate(("rules", earlier.key), key=True)[0]
+                    self.fail(
+                        ("rules", later.key),
+                        f"applies wherever the rule {earlier.key!r} (line {line}) does: "
+                        "give one of them a different context"
+                        + (" or a condition" if later.strict.params else ""),
+                        key=True,
+                    )
+                    ok = False
+                    break
+        return ok
 
     def number(self, raw: Any, path: Path_) -> Number | None:
         if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
@@ -539,9 +736,17 @@ class _Builder:
     def action(self, raw: Any, path: Path_) -> Action | None:
         if isinstance(raw, str):
             return Action(raw)
-        if isinstance(raw, dict) and "turn" in raw:
-            degrees = self.number(raw["turn"], (*path, "turn"))
-            return None if degrees is None else Action("turn", degrees)
+        if isinstance(raw, dict) and len(raw) == 1:
+            ((kind, given),) = raw.items()
+            value = self.number(given, (*path, kind))
+            if value is None:
+                return None
+            if kind in ("color", "color_shift") and (
+                value.exact is None or value.exact.denominator != 1
+            ):
+                self.fail((*path, kind), f"{value.text} is not a whole number of colours")
+                return None
+            return Action(kind, value)
         return None
 
     def style(self, raw: Any) -> Style | None:
@@ -556,7 +761,17 @@ class _Builder:
             size=raw.get("size", Style.size),
             leaf_color=raw.get("leaf_color", Style.leaf_color),
             leaf_size=float(raw.get("leaf_size", Style.leaf_size)),
+            palette=tuple(raw.get("palette", ())),
+            width_factor=self.positive(raw, "width_factor", Style.width_factor),
         )
+
+    def positive(self, raw: dict[str, Any], key: str, default: float) -> float:
+        if key not in raw:
+            return default
+        value = self.number(raw[key], ("render", key))
+        if value is not None and value.value <= 0:
+            self.fail(("render", key), f"{value.text} must be greater than 0")
+        return default if value is None else value.value
 
     def expectations(self, raw: Any) -> Expectations | None:
         if raw is None:
@@ -569,7 +784,10 @@ class _Builder:
             if key in raw
         }
         segments = None
-        if "segments" in raw:
+        segments_at: dict[int, int] = {}
+        if isinstance(raw.get("segments"), dict):
+            segments_at = {int(k): v for k, v in raw["segments"].items()}
+        elif "segments" in raw:
             try:
                 segments = parse_expression(str(raw["segments"]), variables=("n",))
                 segments.evaluate(n=0)
@@ -598,8 +816,43 @@ class _Builder:
         return Expectations(
             length_ratio=numbers.get("length_ratio"),
             segments=segments,
+            segments_at=types.MappingProxyType(segments_at),
             similarity_dimension=numbers.get("similarity_dimension"),
             box_dimension=box,
             closed=raw.get("closed"),
             area_ratio=numbers.get("area_ratio"),
         )
+
+
+def _written_with_parameters(data: dict[str, Any]) -> bool:
+    """Whether the axiom or a rule is written with parameters, ``A(1, 10)``: then ( ) and ,
+    are notation, not symbols."""
+    texts = [data.get("axiom")]
+    rules = data.get("rules")
+    if isinstance(rules, dict):
+        texts += list(rules)
+        for value in rules.values():
+            texts += [value] if isinstance(value, str) else []
+            texts += (
+                [c.get("successor") for c in value if isinstance(c, dict)]
+                if isinstance(value, list)
+                else []
+            )
+    return any(isinstance(t, str) and is_parametric(t) for t in texts)
+
+
+def _overlap(a: Production, b: Production) -> bool:
+    """Whether two unconditional productions could both match one module."""
+    if a.strict.symbol != b.strict.symbol or len(a.strict.params) != len(b.strict.params):
+        return False
+    if a.condition is not None or b.condition is not None or a.has_context != b.has_context:
+        return False
+
+    def prefix(x: str, y: str) -> bool:
+        return x.startswith(y) or y.startswith(x)
+
+    left = prefix(
+        "".join(p.symbol for p in reversed(a.left)), "".join(p.symbol for p in reversed(b.left))
+    )
+    right = prefix("".join(p.symbol for p in a.right), "".join(p.symbol for p in b.right))
+    return left and right

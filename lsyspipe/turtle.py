@@ -27,6 +27,10 @@ bytes, which wrap around by themselves.
 :func:`trace` follows a word from any :class:`State`, stack included, and returns the state
 it ends in, so a word too long to hold can be followed in pieces (as
 :func:`lsyspipe.measure.follow` does).
+
+Words with parameters, or whose symbols stand for ABOP's drawing state (width, colour,
+polygons, step scaling), are drawn by :mod:`lsyspipe.pen` instead; :func:`interpret`
+chooses.
 """
 
 from __future__ import annotations
@@ -39,17 +43,21 @@ from functools import cached_property
 
 import numpy as np
 
+from . import pen
 from .errors import InterpretError
 from .geometry import Geometry
+from .modules import ModuleWord
 from .spec import Action, Spec
 
 __all__ = [
     "DEFAULT_ACTIONS",
     "Program",
     "State",
+    "actions_for",
     "interpret",
     "program_for",
     "run",
+    "segments_in",
     "trace",
 ]
 
@@ -68,6 +76,12 @@ DEFAULT_ACTIONS: Mapping[str, tuple[Action, ...]] = {
     "|": (Action("reverse"),),
     "[": (Action("push"),),
     "]": (Action("pop"),),
+    "!": (Action("width"),),
+    "'": (Action("next_color"),),
+    "{": (Action("begin_polygon"),),
+    ".": (Action("vertex"),),
+    "}": (Action("end_polygon"),),
+    "%": (Action("cut"),),
 }
 
 #: Whole-number headings are used up to this many directions in a full turn.
@@ -102,12 +116,6 @@ class Program:
     def draws(self, symbol: str) -> int:
         """How many segments one ``symbol`` draws."""
         return sum(1 for i in self.symbols[ord(symbol)] if self.kinds[i] == DRAW)
-
-    def segments_in(self, word: bytes) -> int:
-        """How many segments ``word`` draws, counted without drawing it."""
-        tally = np.bincount(np.frombuffer(word, dtype=np.uint8), minlength=256)
-        draws = np.asarray([self.draws(chr(b)) for b in range(256)], dtype=np.int64)
-        return int(tally @ draws)
 
     def operations(self, word: bytes) -> bytes:
         """The operation ids of ``word``, in order."""
@@ -183,9 +191,19 @@ def _table(values: np.ndarray) -> bytes:
     return table.tobytes()
 
 
+def actions_for(spec: Spec) -> dict[str, tuple[Action, ...]]:
+    """What each symbol of ``spec`` does: the default actions with its ``actions`` applied."""
+    return {**DEFAULT_ACTIONS, **spec.actions}
+
+
 def program_for(spec: Spec) -> Program:
-    """The turtle program of ``spec``: the default actions with its ``actions`` applied."""
-    actions = {**DEFAULT_ACTIONS, **spec.actions}
+    """The turtle program of ``spec``: the default actions with its ``actions`` applied.
+    Symbols standing for a style action are left out: words that use them go to the pen."""
+    actions = {
+        symbol: program
+        for symbol, program in actions_for(spec).items()
+        if not any(a.kind in pen.STYLE_ACTIONS for a in program)
+    }
     ids: dict[tuple[int, float], int] = {}
     exact: list[Fraction | None] = [Fraction(180), spec.heading.exact]
     symbols = [b""] * 256
@@ -247,7 +265,7 @@ def _unit(angles: Iterable[Fraction | None]) -> Fraction | None:
 
 def interpret(
     spec: Spec,
-    word: bytes,
+    word: bytes | ModuleWord,
     n: int,
     *,
     heading: float | None = None,
@@ -258,7 +276,22 @@ def interpret(
     ``heading`` and ``origin`` override where the turtle starts (the spec's heading, (0, 0)).
     """
     start_heading = spec.heading.value if heading is None else heading
+    actions = actions_for(spec)
+    if isinstance(word, ModuleWord) or pen.needs_pen(spec, actions):
+        return pen.draw(spec, actions, word, spec.step_at(n), start_heading, origin)
     return run(program_for(spec), word, spec.step_at(n), start_heading, origin)
+
+
+def segments_in(spec: Spec, word: bytes | ModuleWord) -> int:
+    """How many segments ``word`` draws: counted without drawing it, unless a ``%`` may cut
+    some of them off."""
+    actions = actions_for(spec)
+    if any(a.kind == "cut" for s in spec.symbols() for a in actions.get(s, ())):
+        return interpret(spec, word, 0).segment_count
+    per_symbol = {s: sum(a.kind == "draw" for a in program) for s, program in actions.items()}
+    symbols = word.symbols.encode("ascii") if isinstance(word, ModuleWord) else word
+    tally = np.bincount(np.frombuffer(symbols, dtype=np.uint8), minlength=256)
+    return int(sum(int(tally[ord(s)]) * count for s, count in per_symbol.items() if count))
 
 
 def run(

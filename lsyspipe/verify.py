@@ -51,15 +51,24 @@ def verify(spec: Spec, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> list[C
     if expect.length_ratio is not None:
         add("length_ratio", *_length_ratio(spec, expect.length_ratio, max_symbols))
     if expect.segments is not None:
-        program = turtle.program_for(spec)
         wrong = []
         for n in SEGMENT_DEPTHS:
             count = expect.segments.evaluate(n=n)
-            drawn = program.segments_in(rewrite.expand(spec, n, max_symbols))
+            drawn = turtle.segments_in(spec, rewrite.expand(spec, n, max_symbols))
             if count != drawn:
                 wrong.append(f"n={n}: {drawn} (stated {_show(count)})")
         depths = f"n={SEGMENT_DEPTHS.start}..{SEGMENT_DEPTHS.stop - 1}"
         add("segments", expect.segments.text, "; ".join(wrong) or f"equal at {depths}", not wrong)
+    if expect.segments_at:
+        stated = dict(sorted(expect.segments_at.items()))
+        words = list(rewrite.iterate(spec, max(stated), max_symbols))
+        wrong = [
+            f"n={n}: {drawn} (stated {count})"
+            for n, count in stated.items()
+            if (drawn := turtle.segments_in(spec, words[n])) != count
+        ]
+        shown = ", ".join(f"{count} at n={n}" for n, count in stated.items())
+        add("segments", shown, "; ".join(wrong) or "equal", not wrong)
     if expect.similarity_dimension is not None:
         found = measure.similarity_dimension(spec)
         dimension = expect.similarity_dimension
@@ -105,7 +114,7 @@ def _length_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, st
     if not ratios:
         return _number(stated), "nothing is drawn", False
     ok = all(math.isclose(r, stated.value, rel_tol=RELATIVE) for r in ratios)
-    if not spec.stochastic and stated.exact is not None:
+    if spec.predictable and stated.exact is not None:
         predicted = [measure.predicted_length_ratio(spec, row.n) for row in rows]
         ok = ok and all(p is not None and p[0] == stated.exact for p in predicted)
     low, high = f"{min(ratios):.10g}", f"{max(ratios):.10g}"

@@ -103,7 +103,7 @@ def test_chunks_of_an_erasing_system_and_of_the_axiom():
 
 
 def test_chunks_are_refused_for_stochastic_rules_and_over_the_budget():
-    with pytest.raises(ValueError, match="stochastic"):
+    with pytest.raises(ValueError, match="deterministic context-free"):
         next(expand_chunks(STOCHASTIC, 3))
     with pytest.raises(ExpansionLimitError):
         next(expand_chunks(DRAGON, 40, max_symbols=10**9))

@@ -1,0 +1,359 @@
+"""Modules and productions beyond single symbols: parameters, conditions and context.
+
+A *module* is a symbol with zero or more real parameters, written ``A(1, 10)``; a word of
+modules is kept as its symbols (a ``str``, one character a module) beside their parameters,
+so that symbol-only work (counting, matching contexts, turning it into ``bytes`` for the
+vectorised turtle) never touches the numbers.
+
+A *production* is written as ABOP writes it (§1.8 context, §1.10 parameters)::
+
+    left < strict > right : condition
+
+``left`` and ``right`` are optional contexts (``*`` or nothing means any), ``strict`` is one
+module pattern such as ``A(l, w)``, and the condition an expression over the parameter names
+of all three. Its successor is a word of module templates whose arguments are expressions,
+``F(l) [ +(25) A(l * 1.2, w * 0.7) ]``. Every expression goes through
+:mod:`lsyspipe.numbers`, never ``eval``.
+
+Contexts are matched as ABOP defines them for bracketed words (p. 32): symbols listed in
+``ignore`` are passed over; a left context skips back over finished branches (``[...]``
+before the symbol) and steps out of the branch the symbol is in; a right context skips
+whole branches it does not name, enters one only where it has a ``[`` itself, and never
+leaves the branch it starts in.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from .errors import ExpressionError
+from .numbers import Compiled, parse_expression
+
+__all__ = [
+    "ANY",
+    "ModuleWord",
+    "Pattern",
+    "Production",
+    "Template",
+    "is_parametric",
+    "match_left",
+    "match_right",
+    "parse_modules",
+    "parse_predecessor",
+    "parse_successor",
+    "partners",
+]
+
+#: A context written as this matches anything (ABOP's notation).
+ANY = "*"
+_SYNTAX = "(),"
+
+
+@dataclass(frozen=True, eq=False)
+class ModuleWord:
+    """A word of modules: ``symbols[i]`` with the parameters ``args[i]``."""
+
+    symbols: str
+    args: tuple[tuple[float, ...], ...]
+
+    def __len__(self) -> int:
+        return len(self.symbols)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ModuleWord):
+            return NotImplemented
+        return self.symbols == other.symbols and self.args == other.args
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def text(self) -> str:
+        """The word as it would be written: ``F(1.2)[+(25)A(1.2,7)]``."""
+        return "".join(
+            s + (f"({','.join(f'{v:g}' for v in a)})" if a else "")
+            for s, a in zip(self.symbols, self.args, strict=True)
+        )
+
+
+@dataclass(frozen=True)
+class Pattern:
+    """A module in a predecessor: a symbol and the names its parameters are bound to."""
+
+    symbol: str
+    params: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Template:
+    """A module in a successor: a symbol and the expressions of its parameters."""
+
+    symbol: str
+    args: tuple[Compiled, ...] = field(default=(), compare=False)
+    texts: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Production:
+    """``left < strict > right : condition -> successors`` (one successor unless
+    stochastic, chosen with probability proportional to ``weights``)."""
+
+    key: str
+    strict: Pattern
+    left: tuple[Pattern, ...] = ()
+    right: tuple[Pattern, ...] = ()
+    condition: Compiled | None = field(default=None, compare=False)
+    condition_text: str = ""
+    successors: tuple[tuple[Template, ...], ...] = ()
+    weights: tuple[float, ...] = (1.0,)
+
+    @property
+    def has_context(self) -> bool:
+        return bool(self.left or self.right)
+
+    @property
+    def variables(self) -> tuple[str, ...]:
+        """The parameter names, in the order their values are bound: left, strict, right."""
+        return tuple(name for p in (*self.left, self.strict, *self.right) for name in p.params)
+
+    @property
+    def stochastic(self) -> bool:
+        return len(self.successors) > 1
+
+
+def is_parametric(text: str) -> bool:
+    """Whether a word or rule key is written with parameters."""
+    return "(" in text
+
+
+def parse_modules(text: str) -> list[tuple[str, list[str]]]:
+    """Split ``text`` into modules: each a symbol and the texts of its arguments (white
+    space only separates; ``(`` opens the arguments of the symbol just before it).
+
+    >>> parse_modules("F(l) [+(25) A(l*1.2, w)]")
+    [('F', ['l']), ('[', []), ('+', ['25']), ('A', ['l*1.2', 'w']), (']', [])]
+    """
+    modules: list[tuple[str, list[str]]] = []
+    i = 0
+    while i < len(text):
+        c = text[i]
+        if c.isspace():
+            i += 1
+            continue
+        if c in _SYNTAX:
+            raise ExpressionError(f"{c!r} at column {i + 1} of {text!r} follows no symbol")
+        if not "!" <= c <= "~":
+            raise ExpressionError(f"{c!r} in {text!r} is not a printable ASCII symbol")
+        i += 1
+        args: list[str] = []
+        if i < len(text) and text[i] == "(":
+            close = _closing(text, i)
+            args = _split_arguments(text[i + 1 : close], text)
+            i = close + 1
+        modules.append((c, args))
+    return modules
+
+
+def parse_predecessor(key: str, parametric: bool) -> Production:
+    """The predecessor of a rule key (successors left empty), or raise
+    :class:`ExpressionError` saying what is wrong with it."""
+    head, condition_text = _split_condition(key) if parametric else (key, "")
+    compact = "".join(head.split())
+    if len(compact) == 1:  # "<" and ">" alone are symbols, not contexts
+        left_text, strict_text, right_text = "", compact, ""
+    else:
+        left_text, strict_text, right_text = _split_contexts(head)
+    strict = _patterns(strict_text, key, parametric)
+    if len(strict) != 1:
+        found = "nothing" if not strict else f"{len(strict)} modules"
+        raise ExpressionError(
+            f"the rewritten part (between < and >) must be one module, not {found}"
+        )
+    left = _patterns(left_text, key, parametric, context=True)
+    right = _patterns(right_text, key, parametric, context=True)
+    if any(p.symbol in "[]" for p in left):
+        raise ExpressionError(f"a left context cannot hold brackets")
+    _check_brackets(right, key)
+    production = Production(key=key, strict=strict[0], left=left, right=right)
+    names = production.variables
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise ExpressionError(f"the parameter {repeated[0]!r} is named twice")
+    if condition_text:
+        condition = parse_expression(condition_text.strip(), names, conditions=True).compile()
+        return Production(
+            key=key,
+            strict=strict[0],
+            left=left,
+            right=right,
+            condition=condition,
+            condition_text=condition_text.strip(),
+        )
+    return production
+
+
+def parse_successor(text: str, variables: tuple[str, ...]) -> tuple[Template, ...]:
+    """A successor as module templates whose arguments are expressions over ``variables``."""
+    templates = []
+    for symbol, args in parse_modules(text):
+        compiled = tuple(parse_expression(a, variables).compile() for a in args)
+        templates.append(Template(symbol, compiled, tuple(a.strip() for a in args)))
+    return tuple(templates)
+
+
+def partners(symbols: str) -> list[int]:
+    """For each ``[`` the position of its ``]`` and back; -1 for every other symbol and for
+    brackets without a partner."""
+    partner = [-1] * len(symbols)
+    open_at: list[int] = []
+    for i, s in enumerate(symbols):
+        if s == "[":
+            open_at.append(i)
+        elif s == "]" and open_at:
+            j = open_at.pop()
+            partner[i], partner[j] = j, i
+    return partner
+
+
+def match_left(
+    symbols: str, partner: Sequence[int], i: int, pattern: Sequence[Pattern], ignore: str
+) -> list[int] | None:
+    """The positions, right to left, of the modules matching the left context ``pattern`` of
+    the module at ``i``, or None."""
+    found = []
+    j = i - 1
+    for p in reversed(pattern):
+        while j >= 0:
+            s = symbols[j]
+            if s == "]":  # a finished branch: skip back to its [
+                j = partner[j] - 1 if partner[j] >= 0 else -1
+            elif s == "[" or s in ignore:  # out of the current branch, or not counted
+                j -= 1
+            else:
+                break
+        if j < 0 or symbols[j] != p.symbol:
+            return None
+        found.append(j)
+        j -= 1
+    return found
+
+
+def match_right(
+    symbols: str, partner: Sequence[int], i: int, pattern: Sequence[Pattern], ignore: str
+) -> list[int] | None:
+    """The positions of the modules matching the right context ``pattern`` of the module at
+    ``i`` (the brackets of the pattern take no position), or None."""
+    found = []
+    j, end = i + 1, len(symbols)
+    for p in pattern:
+        if p.symbol == "]":  # the rest of this branch, whatever it holds, and its ]
+            while j < end and symbols[j] != "]":
+                j = partner[j] + 1 if symbols[j] == "[" and partner[j] >= 0 else j + 1
+            if j >= end:
+                return None
+            j += 1
+            continue
+        while j < end:
+            s = symbols[j]
+            if s in ignore:
+                j += 1
+            elif s == "[" and p.symbol != "[":  # a branch the pattern does not name
+                j = partner[j] + 1 if partner[j] >= 0 else end
+            else:
+                break
+        if j >= end or symbols[j] == "]" or symbols[j] != p.symbol:
+            return None
+        if p.symbol != "[":
+            found.append(j)
+        j += 1
+    return found
+
+
+def _closing(text: str, opening: int) -> int:
+    depth = 0
+    for k in range(opening, len(text)):
+        if text[k] == "(":
+            depth += 1
+        elif text[k] == ")":
+            depth -= 1
+            if depth == 0:
+                return k
+    raise ExpressionError(f"the '(' at column {opening + 1} of {text!r} is never closed")
+
+
+def _split_arguments(inner: str, text: str) -> list[str]:
+    args, depth, start = [], 0, 0
+    for k, c in enumerate(inner):
+        if c == "(":
+            depth += 1
+        elif c == ")":
+            depth -= 1
+        elif c == "," and depth == 0:
+            args.append(inner[start:k])
+            start = k + 1
+    args.append(inner[start:])
+    if any(not a.strip() for a in args):
+        raise ExpressionError(f"an empty argument in {text!r}")
+    return args
+
+
+def _top_level(text: str, chars: str) -> list[int]:
+    """Where ``chars`` occur outside parentheses."""
+    depth, found = 0, []
+    for k, c in enumerate(text):
+        if c == "(":
+            depth += 1
+        elif c == ")":
+            depth -= 1
+        elif depth == 0 and c in chars:
+            found.append(k)
+    return found
+
+
+def _split_condition(key: str) -> tuple[str, str]:
+    colons = _top_level(key, ":")
+    if not colons:
+        return key, ""
+    head, condition = key[: colons[0]], key[colons[0] + 1 :]
+    if not condition.strip():
+        raise ExpressionError(f"nothing follows ':' (a condition was expected)")
+    return head, condition
+
+
+def _split_contexts(head: str) -> tuple[str, str, str]:
+    lesser, greater = _top_level(head, "<"), _top_level(head, ">")
+    if len(lesser) > 1 or len(greater) > 1 or (lesser and greater and greater[0] < lesser[0]):
+        raise ExpressionError("write contexts as left < symbol > right")
+    start = lesser[0] if lesser else -1
+    stop = greater[0] if greater else len(head)
+    left = head[:start] if lesser else ""
+    right = head[stop + 1 :] if greater else ""
+    return left, head[start + 1 : stop], right
+
+
+def _patterns(text: str, key: str, parametric: bool, context: bool = False) -> tuple[Pattern, ...]:
+    if context and "".join(text.split()) == ANY:
+        return ()
+    patterns = []
+    for symbol, args in parse_modules(text) if parametric else _symbols(text):
+        names = tuple(a.strip() for a in args)
+        bad = [n for n in names if not n.isidentifier()]
+        if bad:
+            raise ExpressionError(
+                f"{bad[0]!r} is not a parameter name (a predecessor names its "
+                "parameters; expressions go in the successor)"
+            )
+        patterns.append(Pattern(symbol, names))
+    return tuple(patterns)
+
+
+def _symbols(text: str) -> list[tuple[str, list[str]]]:
+    return [(c, []) for c in text if not c.isspace()]
+
+
+def _check_brackets(pattern: Sequence[Pattern], key: str) -> None:
+    depth = 0
+    for p in pattern:
+        depth += {"[": 1, "]": -1}.get(p.symbol, 0)
+        if depth < 0:
+            # A ] closes a branch the context entered; one of its own would leave the branch.
+            raise ExpressionError(f"a right context cannot leave its own branch")

@@ -1,0 +1,179 @@
+"""The pen: the turtle for words the vectorised one cannot draw, one module at a time.
+
+Two things send a word here. Parameters: ``F(2.5)`` steps 2.5 steps, ``+(30)`` turns 30
+degrees, ``!(3)`` sets the line width to 3; each primitive that takes a number takes the
+module's first argument in place of its own. And ABOP's drawing symbols, whose state the
+turtle carries and ``[ ]`` save and restore: ``!`` line width, ``'`` the next colour of
+``render.palette``, ``{ . }`` filled polygons (``.`` records a vertex), ``%`` cut the rest
+of the branch, and ``{scale_step: r}`` (the step times r).
+
+These words are short (plants, not space-filling curves), so a plain loop is the clearest
+code and fast enough; the result is the same :class:`~lsyspipe.geometry.Geometry`, with
+widths, colours and polygons where the drawing has them.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from .errors import InterpretError
+from .geometry import Geometry, Polygon
+from .modules import ModuleWord
+from .spec import Action, Spec
+
+__all__ = ["STYLE_ACTIONS", "draw", "needs_pen"]
+
+#: Actions only the pen performs.
+STYLE_ACTIONS = frozenset(
+    {
+        "width",
+        "scale_width",
+        "next_color",
+        "color",
+        "color_shift",
+        "begin_polygon",
+        "vertex",
+        "end_polygon",
+        "cut",
+        "scale_step",
+    }
+)
+
+
+def needs_pen(spec: Spec, actions: Mapping[str, tuple[Action, ...]]) -> bool:
+    """Whether words of ``spec`` must be drawn here: parameters, or a symbol it uses that
+    stands for a style action."""
+    if spec.parametric:
+        return True
+    used = set(spec.symbols())
+    return any(a.kind in STYLE_ACTIONS for s in used for a in actions.get(s, ()))
+
+
+@dataclass(frozen=True)
+class _State:
+    x: float
+    y: float
+    heading: float
+    step: float
+    width: float = 1.0
+    color: int = 0
+
+
+def draw(
+    spec: Spec,
+    actions: Mapping[str, tuple[Action, ...]],
+    word: bytes | ModuleWord,
+    step: float,
+    heading: float,
+    origin: tuple[float, float] = (0.0, 0.0),
+) -> Geometry:
+    """Follow ``word`` with the given ``actions`` of its symbols; every ``[`` must close."""
+    if isinstance(word, ModuleWord):
+        symbols, args = word.symbols, word.args
+    else:
+        symbols, args = word.decode("ascii"), ((),) * len(word)
+    angle = spec.angle.value
+    factor = spec.style.width_factor
+    state = _State(origin[0], origin[1], heading, step)
+    stack: list[_State] = []
+    vertices = [origin]
+    draws: list[int] = []
+    widths: list[float] = []
+    colors: list[int] = []
+    leaves: list[tuple[float, float]] = []
+    polygons: list[Polygon] = []
+    open_polygons: list[tuple[int, list[tuple[float, float]]]] = []
+    i = 0
+    while i < len(symbols):
+        arg = args[i][0] if args[i] else None
+        for action in actions.get(symbols[i], ()):
+            kind = action.kind
+            value = action.value.value if action.value is not None else None
+            given = value if arg is None else arg  # a module's argument overrides
+            if kind in ("draw", "move"):
+                length = state.step * (1.0 if arg is None else arg)
+                rad = math.radians(state.heading)
+                x = state.x + length * math.cos(rad)
+                y = state.y + length * math.sin(rad)
+                if kind == "draw":
+                    if vertices[-1] != (state.x, state.y):
+                        vertices.append((state.x, state.y))
+                    vertices.append((x, y))
+                    draws.append(len(vertices) - 1)
+                    widths.append(state.width)
+                    colors.append(state.color)
+                state = replace(state, x=x, y=y)
+            elif kind in ("left", "right", "turn", "reverse"):
+                default = {"left": angle, "right": angle, "reverse": 180.0}.get(kind, value)
+                degrees = default if arg is None else arg
+                sign = -1.0 if kind == "right" else 1.0
+                state = replace(state, heading=state.heading + sign * (degrees or 0.0))
+            elif kind == "push":
+                stack.append(state)
+            elif kind == "pop":
+                if not stack:
+                    raise InterpretError(
+                        f"{symbols[i]!r} at position {i + 1} of the word pops an empty stack"
+                    )
+                state = stack.pop()
+            elif kind == "leaf":
+                leaves.append((state.x, state.y))
+            elif kind == "width":
+                state = replace(state, width=state.width * factor if given is None else given)
+            elif kind == "next_color":
+                state = replace(state, color=state.color + 1 if arg is None else int(arg))
+            elif kind == "begin_polygon":
+                open_polygons.append((state.color, []))
+            elif kind == "vertex" and open_polygons:
+                open_polygons[-1][1].append((state.x, state.y))
+            elif kind == "end_polygon" and open_polygons:
+                color, points = open_polygons.pop()
+                if len(points) >= 3:
+                    polygons.append(Polygon(np.asarray(points, dtype=np.float64), color))
+            elif kind == "cut":
+                i = _end_of_branch(symbols, actions, i)
+                break
+            elif given is None:  # the schema gives every other action its number
+                continue
+            elif kind == "scale_width":
+                state = replace(state, width=state.width * given)
+            elif kind == "scale_step":
+                state = replace(state, step=state.step * given)
+            elif kind == "color":
+                state = replace(state, color=int(given))
+            elif kind == "color_shift":
+                state = replace(state, color=state.color + int(given))
+        i += 1
+    if stack:
+        raise InterpretError(f"{len(stack)} '[' of the word are never closed")
+    return Geometry(
+        np.asarray(vertices, dtype=np.float64).reshape(-1, 2),
+        np.asarray(draws, dtype=np.int64),
+        np.asarray(leaves, dtype=np.float64).reshape(-1, 2),
+        origin,
+        (state.x, state.y),
+        heading,
+        state.heading,
+        None if all(w == 1.0 for w in widths) else np.asarray(widths),
+        None if not any(colors) else np.asarray(colors, dtype=np.int64),
+        tuple(polygons),
+    )
+
+
+def _end_of_branch(symbols: str, actions: Mapping[str, tuple[Action, ...]], i: int) -> int:
+    """The position before the module that closes the branch holding ``i`` (the end of the
+    word at the top level): a cut skips to there, and the closing pop then runs."""
+    depth = 0
+    for j in range(i + 1, len(symbols)):
+        for action in actions.get(symbols[j], ()):
+            if action.kind == "push":
+                depth += 1
+            elif action.kind == "pop":
+                if depth == 0:
+                    return j - 1
+                depth -= 1
+    return len(symbols)

@@ -1,0 +1,5 @@
+name: context-conflict
+axiom: ABC
+rules:
+  A<B: BB
+  B>C: C

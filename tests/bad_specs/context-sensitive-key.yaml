@@ -1,4 +1,0 @@
-name: context-sensitive-key
-axiom: ABC
-rules:
-  A<B>C: BB

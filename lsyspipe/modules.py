@@ -162,17 +162,17 @@ def parse_predecessor(key: str, parametric: bool) -> Production:
         left_text, strict_text, right_text = "", compact, ""
     else:
         left_text, strict_text, right_text = _split_contexts(head)
-    strict = _patterns(strict_text, key, parametric)
+    strict = _patterns(strict_text, parametric)
     if len(strict) != 1:
         found = "nothing" if not strict else f"{len(strict)} modules"
         raise ExpressionError(
             f"the rewritten part (between < and >) must be one module, not {found}"
         )
-    left = _patterns(left_text, key, parametric, context=True)
-    right = _patterns(right_text, key, parametric, context=True)
+    left = _patterns(left_text, parametric, context=True)
+    right = _patterns(right_text, parametric, context=True)
     if any(p.symbol in "[]" for p in left):
-        raise ExpressionError(f"a left context cannot hold brackets")
-    _check_brackets(right, key)
+        raise ExpressionError("a left context cannot hold brackets")
+    _check_brackets(right)
     production = Production(key=key, strict=strict[0], left=left, right=right)
     names = production.variables
     repeated = sorted({n for n in names if names.count(n) > 1})
@@ -315,7 +315,7 @@ def _split_condition(key: str) -> tuple[str, str]:
         return key, ""
     head, condition = key[: colons[0]], key[colons[0] + 1 :]
     if not condition.strip():
-        raise ExpressionError(f"nothing follows ':' (a condition was expected)")
+        raise ExpressionError("nothing follows ':' (a condition was expected)")
     return head, condition
 
 
@@ -330,7 +330,7 @@ def _split_contexts(head: str) -> tuple[str, str, str]:
     return left, head[start + 1 : stop], right
 
 
-def _patterns(text: str, key: str, parametric: bool, context: bool = False) -> tuple[Pattern, ...]:
+def _patterns(text: str, parametric: bool, context: bool = False) -> tuple[Pattern, ...]:
     if context and "".join(text.split()) == ANY:
         return ()
     patterns = []
@@ -350,10 +350,10 @@ def _symbols(text: str) -> list[tuple[str, list[str]]]:
     return [(c, []) for c in text if not c.isspace()]
 
 
-def _check_brackets(pattern: Sequence[Pattern], key: str) -> None:
+def _check_brackets(pattern: Sequence[Pattern]) -> None:
     depth = 0
     for p in pattern:
         depth += {"[": 1, "]": -1}.get(p.symbol, 0)
         if depth < 0:
             # A ] closes a branch the context entered; one of its own would leave the branch.
-            raise ExpressionError(f"a right context cannot leave its own branch")
+            raise ExpressionError("a right context cannot leave its own branch")

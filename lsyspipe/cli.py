@@ -250,7 +250,7 @@ def _render(arguments: argparse.Namespace) -> int:
 
 
 def _measure(arguments: argparse.Namespace) -> int:
-    from . import pipeline
+    from . import measure, pipeline
 
     spec = pipeline.load(arguments.spec)
     progress = _WordProgress(sys.stderr)
@@ -294,6 +294,9 @@ def _measure(arguments: argparse.Namespace) -> int:
         )
     if not rows[-1].segments:
         print(f"note: {spec.name} draws nothing", file=sys.stderr)
+    reason = measure.no_prediction(spec)
+    if reason:
+        print(f"note: {reason}", file=sys.stderr)
     return 0
 
 

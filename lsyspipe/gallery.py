@@ -183,8 +183,11 @@ def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str
         "iterations": spec.iterations,
         "summary": {
             "description": spec.description,
-            "axiom": spec.axiom,
-            "rules": {s: " | ".join(r.successors) for s, r in spec.rules.items()},
+            "axiom": spec.axiom_word.text() if spec.parametric and spec.axiom_word else spec.axiom,
+            "rules": {p.key: " | ".join(p.successor_texts()) for p in spec.productions}
+            if spec.general
+            else {s: " | ".join(r.successors) for s, r in spec.rules.items()},
+            "prediction": measure.no_prediction(spec) or None,
         },
         "fingerprint": drawing.fingerprint(),
         "segments": drawing.segment_count,
@@ -360,9 +363,11 @@ def _about(summary: dict[str, Any]) -> str:
     rules = "".join(
         f"<br><code>{escape(k)} → {escape(v)}</code>" for k, v in summary["rules"].items()
     )
+    prediction = summary.get("prediction")
+    note = f'<p class="note">{escape(prediction)}</p>' if prediction else ""
     return (
         f"<p>{escape(summary['description'])}</p>"
-        f'<p class="rules">axiom <code>{escape(summary["axiom"])}</code>{rules}</p>'
+        f'<p class="rules">axiom <code>{escape(summary["axiom"])}</code>{rules}</p>' + note
     )
 
 

@@ -37,6 +37,7 @@ __all__ = [
     "is_closed",
     "measure",
     "measure_drawings",
+    "no_prediction",
     "predicted_length_ratio",
     "similarity_dimension",
 ]
@@ -324,6 +325,23 @@ class _Totals:
             closed = _returns(self.first, self.last, bounds)
         enclosed = abs(self.shoelace) / 2 if closed and self.one_path else None
         return Drawing(symbols, self.segments, self.length, bounds, closed, enclosed, streamed=True)
+
+
+def no_prediction(spec: Spec) -> str:
+    """Why the growth matrix predicts no figure of ``spec`` (empty when it does): it holds
+    for deterministic context-free rules only."""
+    kinds = [
+        ("parametric rules" if spec.parametric else ""),
+        ("context-sensitive rules" if any(p.has_context for p in spec.productions) else ""),
+        ("stochastic rules" if spec.stochastic else ""),
+    ]
+    found = [k for k in kinds if k]
+    if not found:
+        return ""
+    return (
+        f"no prediction applies: {' and '.join(found)} decide growth module by module; "
+        "every figure is measured from the drawing"
+    )
 
 
 def drawn_segments(spec: Spec, n: int) -> int:

@@ -91,6 +91,9 @@ class Template:
     args: tuple[Compiled, ...] = field(default=(), compare=False)
     texts: tuple[str, ...] = ()
 
+    def text(self) -> str:
+        return self.symbol + (f"({', '.join(self.texts)})" if self.texts else "")
+
 
 @dataclass(frozen=True)
 class Production:
@@ -118,6 +121,10 @@ class Production:
     @property
     def stochastic(self) -> bool:
         return len(self.successors) > 1
+
+    def successor_texts(self) -> list[str]:
+        """The successors as they were written (white space aside)."""
+        return ["".join(t.text() for t in successor) for successor in self.successors]
 
 
 def is_parametric(text: str) -> bool:

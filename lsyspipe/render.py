@@ -4,7 +4,8 @@ The geometry is in y-up mathematical coordinates; the SVG's y axis points down, 
 flipped here and nowhere else, and no picture comes out mirrored. Coordinates are written as
 integers in tenths of a pixel (the ``viewBox`` is ten times the pixel size): compact, exact
 to well under a pixel, and fast to format. Each run of joined segments is one ``M ... L ...``
-in a single ``<path>``.
+in a single ``<path>``; a drawing whose segments differ in width or colour has one
+``<path>`` per (width, colour), and its filled polygons come after the lines.
 
 A PNG of a drawing (:func:`png_drawing`) is drawn straight with cairo through cairocffi, the
 library cairosvg itself draws with: the same frame, the same integer coordinates, strokes and
@@ -28,7 +29,7 @@ import numpy as np
 
 from .errors import RenderError
 from .files import write_atomic
-from .geometry import Geometry
+from .geometry import Geometry, Polygon
 from .spec import Style
 
 __all__ = [
@@ -71,7 +72,8 @@ class _Frame:
 def _frame(geometry: Geometry, style: Style) -> _Frame:
     bounds = geometry.bounds()
     size = style.size
-    margin = max(MARGIN * size, style.stroke_width, style.leaf_size) + 1
+    widest = max((width for _, _, width in _strokes(geometry, style)), default=0.0)
+    margin = max(MARGIN * size, style.stroke_width, widest, style.leaf_size) + 1
     if bounds is None:
         return _Frame(size, size, 1.0, 0.0, 0.0, margin)
     extent = bounds.size or 1.0
@@ -137,11 +139,16 @@ def svg_strip(geometries: Sequence[Geometry], style: Style, labels: Sequence[str
 def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -> str:
     """The background, lines, leaves (or a note that nothing is drawn) of one frame."""
     parts = [f'<rect width="100%" height="100%" fill="{escape(style.background)}"/>\n']
-    if geometry.segment_count:
+    for lines, color, width in _strokes(geometry, style):
         parts.append(
-            f'<path fill="none" stroke="{escape(style.stroke)}" '
-            f'stroke-width="{style.stroke_width * SUBPIXELS:g}" stroke-linecap="round" '
-            f'stroke-linejoin="round" d="{_path_data(geometry, frame)}"/>\n'
+            f'<path fill="none" stroke="{escape(color)}" '
+            f'stroke-width="{width * SUBPIXELS:g}" stroke-linecap="round" '
+            f'stroke-linejoin="round" d="{_path_data(lines, frame)}"/>\n'
+        )
+    for polygon in geometry.polygons:
+        parts.append(
+            f'<path fill="{escape(_color(style, polygon.color))}" stroke="none" '
+            f'd="{_polygon_data(polygon, frame)}"/>\n'
         )
     if geometry.leaves.shape[0]:
         parts.append(
@@ -156,6 +163,34 @@ def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -
             f"{escape(note)}</text>\n"
         )
     return "".join(parts)
+
+
+def _strokes(geometry: Geometry, style: Style) -> Iterator[tuple[Geometry, str, float]]:
+    """The drawing's lines by stroke: each part, its colour and its width in pixels."""
+    if not geometry.segment_count:
+        return
+    if geometry.widths is None and geometry.colors is None:
+        yield geometry, style.stroke, style.stroke_width
+        return
+    count = geometry.segment_count
+    widths = np.ones(count) if geometry.widths is None else geometry.widths
+    colors = np.zeros(count, np.int64) if geometry.colors is None else geometry.colors
+    keys = np.stack([widths, colors.astype(np.float64)], axis=1)
+    unique, first, which = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    for k in np.argsort(first):  # in the order the pen first used them
+        (width, color), mask = unique[k], which.ravel() == k
+        part = Geometry(geometry.vertices, geometry.draws[mask], geometry.leaves[:0])
+        yield part, _color(style, int(color)), style.stroke_width * float(width)
+
+
+def _color(style: Style, index: int) -> str:
+    colors = style.colors
+    return colors[index % len(colors)]
+
+
+def _polygon_data(polygon: Polygon, frame: _Frame) -> str:
+    x, *rest = frame.units(polygon.points).ravel().tolist()
+    return f"M{x} " + " ".join(map(str, rest)) + "Z"
 
 
 def _path_data(geometry: Geometry, frame: _Frame) -> str:
@@ -220,13 +255,21 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
     context.scale(1 / SUBPIXELS, 1 / SUBPIXELS)  # as the SVG's viewBox does
     context.set_source_rgb(*_rgb(style.background))
     context.paint()
-    if geometry.segment_count:
-        _append_path(cairo, context, geometry, frame)
-        context.set_line_width(style.stroke_width * SUBPIXELS)
+    for lines, color, width in _strokes(geometry, style):
+        _append_path(cairo, context, lines, frame)
+        context.set_line_width(width * SUBPIXELS)
         context.set_line_cap(cairo.LINE_CAP_ROUND)
         context.set_line_join(cairo.LINE_JOIN_ROUND)
-        context.set_source_rgb(*_rgb(style.stroke))
+        context.set_source_rgb(*_rgb(color))
         context.stroke()
+    for polygon in geometry.polygons:
+        (x, y), *rest = frame.units(polygon.points).tolist()
+        context.move_to(x, y)
+        for x, y in rest:
+            context.line_to(x, y)
+        context.close_path()
+        context.set_source_rgb(*_rgb(_color(style, polygon.color)))
+        context.fill()
     if geometry.leaves.shape[0]:
         radius = max(1, round(style.leaf_size * SUBPIXELS))
         for x, y in frame.units(geometry.leaves).tolist():

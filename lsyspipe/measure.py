@@ -218,11 +218,12 @@ def measure_drawings(
 
 def _rows(spec: Spec, drawings: Sequence[Drawing], dimension: bool, last: int) -> list[Row]:
     rows: list[Row] = []
+    counts, lengths = predicts(spec)
     for n in range(last + 1):
         d = drawings[n]
         following = drawings[n + 1] if n + 1 < len(drawings) else None
-        predicted = predicted_length_ratio(spec, n) if spec.predictable else None
-        segments = drawn_segments(spec, n) if spec.predictable else None
+        predicted = predicted_length_ratio(spec, n) if lengths else None
+        segments = drawn_segments(spec, n) if counts else None
         first = rows[0].area if rows else d.area
         geometry = d.geometry if dimension else None
         rows.append(
@@ -240,7 +241,9 @@ def _rows(spec: Spec, drawings: Sequence[Drawing], dimension: bool, last: int) -
                 box_dimension=box_dimension(geometry) if geometry else None,
                 divider_dimension=divider_dimension(geometry) if geometry else None,
                 predicted_segments=segments,
-                predicted_length=None if segments is None else segments * spec.step_at(n),
+                predicted_length=segments * spec.step_at(n)
+                if lengths and segments is not None
+                else None,
                 bounds=d.bounds,
                 streamed=d.streamed,
             )
@@ -327,6 +330,15 @@ class _Totals:
         return Drawing(symbols, self.segments, self.length, bounds, closed, enclosed, streamed=True)
 
 
+def predicts(spec: Spec) -> tuple[bool, bool]:
+    """Whether the growth matrix predicts the segment counts of ``spec``, and its lengths:
+    deterministic context-free rules, no ``%`` cutting segments off, and for lengths no
+    ``scale_step`` changing the step on the way."""
+    actions = turtle.actions_for(spec)
+    counts = spec.predictable and not pen.uses(spec, actions, ("cut",))
+    return counts, counts and not pen.uses(spec, actions, ("scale_step",))
+
+
 def no_prediction(spec: Spec) -> str:
     """Why the growth matrix predicts no figure of ``spec`` (empty when it does): it holds
     for deterministic context-free rules only."""
@@ -336,6 +348,11 @@ def no_prediction(spec: Spec) -> str:
         ("stochastic rules" if spec.stochastic else ""),
     ]
     found = [k for k in kinds if k]
+    counts, lengths = predicts(spec)
+    if not found and not counts:
+        return "no prediction applies: a % may cut drawn segments off"
+    if not found and not lengths:
+        return "no length is predicted: scale_step changes the step as the turtle goes"
     if not found:
         return ""
     return (

@@ -15,7 +15,7 @@ widths, colours and polygons where the drawing has them.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -25,7 +25,7 @@ from .geometry import Geometry, Polygon
 from .modules import ModuleWord
 from .spec import Action, Spec
 
-__all__ = ["STYLE_ACTIONS", "draw", "needs_pen"]
+__all__ = ["STYLE_ACTIONS", "draw", "needs_pen", "uses"]
 
 #: Actions only the pen performs.
 STYLE_ACTIONS = frozenset(
@@ -47,10 +47,13 @@ STYLE_ACTIONS = frozenset(
 def needs_pen(spec: Spec, actions: Mapping[str, tuple[Action, ...]]) -> bool:
     """Whether words of ``spec`` must be drawn here: parameters, or a symbol it uses that
     stands for a style action."""
-    if spec.parametric:
-        return True
-    used = set(spec.symbols())
-    return any(a.kind in STYLE_ACTIONS for s in used for a in actions.get(s, ()))
+    return spec.parametric or uses(spec, actions, STYLE_ACTIONS)
+
+
+def uses(spec: Spec, actions: Mapping[str, tuple[Action, ...]], kinds: Iterable[str]) -> bool:
+    """Whether a symbol that ``spec`` can produce stands for an action of ``kinds``."""
+    wanted = set(kinds)
+    return any(a.kind in wanted for s in spec.symbols() for a in actions.get(s, ()))
 
 
 @dataclass(frozen=True)

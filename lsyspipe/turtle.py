@@ -286,7 +286,7 @@ def segments_in(spec: Spec, word: bytes | ModuleWord) -> int:
     """How many segments ``word`` draws: counted without drawing it, unless a ``%`` may cut
     some of them off."""
     actions = actions_for(spec)
-    if any(a.kind == "cut" for s in spec.symbols() for a in actions.get(s, ())):
+    if pen.uses(spec, actions, ("cut",)):
         return interpret(spec, word, 0).segment_count
     per_symbol = {s: sum(a.kind == "draw" for a in program) for s, program in actions.items()}
     symbols = word.symbols.encode("ascii") if isinstance(word, ModuleWord) else word

@@ -114,7 +114,7 @@ def _length_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, st
     if not ratios:
         return _number(stated), "nothing is drawn", False
     ok = all(math.isclose(r, stated.value, rel_tol=RELATIVE) for r in ratios)
-    if spec.predictable and stated.exact is not None:
+    if measure.predicts(spec)[1] and stated.exact is not None:
         predicted = [measure.predicted_length_ratio(spec, row.n) for row in rows]
         ok = ok and all(p is not None and p[0] == stated.exact for p in predicted)
     low, high = f"{min(ratios):.10g}", f"{max(ratios):.10g}"

@@ -298,7 +298,8 @@ def _split_arguments(inner: str, text: str) -> list[str]:
             args.append(inner[start:k])
             start = k + 1
     args.append(inner[start:])
-    if any(not a.strip() for a in args):
+    args = [a.strip() for a in args]
+    if not all(args):
         raise ExpressionError(f"an empty argument in {text!r}")
     return args
 

@@ -29,7 +29,7 @@ from collections.abc import Iterator, Mapping
 
 import numpy as np
 
-from .errors import ExpansionLimitError
+from .errors import ExpansionLimitError, ExpressionError
 from .growth import max_word_length, word_length
 from .modules import ModuleWord, Production, match_left, match_right, partners
 from .spec import Rule, Spec
@@ -235,9 +235,16 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
                 weights = np.asarray(production.weights)
                 bounds = np.cumsum(weights)[:-1] / weights.sum()
                 choice = int(np.searchsorted(bounds, chance[i], side="right"))
-            for template in production.successors[choice]:
-                out_symbols.append(template.symbol)
-                out_args.append(tuple(f(*values) for f in template.args))
+            try:
+                for template in production.successors[choice]:
+                    out_symbols.append(template.symbol)
+                    out_args.append(tuple(f(*values) for f in template.args))
+            except ExpressionError as error:
+                module = ModuleWord(symbol, (args[i],)).text()
+                raise ExpressionError(
+                    f"{spec.name}: the rule {production.key!r}, applied to {module} (module "
+                    f"{i + 1} of the word at n={k - 1}): {error}"
+                ) from None
             break
         else:
             out_symbols.append(symbol)

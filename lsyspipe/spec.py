@@ -612,7 +612,7 @@ class _Builder:
                 ok = False
                 continue
             weights = tuple(weight for _, _, weight in choices)
-            if parametric or production.has_context:
+            if parametric or production.has_context or _written_with_context(key):
                 templates = tuple(
                     tuple(map(Template, t)) if isinstance(t, str) else t
                     for t in successors
@@ -692,13 +692,19 @@ class _Builder:
             for earlier in productions[:k]:
                 if _overlap(earlier, later):
                     line = self.document.locate(("rules", earlier.key), key=True)[0]
-                    self.fail(
-                        ("rules", later.key),
-                        f"applies wherever the rule {earlier.key!r} (line {line}) does: "
-                        "give one of them a different context"
-                        + (" or a condition" if later.strict.params else ""),
-                        key=True,
+                    remedy = "a different context" + (
+                        " or a condition" if later.strict.params else ""
                     )
+                    message = (
+                        f"applies wherever the rule {earlier.key!r} (line {line}) does: "
+                        f"give one of them {remedy}"
+                    )
+                    if not later.has_context:
+                        message = (
+                            f"a second rule for the symbol {later.strict.symbol!r} (the first "
+                            f"is {earlier.key!r}, line {line}); give one of them {remedy}"
+                        )
+                    self.fail(("rules", later.key), message, key=True)
                     ok = False
                     break
         return ok
@@ -839,6 +845,13 @@ def _written_with_parameters(data: dict[str, Any]) -> bool:
                 else []
             )
     return any(isinstance(t, str) and is_parametric(t) for t in texts)
+
+
+def _written_with_context(key: str) -> bool:
+    """Whether a key is written as a context rule, ``*<F>*`` included (a single ``<`` or
+    ``>`` is a symbol)."""
+    compact = "".join(key.split())
+    return len(compact) > 1 and bool(set(compact) & set("<>"))
 
 
 def _overlap(a: Production, b: Production) -> bool:

@@ -78,3 +78,50 @@ def turtle_naive(spec: Spec, word: str, step: float) -> tuple[list, list]:
             elif kind == "leaf":
                 leaves.append((x, y))
     return segments, leaves
+
+
+def neighbours_naive(word: str, ignore: str) -> tuple[list, list]:
+    """For each position, its left and right neighbour in the branching structure, by the
+    tree's definition rather than by walking the text: the left one is the last symbol on
+    the path from the root (a branch's first symbol has the symbol before its ``[``); the
+    right one is the next symbol on the same axis, never in a side branch or past the end
+    of the branch. ``None`` where there is none; ignored symbols and brackets are nobody's
+    neighbour."""
+    left, right = [None] * len(word), [None] * len(word)
+    last, saved = None, []
+    for i, c in enumerate(word):
+        if c == "[":
+            saved.append(last)
+        elif c == "]":
+            last = saved.pop()
+        else:
+            left[i] = last
+            if c not in ignore:
+                last = i
+    following, saved = None, []
+    for i in range(len(word) - 1, -1, -1):
+        c = word[i]
+        if c == "]":  # entering a branch from its end: nothing after it is on its axis
+            saved.append(following)
+            following = None
+        elif c == "[":
+            following = saved.pop()
+        else:
+            right[i] = following
+            if c not in ignore:
+                following = i
+    return left, right
+
+
+def expand_2l_naive(word: str, rules: dict, plain: dict, ignore: str, n: int) -> str:
+    """Rewrite by rules ``{(left, symbol, right): successor}`` with one-symbol contexts,
+    falling back on context-free ``plain`` rules, n times."""
+    for _ in range(n):
+        left, right = neighbours_naive(word, ignore)
+        out = []
+        for i, c in enumerate(word):
+            before = word[left[i]] if left[i] is not None else None
+            after = word[right[i]] if right[i] is not None else None
+            out.append(rules.get((before, c, after), plain.get(c, c)))
+        word = "".join(out)
+    return word

@@ -1,6 +1,6 @@
 import pytest
 
-from lsyspipe.errors import ExpansionLimitError
+from lsyspipe.errors import ExpansionLimitError, ExpressionError, SpecValidationError
 from lsyspipe.rewrite import check_budget, expand, expand_chunks, expand_word, iterate
 from lsyspipe.spec import loads
 
@@ -107,3 +107,98 @@ def test_chunks_are_refused_for_stochastic_rules_and_over_the_budget():
         next(expand_chunks(STOCHASTIC, 3))
     with pytest.raises(ExpansionLimitError):
         next(expand_chunks(DRAGON, 40, max_symbols=10**9))
+
+
+# --- context-sensitive and parametric rules --------------------------------------------
+
+HOGEWEG_B = """name: b
+axiom: F1F1F1
+ignore: "+-F"
+rules:
+  "0<0>0": "1"
+  "0<0>1": "1[-F1F1]"
+  "0<1>0": "1"
+  "0<1>1": "1"
+  "1<0>0": "0"
+  "1<0>1": "1F1"
+  "1<1>0": "1"
+  "1<1>1": "0"
+  "*<+>*": "-"
+  "*<->*": "+"
+"""
+
+
+def test_hogeweg_hesper_b_by_hand():
+    spec = loads(HOGEWEG_B)
+    # n=1: the middle 1 has 1 on both sides (F ignored): 1<1>1 -> 0; the outer ones lack a
+    # neighbour on one side and stay.
+    # n=2: 1<0>1 -> 1F1.  n=3: in F1F1F1F1 the two inner 1s have 1 both sides -> 0.
+    # n=4: F1F0F0F1: the first 0 has 1<0>0 -> 0, the second 0<0>1 -> 1[-F1F1].
+    expected = ["F1F1F1", "F1F0F1", "F1F1F1F1", "F1F0F0F1", "F1F0F1[-F1F1]F1"]
+    assert [expand(spec, n).decode() for n in range(5)] == expected
+
+
+def test_a_context_rule_wins_over_a_context_free_one():
+    spec = loads("name: c\naxiom: ABA\nrules:\n  B: X\n  A<B: Y\n  C: Z\n")
+    assert expand(spec, 1) == b"AYA"
+    alone = loads("name: c\naxiom: CB\nrules:\n  B: X\n  A<B: Y\n")
+    assert expand(alone, 1) == b"CX"  # the context fails: the context-free rule applies
+
+
+def test_two_rules_that_can_match_the_same_module_are_refused():
+    with pytest.raises(
+        SpecValidationError, match="applies wherever the rule 'A<B' \\(line 4\\) does"
+    ):
+        loads("name: c\naxiom: AB\nrules:\n  A<B: X\n  A<B>C: Y\n")
+
+
+def test_parametric_rules_from_the_issue():
+    spec = loads(
+        "name: p\naxiom: A(1, 10)\nrules:\n"
+        '  "A(l, w) : l < 8": F(l) [ +(25) A(l * 2, w * 0.5) ] [ -(25) A(l * 2, w * 0.5) ]\n'
+    )
+    once = expand(spec, 1)
+    assert once.symbols == "F[+A][-A]"
+    assert once.args == ((1.0,), (), (25.0,), (2.0, 5.0), (), (), (25.0,), (2.0, 5.0), ())
+    # l doubles: 1, 2, 4, 8; at l = 8 the condition fails and growth stops.
+    assert expand(spec, 3).symbols.count("A") == 8
+    assert expand(spec, 4) == expand(spec, 3)
+
+
+def test_conditions_choose_between_rules_in_file_order():
+    spec = loads(
+        'name: p\naxiom: A(0)\nrules:\n  "A(x) : x < 2": A(x + 1)\n  "A(x) : x >= 2": B(x)\n'
+    )
+    assert [expand(spec, n).text() for n in range(4)] == ["A(0)", "A(1)", "A(2)", "B(2)"]
+
+
+def test_a_module_matches_only_a_pattern_with_as_many_parameters():
+    spec = loads('name: p\naxiom: A(1) A(1, 2) A\nrules:\n  "A(x)": B(x)\n')
+    assert expand(spec, 1).text() == "B(1)A(1,2)A"
+
+
+def test_parametric_context_binds_the_neighbours_parameters():
+    spec = loads('name: p\naxiom: B(3) A(1) C(5)\nrules:\n  "B(b) < A(a) > C(c)": A(a + b * c)\n')
+    assert expand(spec, 1).text() == "B(3)A(16)C(5)"
+
+
+def test_a_parametric_word_over_the_budget_is_refused_before_it_is_made():
+    spec = loads('name: p\naxiom: A(1)\nrules:\n  "A(x)": A(x) A(x)\n')
+    expand(spec, 10, max_symbols=1024)
+    with pytest.raises(ExpansionLimitError, match="could have up to 2,048 symbols"):
+        expand(spec, 11, max_symbols=1024)
+
+
+def test_a_bad_argument_value_is_a_clear_error():
+    spec = loads('name: p\naxiom: A(0)\nrules:\n  "A(x)": A(1 / x)\n')
+    with pytest.raises(ExpressionError, match="division by zero in '1 / x'"):
+        expand(spec, 1)
+
+
+def test_iterate_gives_the_words_of_expand_for_context_and_parameters():
+    for text in (
+        HOGEWEG_B,
+        'name: p\naxiom: A(1)\nrules:\n  "A(x)": F(x) [ +A(x / 2) ] A(x / 2)\n',
+    ):
+        spec = loads(text)
+        assert list(iterate(spec, 6)) == [expand(spec, n) for n in range(7)]

@@ -222,8 +222,9 @@ def _stated(number: Any) -> dict[str, Any] | None:
 
 
 def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes:
-    """Two log-log panels: drawn length against step size over the iterations, and the
-    divider's measured length against its ruler at the default depth."""
+    """Two log-log panels: drawn length against step size over the iterations (against the
+    iteration where the step stays the same), and the divider's measured length against its
+    ruler at the default depth."""
     import io
 
     import matplotlib
@@ -234,11 +235,16 @@ def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes
 
     figure, (left, right) = plt.subplots(1, 2, figsize=(6.4, 2.6), dpi=100)
     drawn = [row for row in rows if row.length > 0]
-    if len(drawn) >= 2:
-        steps = [spec.step_at(row.n) for row in drawn]
+    steps = [spec.step_at(row.n) for row in drawn]
+    if len(drawn) >= 2 and len(set(steps)) > 1:
         left.loglog(steps, [row.length for row in drawn], "o-", color=spec.style.stroke)
         left.invert_xaxis()
         left.set_xlabel("step length")
+        left.set_ylabel("drawn length")
+    elif len(drawn) >= 2:  # one step at every depth: the length against the depth
+        ns = [row.n for row in drawn]
+        left.semilogy(ns, [row.length for row in drawn], "o-", color=spec.style.stroke)
+        left.set_xlabel("iteration n")
         left.set_ylabel("drawn length")
     else:
         left.text(0.5, 0.5, "nothing drawn", ha="center", va="center")

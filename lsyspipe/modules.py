@@ -70,7 +70,7 @@ class ModuleWord:
     def text(self) -> str:
         """The word as it would be written: ``F(1.2)[+(25)A(1.2,7)]``."""
         return "".join(
-            s + (f"({','.join(f'{v:g}' for v in a)})" if a else "")
+            s + (f"({','.join(f'{v:.12g}' for v in a)})" if a else "")
             for s, a in zip(self.symbols, self.args, strict=True)
         )
 

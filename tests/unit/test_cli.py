@@ -207,3 +207,28 @@ def test_measure_follows_long_words_in_pieces_and_matches_the_growth_matrix(caps
     code, out, err = run(capsys, "measure", str(SPECS / "fractal-plant.yaml"), "--max-n", "5")
     marked = [line.split()[0] for line in out.splitlines()[1:]]
     assert marked == ["0", "1", "2", "3", "4*", "5*"] and "followed in pieces" in err
+
+
+def test_measure_says_no_prediction_applies_to_context_and_parameters(capsys):
+    for name, kind in (("hogeweg-hesper-c", "context-sensitive"), ("row-of-trees", "parametric")):
+        code, out, err = run(capsys, "measure", str(SPECS / f"{name}.yaml"), "--max-n", "3")
+        assert code == 0
+        rows = [line.split() for line in out.splitlines()[1:]]
+        assert [row[3] for row in rows] == ["-"] * 4  # no predicted segments
+        assert f"no prediction applies: {kind} rules" in err
+
+
+def test_expand_writes_a_parametric_word_with_its_values(capsys):
+    code, out, _ = run(capsys, "expand", str(SPECS / "row-of-trees.yaml"), "-n", "1")
+    assert code == 0
+    h = (0.3 * 0.7) ** 0.5
+    assert out == f"F(0.3)+F({h:.12g})--F({h:.12g})+F(0.7)\n"
+
+
+def test_a_division_by_zero_in_a_rule_names_the_rule_and_the_module(capsys, tmp_path):
+    spec = tmp_path / "z.yaml"
+    spec.write_text('name: z\naxiom: A(1)\nrules:\n  "A(x)": A(x - 1) F(1 / x)\n')
+    code, _, err = run(capsys, "expand", str(spec), "-n", "2")
+    assert code == 1
+    assert "the rule 'A(x)', applied to A(0) (module 1 of the word at n=1)" in err
+    assert "division by zero in '1 / x'" in err

@@ -93,3 +93,20 @@ def test_the_svg_has_a_stroke_per_width_and_colour_and_fills_polygons():
     assert 'stroke="#445566" stroke-width="30"' in svg
     assert 'fill="#778899" stroke="none"' in svg
     assert png_drawing(geometry, spec.style).startswith(b"\x89PNG")
+
+
+def test_the_monopodial_tree_tapers_by_its_rule_and_stops_growing(root):
+    spec = pipeline.load(root / "specs" / "monopodial-tree.yaml")
+    geometry = pipeline.draw(spec, spec.iterations)
+    # The trunk: !(w) F(l) with w times 0.707 and l times 0.9 from one segment to the next.
+    trunk = [
+        i
+        for i, (start, end) in enumerate(geometry.segments)
+        if abs(start[0]) < 1e-9 and abs(end[0]) < 1e-9
+    ]
+    widths = geometry.widths[trunk]
+    assert widths[0] == 10
+    np.testing.assert_allclose(widths[1:] / widths[:-1], 0.707)
+    assert len(geometry.polygons) > 100  # the spent apices became leaves
+    # Every rule has failed its condition by n = 20: the word no longer changes.
+    assert pipeline.expand(spec, 20) == pipeline.expand(spec, 21) == pipeline.expand(spec, 30)

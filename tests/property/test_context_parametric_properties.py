@@ -21,7 +21,9 @@ SIGNALS = "01"
 def yaml_spec(axiom, rules, extra=""):
     """A spec's YAML with JSON-quoted strings (JSON is YAML)."""
     lines = [f"name: g\naxiom: {json.dumps(axiom)}\nrules:"]
-    lines += [f"  {json.dumps(k)}: {json.dumps(v)}" for k, v in rules.items()] or ["  {}"]
+    lines += [f"  {json.dumps(k)}: {json.dumps(v)}" for k, v in rules.items()]
+    if not rules:
+        lines[-1] += " {}"
     return "\n".join(lines) + "\n" + extra
 
 
@@ -85,3 +87,14 @@ def test_parametric_system_with_constant_parameters_equals_its_plain_counterpart
     reference = turtle.interpret(plain, expand(plain, n), n)
     assert drawn.segment_count == reference.segment_count
     np.testing.assert_allclose(drawn.segments, reference.segments, atol=1e-9)
+
+
+@given(words(max_size=6).filter(bool), rule_sets(), st.integers(0, 2**64 - 1), st.integers(0, 4))
+def test_stochastic_choices_are_the_same_with_context_rules(axiom, rules, seed, n):
+    stochastic = {
+        s: [{"successor": w, "weight": 1}, {"successor": s + s}] for s, w in rules.items()
+    }
+    extra = f"seed: {seed}\n"
+    plain = loads(yaml_spec(axiom, stochastic, extra))
+    as_context = loads(yaml_spec(axiom, {f"*<{s}>*": c for s, c in stochastic.items()}, extra))
+    assert expand(as_context, n) == expand(plain, n)

@@ -116,6 +116,34 @@ def _parser() -> argparse.ArgumentParser:
     )
     _add_budget(verify)
 
+    importer = commands.add_parser(
+        "import",
+        help="turn another program's L-system files into specs",
+        description="Write one spec per entry of another program's L-system file.",
+    )
+    formats = importer.add_subparsers(dest="format", metavar="FORMAT", required=True)
+    fractint = formats.add_parser(
+        "fractint",
+        help="Fractint's .l files",
+        description="Translate each entry of a Fractint .l file into DIR/NAME.yaml (NAME: the "
+        "entry's name in lower case, words joined by hyphens), its comments as the "
+        "description. Fractint's commands map onto actions: F D draw, G M move, + - | \\nn "
+        "/nn turn, ! swaps + and -, @nn @Inn @Qnn scale the step, Cnn <nn >nn pick colours "
+        "of Fractint's default palette. An entry that cannot be expressed is reported with "
+        "the reason and the others are written; exit 1 if any was not.",
+    )
+    fractint.add_argument("file", metavar="FILE", help="a Fractint .l file")
+    fractint.add_argument(
+        "-o", "--out", default="fractint", metavar="DIR", help="output folder (default: fractint/)"
+    )
+    fractint.add_argument(
+        "--only",
+        nargs="+",
+        default=(),
+        metavar="NAME",
+        help="import only these entries (names in any case)",
+    )
+
     gallery = commands.add_parser(
         "gallery",
         help="render every spec into a gallery (the regression baseline)",
@@ -298,6 +326,18 @@ def _measure(arguments: argparse.Namespace) -> int:
     if reason:
         print(f"note: {reason}", file=sys.stderr)
     return 0
+
+
+def _import(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    results = pipeline.import_fractint(arguments.file, arguments.out, arguments.only)
+    written = [r for r in results if r.path is not None]
+    for result in results:
+        if result.error:
+            print(f"{arguments.file}:{result.line}: {result.entry}: {result.error}")
+    print(f"wrote {len(written)} of {len(results)} entries to {arguments.out}/")
+    return 0 if len(written) == len(results) else 1
 
 
 def _bounds(bounds: Any) -> str:

@@ -5,7 +5,8 @@ degrees, ``!(3)`` sets the line width to 3; each primitive that takes a number t
 module's first argument in place of its own. And ABOP's drawing symbols, whose state the
 turtle carries and ``[ ]`` save and restore: ``!`` line width, ``'`` the next colour of
 ``render.palette``, ``{ . }`` filled polygons (``.`` records a vertex), ``%`` cut the rest
-of the branch, and ``{scale_step: r}`` (the step times r).
+of the branch, ``{scale_step: r}`` (the step times r), and ``swap_turns`` (Fractint's ``!``:
+left and right trade places until it comes again or the branch ends).
 
 These words are short (plants, not space-filling curves), so a plain loop is the clearest
 code and fast enough; the result is the same :class:`~lsyspipe.geometry.Geometry`, with
@@ -30,6 +31,7 @@ __all__ = ["STYLE_ACTIONS", "draw", "needs_pen", "uses"]
 #: Actions only the pen performs.
 STYLE_ACTIONS = frozenset(
     {
+        "swap_turns",
         "width",
         "scale_width",
         "next_color",
@@ -64,6 +66,7 @@ class _State:
     step: float
     width: float = 1.0
     color: int = 0
+    swapped: bool = False  # Fractint's !: left and right (and the signs of turns) swapped
 
 
 def draw(
@@ -114,6 +117,8 @@ def draw(
                 default = {"left": angle, "right": angle, "reverse": 180.0}.get(kind, value)
                 degrees = default if arg is None else arg
                 sign = -1.0 if kind == "right" else 1.0
+                if state.swapped and kind != "reverse":
+                    sign = -sign
                 state = replace(state, heading=state.heading + sign * (degrees or 0.0))
             elif kind == "push":
                 stack.append(state)
@@ -125,6 +130,8 @@ def draw(
                 state = stack.pop()
             elif kind == "leaf":
                 leaves.append((state.x, state.y))
+            elif kind == "swap_turns":
+                state = replace(state, swapped=not state.swapped)
             elif kind == "width":
                 state = replace(state, width=state.width * factor if given is None else given)
             elif kind == "next_color":

@@ -12,7 +12,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import growth, measure, rewrite, turtle, verify
+from . import fractint, growth, measure, rewrite, turtle, verify
 from .errors import LsysError, Problem, SpecError
 from .geometry import Geometry
 from .render import svg_document, write_png, write_svg
@@ -26,6 +26,7 @@ __all__ = [
     "counts",
     "draw",
     "expand",
+    "import_fractint",
     "load",
     "measure_spec",
     "render",
@@ -147,6 +148,14 @@ def measure_spec(
 ) -> list[measure.Row]:
     """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
     return measure.measure(spec, max_n, dimension, max_symbols, progress)
+
+
+def import_fractint(
+    path: str | Path, out_dir: str | Path = "fractint", only: Sequence[str] = ()
+) -> list[fractint.Imported]:
+    """Write a spec for each entry of the Fractint ``.l`` file ``path`` (or those in
+    ``only``) into ``out_dir``; see :mod:`lsyspipe.fractint`."""
+    return fractint.import_file(path, out_dir, only)
 
 
 def verify_paths(

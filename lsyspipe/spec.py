@@ -73,6 +73,7 @@ NAMED_ACTIONS = (
     "vertex",
     "end_polygon",
     "cut",
+    "swap_turns",
 )
 #: Primitives written as ``{kind: number}``.
 VALUED_ACTIONS = ("turn", "scale_step", "width", "scale_width", "color", "color_shift")
@@ -832,7 +833,9 @@ class _Builder:
 
 def _written_with_parameters(data: dict[str, Any]) -> bool:
     """Whether the axiom or a rule is written with parameters, ``A(1, 10)``: then ( ) and ,
-    are notation, not symbols."""
+    are notation, not symbols (``parametric: false`` says they are symbols)."""
+    if isinstance(data.get("parametric"), bool):
+        return bool(data["parametric"])
     texts = [data.get("axiom")]
     rules = data.get("rules")
     if isinstance(rules, dict):

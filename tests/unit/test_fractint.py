@@ -238,3 +238,16 @@ def test_the_cli_imports_and_validates(tmp_path, capsys):
     assert cli.main(["import", "fractint", str(BUNDLED), "-o", str(out), "--only", "Koch1"]) == 0
     assert capsys.readouterr().out.endswith(f"wrote 1 of 1 entries to {out}/\n")
     assert cli.main(["validate", str(out)]) == 0
+
+
+def test_a_gallery_of_imported_specs_is_built_beside_the_bundled_one(tmp_path):
+    from lsyspipe import gallery
+
+    specs = tmp_path / "fractint"
+    pipeline.import_fractint(BUNDLED, specs, only=["Koch1", "Dragon", "ColorPenrose1"])
+    result = gallery.build([specs], tmp_path / "outputs-fractint", jobs=1)
+    assert not result.failed
+    index = (tmp_path / "outputs-fractint" / "index.html").read_text()
+    for name in ("koch1", "dragon", "color-penrose1"):
+        assert (tmp_path / "outputs-fractint" / name / f"{name}.png").exists()
+        assert name in index

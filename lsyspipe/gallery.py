@@ -23,7 +23,7 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
-from . import __version__, measure, rewrite, turtle, verify
+from . import __version__, compose, measure, rewrite, turtle, verify
 from .errors import LsysError
 from .files import write_atomic
 from .geometry import Geometry
@@ -138,9 +138,13 @@ def _render_one(file: str, staging: str) -> Entry:
 
 def _render_spec(spec: Spec, folder: Path) -> dict[str, Any]:
     depth = spec.iterations
-    words = list(rewrite.iterate(spec, depth + 1))
-    drawings = [turtle.interpret(spec, w, n) for n, w in enumerate(words)]
-    rows = measure.measure_drawings(spec, words, drawings)
+    if spec.general:  # each word from the one before
+        words = list(rewrite.iterate(spec, depth + 1))
+        drawn = [(len(w), turtle.interpret(spec, w, n)) for n, w in enumerate(words)]
+    else:
+        drawn = [compose.drawing(spec, n) for n in range(depth + 2)]
+    drawings = [geometry for _, geometry in drawn]
+    rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
     drawing = drawings[depth]
     style = _gallery_style(spec)
     note = f"{spec.display_title}: nothing to draw"

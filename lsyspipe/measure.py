@@ -16,7 +16,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from . import growth, pen, rewrite, turtle
+from . import compose, growth, pen, rewrite, turtle
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
 from .spec import Spec
@@ -187,9 +187,10 @@ def measure(
             drawings.append(follow(spec, n, program, max_symbols, progress))
             continue
         if word is None:
-            word = rewrite.expand(spec, n, max_symbols)
-        geometry = turtle.interpret(spec, word, n)
-        drawing = Drawing.of(len(word), geometry)
+            symbols, geometry = compose.drawing(spec, n, max_symbols)
+        else:
+            symbols, geometry = len(word), turtle.interpret(spec, word, n)
+        drawing = Drawing.of(symbols, geometry)
         # Keep the geometry only to fit dimensions: the rest is measured already.
         drawings.append(drawing if dimension else dataclasses.replace(drawing, geometry=None))
     return _rows(spec, drawings, dimension, last)
@@ -206,14 +207,14 @@ def _words(spec: Spec, n: int, max_symbols: int) -> Iterator[rewrite.Word | None
 
 def measure_drawings(
     spec: Spec,
-    words: Sequence[rewrite.Word],
+    symbols: Sequence[int],
     geometries: Sequence[Geometry],
     dimension: bool = False,
 ) -> list[Row]:
-    """The rows of iterations 0..len(words) - 2 from their words and drawings (the last one
-    only serves the length ratio of the one before)."""
-    drawings = [Drawing.of(len(w), g) for w, g in zip(words, geometries, strict=True)]
-    return _rows(spec, drawings, dimension, len(words) - 2)
+    """The rows of iterations 0..len(symbols) - 2 from their word lengths and drawings (the
+    last one only serves the length ratio of the one before)."""
+    drawings = [Drawing.of(k, g) for k, g in zip(symbols, geometries, strict=True)]
+    return _rows(spec, drawings, dimension, len(symbols) - 2)
 
 
 def _rows(spec: Spec, drawings: Sequence[Drawing], dimension: bool, last: int) -> list[Row]:

@@ -12,7 +12,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import fractint, growth, measure, rewrite, turtle, verify
+from . import compose, fractint, growth, measure, rewrite, verify
 from .errors import LsysError, Problem, SpecError
 from .geometry import Geometry
 from .render import svg_document, write_png, write_svg
@@ -94,8 +94,9 @@ def counts(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -
 
 
 def draw(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> Geometry:
-    """The geometry of iteration ``n``."""
-    return turtle.interpret(spec, expand(spec, n, max_symbols), n)
+    """The geometry of iteration ``n`` (composed from the iteration before where that
+    applies, see :mod:`lsyspipe.compose`)."""
+    return compose.drawing(spec, n, max_symbols)[1]
 
 
 @dataclass(frozen=True)

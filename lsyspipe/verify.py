@@ -12,7 +12,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 
-from . import measure, rewrite, turtle
+from . import compose, measure, rewrite, turtle
 from .numbers import Number
 from .spec import Spec
 
@@ -82,7 +82,7 @@ def verify(spec: Spec, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> list[C
     if expect.box_dimension is not None:
         box = expect.box_dimension
         depth = spec.iterations if box.iterations is None else box.iterations
-        geometry = turtle.interpret(spec, rewrite.expand(spec, depth, max_symbols), depth)
+        geometry = compose.drawing(spec, depth, max_symbols)[1]
         fit = measure.box_dimension(geometry, largest=box.largest_box)
         expected = f"{_number(box.value)} ± {box.tolerance:g}"
         if fit is None:
@@ -92,9 +92,7 @@ def verify(spec: Spec, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> list[C
             shown = f"{fit.value:.4f} at n={depth} (r²={fit.r_squared:.4f}, {fit.scales} sizes)"
             add("box_dimension", expected, shown, ok)
     if expect.closed is not None:
-        geometry = turtle.interpret(
-            spec, rewrite.expand(spec, spec.iterations, max_symbols), spec.iterations
-        )
+        geometry = compose.drawing(spec, spec.iterations, max_symbols)[1]
         closed = measure.is_closed(geometry)
         add(
             "closed",
@@ -128,7 +126,7 @@ def _area_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, str,
     last = max(spec.iterations, 2)
     areas = []
     for n in (0, last - 2, last - 1, last):
-        geometry = turtle.interpret(spec, rewrite.expand(spec, n, max_symbols), n)
+        geometry = compose.drawing(spec, n, max_symbols)[1]
         areas.append(measure.area(geometry))
     if any(a is None or a == 0 for a in areas):
         return _number(stated), "the drawing is not one closed path at every depth", False

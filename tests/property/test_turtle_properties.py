@@ -87,3 +87,17 @@ def test_following_a_word_in_pieces_draws_what_the_whole_word_draws(spec, n, cut
     assert end.stack == ()
     assert math.isclose(end.x, whole.end[0], abs_tol=1e-9 * size)
     assert math.isclose(end.y, whole.end[1], abs_tol=1e-9 * size)
+
+
+@given(specs(), st.integers(0, 5))
+def test_composing_equals_interpreting_the_word(spec, n):
+    from lsyspipe import compose
+
+    composed = compose.draw(spec, n)
+    if composed is None:
+        return
+    drawn = interpret(spec, expand(spec, n), n)
+    assert composed.segment_count == drawn.segment_count
+    size = max(drawn.bounds().size, 1.0) if drawn.bounds() else 1.0
+    np.testing.assert_allclose(composed.segments, drawn.segments, atol=1e-9 * size)
+    np.testing.assert_allclose(composed.leaves, drawn.leaves, atol=1e-9 * size)

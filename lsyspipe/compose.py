@@ -1,0 +1,241 @@
+"""Drawing by composition: the geometry of iteration n built from the geometry of n - 1,
+never from the word.
+
+For a deterministic context-free system, the word of a symbol after k iterations is the
+words of its successor's symbols after k - 1, laid end to end. So is its drawing: each
+symbol's drawing after k - 1 iterations, turned to the heading and moved to the place the
+turtle has reached there, if each of those drawings leaves the turtle's stack as it found it
+(every rule's successor balanced, as plants' are). A few drawings per level are built, each
+from whole arrays (one multiply and add per point to turn and move a part, one copy to lay
+them out), so the work is about the size of the drawing: no pass over the word, no sort of
+its brackets.
+
+Headings are counted in whole units of the program's angle (see :mod:`lsyspipe.turtle`), so
+they are exact and a part is turned by a complex unit from a table; positions are complex
+numbers. :func:`draw` returns None where this does not apply (stochastic, context or
+parametric rules, drawing state that the pen keeps, angles without a unit, unbalanced
+successors); the word is then drawn by :func:`lsyspipe.turtle.interpret`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import growth, pen, rewrite, turtle
+from .geometry import Geometry
+from .spec import Action, Spec
+
+__all__ = ["applies", "draw", "drawing"]
+
+
+@dataclass(frozen=True, eq=False)
+class _Part:
+    """The drawing of one symbol after some iterations, from the origin facing unit 0 with
+    step 1: ``vertices`` (complex, the origin first), the vertices that end a drawn segment,
+    leaves, and where the turtle ends (position and turn in units)."""
+
+    vertices: np.ndarray
+    draws: np.ndarray
+    leaves: np.ndarray
+    end: complex
+    turn: int
+
+
+def applies(spec: Spec) -> bool:
+    """Whether :func:`draw` can draw ``spec``."""
+    return _plan(spec) is not None
+
+
+def draw(spec: Spec, n: int) -> Geometry | None:
+    """The geometry of iteration ``n`` of ``spec``, the same as interpreting its word, or
+    None where composition does not apply."""
+    plan = _plan(spec)
+    if plan is None:
+        return None
+    steps, directions, first = plan
+    table = np.exp(2j * np.pi * np.arange(directions) / directions)
+    table.real[np.abs(table.real) < 1e-15] = 0.0  # cos 90 is 0, not 6e-17
+    table.imag[np.abs(table.imag) < 1e-15] = 0.0
+    rules = {s: r.successors[0] for s, r in spec.rules.items()}
+    level = {s: _layout([s], {}, steps, table) for s in rules}  # iteration 0
+    for _ in range(n - 1):
+        level = {s: _layout(rules[s], level, steps, table) for s in rules}
+    word = spec.axiom if n == 0 else "".join(rules.get(c, c) for c in spec.axiom)
+    top = _layout(word, level if n else {}, steps, table, heading=first)
+    step = spec.step_at(n)
+    vertices = (top.vertices * step).view(np.float64).reshape(-1, 2)
+    leaves = (top.leaves * step).view(np.float64).reshape(-1, 2)
+    end = complex(top.end) * step
+    end_heading = (first + top.turn) % directions * 360 / directions
+    return Geometry(
+        vertices,
+        top.draws,
+        leaves,
+        (0.0, 0.0),
+        (end.real, end.imag),
+        spec.heading.value,
+        end_heading,
+    )
+
+
+def drawing(
+    spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS
+) -> tuple[int, Geometry]:
+    """The length of the word of iteration ``n`` and its geometry: composed where that
+    applies (the word is never made), else the word expanded and drawn."""
+    rewrite.check_budget(spec, n, max_symbols)
+    composed = draw(spec, n)
+    if composed is not None:
+        return growth.word_length(spec, n), composed
+    word = rewrite.expand(spec, n, max_symbols)
+    return len(word), turtle.interpret(spec, word, n)
+
+
+#: What a symbol does, as composition needs it: ("draw" | "move" | "push" | "pop" | "leaf",
+#: 0) or ("turn", units).
+_Steps = dict[str, list[tuple[str, int]]]
+
+
+def _plan(spec: Spec) -> tuple[_Steps, int, int] | None:
+    """What composition needs: what each symbol does, the directions in a full turn and the
+    start heading in units; None where it does not apply."""
+    if not spec.predictable:
+        return None
+    actions = turtle.actions_for(spec)
+    if pen.needs_pen(spec, actions):
+        return None
+    unit = turtle.program_for(spec).unit
+    if unit is None:
+        return None
+    start = spec.heading.value / float(unit)
+    if abs(start - round(start)) > 1e-9:
+        return None
+    successors = [r.successors[0] for r in spec.rules.values()]
+    if not all(_balanced(w, actions) for w in successors):
+        return None
+    if not all(_balanced(s, actions) for s in spec.rules):  # drawn as they are at n = 0
+        return None
+    if not _balanced(spec.axiom, actions, closed=True):
+        return None
+    directions = int(360 / unit)
+    angle = spec.angle.value / float(unit)
+    steps: _Steps = {}
+    for symbol, program in actions.items():
+        done = []
+        for action in program:
+            kind = action.kind
+            if kind in ("left", "right", "reverse", "turn"):
+                degrees = {"left": angle, "right": -angle, "reverse": 180 / float(unit)}.get(
+                    kind, (action.value.value if action.value else 0.0) / float(unit)
+                )
+                done.append(("turn", round(degrees) % directions))
+            else:
+                done.append((kind, 0))
+        steps[symbol] = done
+    return steps, directions, round(start) % directions
+
+
+def _balanced(word: str, actions: Mapping[str, tuple[Action, ...]], closed: bool = True) -> bool:
+    """Whether the pushes and pops of ``word`` pair up within it."""
+    depth = 0
+    for symbol in word:
+        for action in actions.get(symbol, ()):
+            depth += {"push": 1, "pop": -1}.get(action.kind, 0)
+            if depth < 0:
+                return False
+    return depth == 0 or not closed
+
+
+def _layout(
+    word: Sequence[str],
+    parts: Mapping[str, _Part],
+    steps: _Steps,
+    table: np.ndarray,
+    heading: int = 0,
+) -> _Part:
+    """The drawing of ``word`` from the origin: each symbol with a part is that part turned
+    and moved into place; any other symbol is done by its actions."""
+    directions = table.size
+    position, start = 0j, heading
+    stack: list[tuple[complex, int]] = []
+    vertices: list[np.ndarray] = []
+    draws: list[np.ndarray] = []
+    leaves: list[np.ndarray] = []
+    count = 1  # vertices so far, the origin first
+    last = 0j  # the last vertex
+    single: list[complex] = []  # vertices made here, not yet in an array
+    single_draws: list[int] = []
+    single_leaves: list[complex] = []
+    vertices.append(np.zeros(1, dtype=np.complex128))
+
+    def flush() -> None:
+        if single:
+            vertices.append(np.asarray(single, dtype=np.complex128))
+            single.clear()
+        if single_draws:
+            draws.append(np.asarray(single_draws, dtype=np.int64))
+            single_draws.clear()
+        if single_leaves:
+            leaves.append(np.asarray(single_leaves, dtype=np.complex128))
+            single_leaves.clear()
+
+    for symbol in word:
+        part = parts.get(symbol)
+        if part is not None and not part.draws.size:  # nothing drawn: only the turtle moves
+            rotation = table[heading % directions]
+            if part.leaves.size:
+                flush()
+                leaves.append(part.leaves * rotation + position)
+            position += part.end * rotation
+            heading += part.turn
+            continue
+        if part is not None:
+            flush()
+            rotation = table[heading % directions]
+            placed = part.vertices * rotation + position
+            joined = last == position  # the part's origin is the last vertex: share it
+            shift = count - 1 if joined else count
+            vertices.append(placed[1:] if joined else placed)
+            draws.append(part.draws + shift)
+            if part.leaves.size:
+                leaves.append(part.leaves * rotation + position)
+            count += placed.size - (1 if joined else 0)
+            if placed.size > 1 or not joined:
+                last = complex(placed[-1])
+            if part.end == part.vertices[-1]:  # the very number, so the next part joins on
+                position = complex(placed[-1])
+            else:
+                position += part.end * rotation
+            heading += part.turn
+            continue
+        for kind, units in steps.get(symbol, ()):
+            if kind in ("draw", "move"):
+                target = position + table[heading % directions]
+                if kind == "draw":
+                    if last != position:
+                        single.append(position)
+                        count += 1
+                    single.append(target)
+                    single_draws.append(count)
+                    count += 1
+                    last = target
+                position = target
+            elif kind == "turn":
+                heading += units
+            elif kind == "push":
+                stack.append((position, heading))
+            elif kind == "pop":
+                position, heading = stack.pop()
+            elif kind == "leaf":
+                single_leaves.append(position)
+    flush()
+    return _Part(
+        np.concatenate(vertices),
+        np.concatenate(draws) if draws else np.zeros(0, dtype=np.int64),
+        np.concatenate(leaves) if leaves else np.zeros(0, dtype=np.complex128),
+        position,
+        heading - start,
+    )

@@ -39,7 +39,7 @@ from typing import Any
 
 import numpy as np
 
-from lsyspipe import pipeline, regress, render, rewrite, turtle
+from lsyspipe import compose, pipeline, regress, render, rewrite, turtle
 from lsyspipe.spec import Spec, Style
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -76,6 +76,7 @@ TARGETS = [
     ("expansion", "fractal-plant", 8, 20.0),
     ("interpretation", "heighway-dragon", 22, 10.0),
     ("interpretation", "fractal-plant", 10, 5.0),
+    ("drawing", "fractal-plant", 10, 5.0),
     ("png", "heighway-dragon", 20, 4.0),
 ]
 LINDENMAYER = "lindenmayer@1.5.4"
@@ -398,6 +399,25 @@ def run_case(
     else:
         interpretation.note += f"; loop not run (over {BASELINE_TURTLE_SYMBOLS:,} symbols)"
     word = b""  # no stage below needs it: let it go
+    rows = [expansion, interpretation]
+
+    # Drawing by composition (what render, measure and the gallery use where it applies),
+    # against the same turtle loop: the geometry of iteration n, from the spec.
+    if compose.applies(spec):
+        drawing, composed = ours("drawing", lambda: compose.draw(spec, n))
+        drawing.note = "composed from the drawings of n - 1, without the word"
+        drawing.baseline_seconds = interpretation.baseline_seconds
+        drawing.baseline_runs = interpretation.baseline_runs
+        if segments is not None:
+            reference = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
+            size = (composed.bounds().size if composed.bounds() else 0) or 1.0
+            worst = (
+                float(np.abs(reference - composed.segments).max()) / size if reference.size else 0.0
+            )
+            drawing.extra["max_difference_over_size"] = worst
+            drawing.note += f"; coordinates agree with the loop's to {worst:.1e} of the size"
+        rows.append(drawing)
+        del composed
 
     # Measuring the drawn length.
     measuring, length = ours("length", geometry.length)
@@ -437,7 +457,7 @@ def run_case(
         png_row.note += f"; RMS {rms:.2f} against cairosvg of lsyspipe's SVG (at most {tolerance})"
     else:
         png_row.note += f"; baseline not run (over {BASELINE_IMAGE_SEGMENTS:,} segments)"
-    return [expansion, interpretation, measuring, svg_row, png_row]
+    return [*rows, measuring, svg_row, png_row]
 
 
 # --- Output. ----------------------------------------------------------------------------------

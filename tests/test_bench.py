@@ -29,10 +29,11 @@ def test_the_quick_benchmark_runs_every_stage_and_writes_json(tmp_path, capsys):
             assert (f"{name} n={n}", stage) in stages
             assert f"{name} n={n}" in printed
     for row in data["rows"]:
-        if row["stage"] == "interpretation":
+        if row["stage"] in ("interpretation", "drawing"):
             assert row["extra"]["max_difference_over_size"] < 1e-9
         if row["stage"] == "png":
             assert row["extra"]["rms_against_cairosvg"] <= 2.0
+    assert ("fractal-plant n=4", "drawing") in stages  # composed where it applies
 
 
 def test_the_baselines_agree_with_lsyspipe_on_a_small_plant():

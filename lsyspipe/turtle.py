@@ -166,6 +166,10 @@ class Program:
         others = bytes(i for i, kind in enumerate(self.kinds) if kind not in kinds)
         return operations.translate(None, others)
 
+    def ids_of(self, *kinds: int) -> list[int]:
+        """The operation ids of ``kinds``."""
+        return np.flatnonzero(np.isin(self.kinds, kinds)).tolist()
+
     def id_of(self, kind: int) -> int:
         """The operation id of ``kind`` (PUSH, JUMP: every program has one)."""
         return int(np.flatnonzero((self.kinds == kind) & (self.degrees == 0))[0])
@@ -322,11 +326,46 @@ def trace(
     ``[`` still open at the end is an error. ``offset`` is where ``word`` starts in a longer
     word, for error messages.
     """
+    operations = program.operations(word)
+    idle = _drop_idle_branches(program, operations)
+    if len(idle) == len(operations):
+        return _trace(program, word, operations, step, start, closed, offset)
+    try:
+        return _trace(program, word, idle, step, start, closed, offset)
+    except InterpretError:  # said again with the positions of the whole word
+        return _trace(program, word, operations, step, start, closed, offset)
+
+
+def _drop_idle_branches(program: Program, operations: bytes) -> bytes:
+    """``operations`` without the branches that only turn and move: a ``[`` of them and
+    its ``]`` leave the turtle as it was and draw nothing (plants are full of them: ``[X]``
+    where X does nothing). Innermost first, so a branch of idle branches goes too."""
+    if not program.has(operations, (PUSH, POP)):
+        return operations
+    push, pops = bytes([program.id_of(PUSH)]), program.ids_of(POP)
+    idle = [b""] + [bytes([i]) for i in program.ids_of(TURN, MOVE)]
+    while True:
+        before = len(operations)
+        for pop in pops:
+            for inner in idle:
+                operations = operations.replace(push + inner + bytes([pop]), b"")
+        if len(operations) == before:
+            return operations
+
+
+def _trace(
+    program: Program,
+    word: bytes,
+    operations: bytes,
+    step: float,
+    start: State,
+    closed: bool,
+    offset: int,
+) -> tuple[Geometry, State]:
     unit = program.unit
     if unit is not None and not all(_whole(h, unit) for h in _stack_headings(start)):
         unit = None  # a start heading off the unit's grid: count in degrees
     directions = 0 if unit is None else int(360 / unit)
-    operations = program.operations(word)
     branches = reentry = None
     if program.has(operations, (PUSH, POP)):
         branches = _Branches(program, operations)
@@ -350,7 +389,7 @@ def trace(
     if branches is not None:
         branches.correct(turns, branches.at + 1, directions or None)
     headings = _running_sum(turns, directions)  # after each operation, from the start
-    moves = _directions(headings[program.mask(operations, STEPS)], unit, start.heading) * step
+    moves = _Moves(headings[program.mask(operations, STEPS)], unit, start.heading, step)
 
     places = program.only(operations, PLACES)
     vertices, draws, ends = _vertices(program, operations, places, moves, start, branches, reentry)
@@ -382,11 +421,46 @@ def trace(
     return geometry, State(end[0], end[1], end_heading, stack)
 
 
+class _Moves:
+    """Each step's displacement: with headings in units, a direction table's entry (scaled
+    by the step) for each step's heading, else a complex number per step."""
+
+    def __init__(self, headings: np.ndarray, unit: Fraction | None, start: float, step: float):
+        self.step = step
+        self.count = headings.size
+        if unit is None:
+            self.table = None
+            self.values = _directions(headings, unit, start) * step
+        else:
+            self.table, self.index = _direction_table(headings, unit, start)
+
+    def complex(self) -> np.ndarray:
+        if self.table is None:
+            return self.values
+        moves: np.ndarray = self.table[self.index] * self.step
+        return moves
+
+    def reach(self) -> float:
+        """At least the sum of the steps' |dx| + |dy|."""
+        if self.table is None:
+            return float(np.abs(self.values.real).sum() + np.abs(self.values.imag).sum())
+        most = float(np.max(np.abs(self.table.real) + np.abs(self.table.imag), initial=0.0))
+        return self.count * self.step * most
+
+    def quanta(self, quantum: float) -> np.ndarray:
+        """(dx, dy) of each step in whole quanta, each rounded once, ``(count, 2)``."""
+        if self.table is None:
+            rounded = np.rint(self.values / quantum)
+            return np.stack([rounded.real, rounded.imag], axis=1).astype(np.int64)
+        table = np.stack([self.table.real, self.table.imag], axis=1) * (self.step / quantum)
+        return np.take(np.rint(table).astype(np.int64), self.index, axis=0)
+
+
 def _vertices(
     program: Program,
     operations: bytes,
     places: bytes,
-    moves: np.ndarray,
+    moves: _Moves,
     start: State,
     branches: _Branches | None,
     reentry: _Reentry | None,
@@ -395,42 +469,54 @@ def _vertices(
     a push does not), from its ``moves`` (complex steps); the indices of the vertices that
     end a drawn segment; and for each bracket, how many places come up to it."""
     if branches is None and not program.has(operations, (MOVE, LEAF)):  # all draw
-        vertices = _positions(moves, start).view(np.float64).reshape(-1, 2)
-        return vertices, np.arange(1, moves.size + 1), np.zeros(0, dtype=np.int64)
-    # x and y apart: numpy gathers a float64 three times as fast as a complex128.
+        vertices = _positions(moves.complex(), start).view(np.float64).reshape(-1, 2)
+        return vertices, np.arange(1, moves.count + 1), np.zeros(0, dtype=np.int64)
     steps = np.flatnonzero(program.mask(places, STEPS))
     jumps = np.zeros(0, dtype=np.complex128) if reentry is None else reentry.displacement
-    ends = np.zeros(0, dtype=np.int64)
-    if branches is None:
-        quantum = 1.0
-        dx, dy = np.zeros(len(places)), np.zeros(len(places))
-    else:
-        # Whole multiples of a quantum far below the step: sums of them are exact, so each ]
-        # takes back exactly what its branch added, however long the running sums (which
-        # hold at most `reach`, below 2^61 quanta). Each move is rounded once.
-        reach = float(np.abs(moves.real).sum() + np.abs(moves.imag).sum())
-        reach += float(np.abs(jumps.real).sum() + np.abs(jumps.imag).sum())
-        quantum = reach / 2**61 or 1.0
-        dx, dy = np.zeros(len(places), np.int64), np.zeros(len(places), np.int64)
-        moves = np.rint(moves / quantum)
-        jumps = np.rint(jumps / quantum)
-    dx[steps], dy[steps] = moves.real, moves.imag
-    dx[: jumps.size], dy[: jumps.size] = jumps.real, jumps.imag  # a reentry's first places
-    if branches is not None:
-        with_pushes = program.only(operations, (*PLACES, PUSH))
-        brackets = np.flatnonzero(program.mask(with_pushes, (PUSH, POP)))
-        ends = brackets + 1 - np.cumsum(branches.is_push)
-        branches.correct(dx, ends)
-        branches.correct(dy, ends)
-    vertices = np.empty((dx.size + 1, 2))
-    for axis, (delta, origin) in enumerate(((dx, start.x), (dy, start.y))):
-        vertices[0, axis] = origin
-        if delta.dtype.kind == "i":  # summed exactly in quanta, then scaled
-            np.multiply(np.cumsum(delta), quantum, out=vertices[1:, axis])
-        else:
-            np.cumsum(delta, out=vertices[1:, axis])
-        vertices[1:, axis] += origin
+    vertices = np.empty((len(places) + 1, 2))
+    vertices[0] = start.x, start.y
+    if branches is None:  # a running sum of the moves, x and y apart
+        delta = np.zeros((len(places), 2))
+        complex_moves = moves.complex()
+        for axis, part in enumerate((complex_moves.real, complex_moves.imag)):
+            delta[steps, axis] = part
+        delta[: jumps.size, 0], delta[: jumps.size, 1] = jumps.real, jumps.imag
+        np.cumsum(delta, axis=0, out=vertices[1:])
+        if start.x or start.y:
+            vertices[1:] += vertices[0]
+        return vertices, np.flatnonzero(program.mask(places, (DRAW,))) + 1, np.zeros(0, np.int64)
+    # Whole multiples of a quantum far below the step: sums of them are exact, so each ]
+    # takes back exactly what its branch added, however long the running sums (which hold
+    # at most `reach`, below 2^61 quanta). Each move is rounded once. x and y go side by
+    # side, (dx, dy) rows, so that each gather and scatter of the corrections is one.
+    reach = moves.reach() + float(np.abs(jumps.real).sum() + np.abs(jumps.imag).sum())
+    quantum = reach / 2**61 or 1.0
+    delta = np.zeros((len(places), 2), np.int64)
+    _put_rows(delta, steps, moves.quanta(quantum))
+    delta[: jumps.size, 0] = np.rint(jumps.real / quantum)  # a reentry's first places
+    delta[: jumps.size, 1] = np.rint(jumps.imag / quantum)
+    with_pushes = program.only(operations, (*PLACES, PUSH))
+    brackets = np.flatnonzero(program.mask(with_pushes, (PUSH, POP)))
+    ends = brackets + 1 - np.cumsum(branches.is_push)
+    branches.correct(delta, ends)
+    np.cumsum(delta, axis=0, out=delta)
+    np.multiply(delta, quantum, out=vertices[1:])
+    if start.x or start.y:
+        vertices[1:] += vertices[0]
     return vertices, np.flatnonzero(program.mask(places, (DRAW,))) + 1, ends
+
+
+#: Two int64 side by side, as one item: gathering and scattering rows is then one pass.
+_ROW = np.dtype((np.void, 16))
+
+
+def _put_rows(values: np.ndarray, index: np.ndarray, rows: np.ndarray) -> None:
+    """``values[index] = rows``, for 1-d values or rows of two 8-byte numbers."""
+    if values.ndim == 1:
+        values[index] = rows
+        return
+    target = values.view(_ROW).reshape(-1)
+    target[index] = np.ascontiguousarray(rows, dtype=values.dtype).view(_ROW).reshape(-1)
 
 
 class _Branches:
@@ -485,17 +571,19 @@ class _Branches:
         else:  # whole units below ``modulus`` sum to at most size * modulus
             small = modulus is not None and values.size * modulus < 2**31
             wide = np.int32 if small else np.int64
-            running = np.zeros(values.size + 1, dtype=wide)
-            np.cumsum(values, dtype=wide, out=running[1:])
-            at = running[ends]  # the running sum at each bracket
+            rest = values.shape[1:]  # (2,) for rows of (dx, dy)
+            running = np.zeros((values.shape[0] + 1, *rest), dtype=wide)
+            np.cumsum(values, axis=0, dtype=wide, out=running[1:])
+            at = np.take(running, ends, axis=0)  # the running sum at each bracket
             runs = at.copy()
             runs[1:] -= at[:-1]  # what each run added
-            totals = np.zeros(ends.size + 1, dtype=wide)
-            np.cumsum(runs[self.order], out=totals[1:])  # over the runs in depth order
-            correction = totals[self.first] - totals[self.last]
+            totals = np.zeros((ends.size + 1, *rest), dtype=wide)
+            # Over the runs in depth order:
+            np.cumsum(np.take(runs, self.order, axis=0), axis=0, out=totals[1:])
+            correction = np.take(totals, self.first, axis=0) - np.take(totals, self.last, axis=0)
             if modulus is not None:
                 correction %= modulus
-        values[ends[self.targets] - 1] = correction
+        _put_rows(values, ends[self.targets] - 1, correction)
 
     def open(self) -> np.ndarray:
         """The ``[`` never closed (indices among the brackets), first to last."""
@@ -571,20 +659,28 @@ def _positions(displacement: np.ndarray, start: State) -> np.ndarray:
     return positions
 
 
-def _directions(headings: np.ndarray, unit: Fraction | None, start: float) -> np.ndarray:
-    """Unit vectors (complex) of the headings, counted from the ``start`` heading."""
-    if unit is None:
-        radians = np.deg2rad(np.mod(start + headings, 360.0))
-        return _clean(np.cos(radians)) + 1j * _clean(np.sin(radians))
+def _direction_table(
+    headings: np.ndarray, unit: Fraction, start: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """A table of unit vectors (complex) and each heading's entry in it, headings counted in
+    units from the ``start`` heading."""
     directions = int(360 / unit)
     first = round(start / float(unit))
     turn = np.arange(directions) * (2 * np.pi / directions)
     table = _clean(np.cos(turn)) + 1j * _clean(np.sin(turn))
     table = np.roll(table, -first)  # table[k] faces k units from the start heading
     if headings.dtype == np.uint8:  # 256 is a whole number of turns
-        wrapped: np.ndarray = np.resize(table, 256)[headings]
-        return wrapped
-    wrapped = table[headings % directions]
+        return np.resize(table, 256), headings
+    return table, headings % directions
+
+
+def _directions(headings: np.ndarray, unit: Fraction | None, start: float) -> np.ndarray:
+    """Unit vectors (complex) of the headings, counted from the ``start`` heading."""
+    if unit is None:
+        radians = np.deg2rad(np.mod(start + headings, 360.0))
+        return _clean(np.cos(radians)) + 1j * _clean(np.sin(radians))
+    table, index = _direction_table(headings, unit, start)
+    wrapped: np.ndarray = table[index]
     return wrapped
 
 

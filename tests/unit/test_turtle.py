@@ -94,3 +94,14 @@ def test_stretch_sums_with_empty_stretches_anywhere():
     assert _stretch_sums(values, np.array([1, 4]), np.array([1, 3])).tolist() == [0, 4]
     assert _stretch_sums(values, np.array([0, 0])).tolist() == [0, 0]
     assert _stretch_sums(values, np.zeros(0, dtype=np.int64)).size == 0
+
+
+def test_branches_that_only_turn_and_move_are_dropped_and_errors_keep_their_positions():
+    spec = loads("name: i\naxiom: F\nrules: {}\nangle: 90")
+    word = b"F[+][-f][[+]]F"
+    geometry = interpret(spec, word, 0)
+    np.testing.assert_allclose(geometry.segments, [[[0, 0], [1, 0]], [[1, 0], [2, 0]]])
+    with pytest.raises(InterpretError, match=r"'\]' at position 15 of the word pops an empty"):
+        interpret(spec, word + b"]", 0)
+    with pytest.raises(InterpretError, match=r"'\[' at position 15 of the word is never closed"):
+        interpret(spec, word + b"[F", 0)

@@ -223,6 +223,12 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
         if spec.stochastic
         else []
     )
+    # The upper bounds of each stochastic production's choices, as the core computes them.
+    bounds = {
+        id(p): (np.cumsum(p.weights) / np.sum(p.weights))[:-1]
+        for p in spec.productions
+        if p.stochastic
+    }
     out_symbols: list[str] = []
     out_args: list[tuple[float, ...]] = []
     for i, symbol in enumerate(symbols):
@@ -232,9 +238,7 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
                 continue
             choice = 0
             if production.stochastic:
-                weights = np.asarray(production.weights)
-                bounds = np.cumsum(weights)[:-1] / weights.sum()
-                choice = int(np.searchsorted(bounds, chance[i], side="right"))
+                choice = int(np.searchsorted(bounds[id(production)], chance[i], side="right"))
             try:
                 for template in production.successors[choice]:
                     out_symbols.append(template.symbol)

@@ -118,7 +118,7 @@ def _plan(spec: Spec) -> tuple[_Steps, int, int] | None:
         return None
     if not all(_balanced(s, actions) for s in spec.rules):  # drawn as they are at n = 0
         return None
-    if not _balanced(spec.axiom, actions, closed=True):
+    if not _balanced(spec.axiom, actions):
         return None
     directions = int(360 / unit)
     angle = spec.angle.value / float(unit)
@@ -138,7 +138,7 @@ def _plan(spec: Spec) -> tuple[_Steps, int, int] | None:
     return steps, directions, round(start) % directions
 
 
-def _balanced(word: str, actions: Mapping[str, tuple[Action, ...]], closed: bool = True) -> bool:
+def _balanced(word: str, actions: Mapping[str, tuple[Action, ...]]) -> bool:
     """Whether the pushes and pops of ``word`` pair up within it."""
     depth = 0
     for symbol in word:
@@ -146,7 +146,7 @@ def _balanced(word: str, actions: Mapping[str, tuple[Action, ...]], closed: bool
             depth += {"push": 1, "pop": -1}.get(action.kind, 0)
             if depth < 0:
                 return False
-    return depth == 0 or not closed
+    return depth == 0
 
 
 def _layout(

@@ -32,10 +32,10 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import growth, measure
+from . import growth, measure, pen, turtle
 from .errors import LsysError
 from .files import write_atomic
-from .spec import loads
+from .spec import Spec, loads
 
 __all__ = ["Entry", "Imported", "import_file", "parse", "spec_name", "translate"]
 
@@ -261,8 +261,6 @@ def _actions(commands: list[_Command], fresh: dict[str, str], angle: int) -> dic
 def _plain_action(char: str, angle: int, whole_turns: bool) -> object:
     """The action of an unnumbered command; ``whole_turns``: whether + - | steer the drawing
     (they do not where only D and M draw). None where the default means nothing already."""
-    from .turtle import DEFAULT_ACTIONS  # the meaning a symbol would have without one
-
     match char:
         case "f" | "d":
             return "draw"
@@ -280,7 +278,8 @@ def _plain_action(char: str, angle: int, whole_turns: bool) -> object:
             return {"turn": f"-{angle // 2}*360/{angle}"}
         case "!":
             return "swap_turns"
-    return "none" if _symbol(char) in DEFAULT_ACTIONS else None
+    # "none" where the symbol means something by default, else nothing needs saying
+    return "none" if _symbol(char) in turtle.DEFAULT_ACTIONS else None
 
 
 def _numbered_action(command: _Command, degree_turns: bool) -> object:
@@ -323,12 +322,8 @@ def _decimal(text: str) -> str:
     return "0" + value if value.startswith(".") else value
 
 
-def _iterations(spec: object) -> int:
+def _iterations(spec: Spec) -> int:
     """The deepest iteration up to :data:`MOST_ITERATIONS` whose drawing stays small."""
-    from . import pen, turtle
-    from .spec import Spec
-
-    assert isinstance(spec, Spec)
     most = MOST_PEN_SEGMENTS if pen.needs_pen(spec, turtle.actions_for(spec)) else MOST_SEGMENTS
     best = 1
     for n in range(1, MOST_ITERATIONS + 1):

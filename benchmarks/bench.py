@@ -338,6 +338,15 @@ class Lindenmayer:
 # --- The cases. -------------------------------------------------------------------------------
 
 
+def agreement(row: Row, segments: list[tuple[float, float, float, float]], geometry: Any) -> None:
+    """Note on ``row`` how far ``geometry``'s segments are from the loop's, over its size."""
+    reference = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
+    size = (geometry.bounds().size if geometry.bounds() else 0) or 1.0
+    worst = float(np.abs(reference - geometry.segments).max()) / size if reference.size else 0.0
+    row.extra["max_difference_over_size"] = worst
+    row.note += f"; coordinates agree with the loop's to {worst:.1e} of the size"
+
+
 def run_case(
     name: str, n: int, repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None]
 ) -> list[Row]:
@@ -391,11 +400,7 @@ def run_case(
         segments, _ = against(
             interpretation, lambda: turtle_loop(text, actions, spec.angle.value, heading, step)
         )
-        reference = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
-        size = (geometry.bounds().size if geometry.bounds() else 0) or 1.0
-        worst = float(np.abs(reference - geometry.segments).max()) / size if reference.size else 0.0
-        interpretation.extra["max_difference_over_size"] = worst
-        interpretation.note += f"; coordinates agree with the loop's to {worst:.1e} of the size"
+        agreement(interpretation, segments, geometry)
     else:
         interpretation.note += f"; loop not run (over {BASELINE_TURTLE_SYMBOLS:,} symbols)"
     word = b""  # no stage below needs it: let it go
@@ -409,13 +414,7 @@ def run_case(
         drawing.baseline_seconds = interpretation.baseline_seconds
         drawing.baseline_runs = interpretation.baseline_runs
         if segments is not None:
-            reference = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
-            size = (composed.bounds().size if composed.bounds() else 0) or 1.0
-            worst = (
-                float(np.abs(reference - composed.segments).max()) / size if reference.size else 0.0
-            )
-            drawing.extra["max_difference_over_size"] = worst
-            drawing.note += f"; coordinates agree with the loop's to {worst:.1e} of the size"
+            agreement(drawing, segments, composed)
         rows.append(drawing)
         del composed
 

@@ -452,6 +452,8 @@ class _Moves:
         if self.table is None:
             rounded = np.rint(self.values / quantum)
             return np.stack([rounded.real, rounded.imag], axis=1).astype(np.int64)
+        if not self.count:  # no step: the quantum may be far below the step, unused
+            return np.zeros((0, 2), dtype=np.int64)
         table = np.stack([self.table.real, self.table.imag], axis=1) * (self.step / quantum)
         return np.take(np.rint(table).astype(np.int64), self.index, axis=0)
 

@@ -19,7 +19,7 @@ successors); the word is then drawn by :func:`lsyspipe.turtle.interpret`.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,7 +28,7 @@ from . import growth, pen, rewrite, turtle
 from .geometry import Geometry
 from .spec import Action, Spec
 
-__all__ = ["applies", "draw", "drawing"]
+__all__ = ["applies", "draw", "drawing", "drawings"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -92,6 +92,19 @@ def drawing(
         return growth.word_length(spec, n), composed
     word = rewrite.expand(spec, n, max_symbols)
     return len(word), turtle.interpret(spec, word, n)
+
+
+def drawings(
+    spec: Spec, last: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS
+) -> Iterator[tuple[int, Geometry]]:
+    """:func:`drawing` of iterations 0..last, one at a time; with context or parameters each
+    word is rewritten from the one before rather than from the axiom."""
+    if spec.general:
+        for n, word in enumerate(rewrite.iterate(spec, last, max_symbols)):
+            yield len(word), turtle.interpret(spec, word, n)
+    else:
+        for n in range(last + 1):
+            yield drawing(spec, n, max_symbols)
 
 
 #: What a symbol does, as composition needs it: ("draw" | "move" | "push" | "pop" | "leaf",

@@ -23,7 +23,7 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
-from . import __version__, compose, measure, rewrite, turtle, verify
+from . import __version__, compose, measure, verify
 from .errors import LsysError
 from .files import write_atomic
 from .geometry import Geometry
@@ -138,11 +138,7 @@ def _render_one(file: str, staging: str) -> Entry:
 
 def _render_spec(spec: Spec, folder: Path) -> dict[str, Any]:
     depth = spec.iterations
-    if spec.general:  # each word from the one before
-        words = list(rewrite.iterate(spec, depth + 1))
-        drawn = [(len(w), turtle.interpret(spec, w, n)) for n, w in enumerate(words)]
-    else:
-        drawn = [compose.drawing(spec, n) for n in range(depth + 2)]
+    drawn = list(compose.drawings(spec, depth + 1))
     drawings = [geometry for _, geometry in drawn]
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
     drawing = drawings[depth]

@@ -181,28 +181,21 @@ def measure(
         depths = last + 1
     streamable = spec.predictable and not pen.needs_pen(spec, turtle.actions_for(spec))
     program = turtle.program_for(spec)
+    # With context or parameters each word comes from the one before (nothing is streamed).
+    rewritten = compose.drawings(spec, depths - 1, max_symbols) if spec.general else None
     drawings = []
-    for n, word in enumerate(_words(spec, depths - 1, max_symbols)):
+    for n in range(depths):
         if streamable and growth.word_length(spec, n) > STREAM_ABOVE:
             drawings.append(follow(spec, n, program, max_symbols, progress))
             continue
-        if word is None:
-            symbols, geometry = compose.drawing(spec, n, max_symbols)
+        if rewritten is not None:
+            symbols, geometry = next(rewritten)
         else:
-            symbols, geometry = len(word), turtle.interpret(spec, word, n)
+            symbols, geometry = compose.drawing(spec, n, max_symbols)
         drawing = Drawing.of(symbols, geometry)
         # Keep the geometry only to fit dimensions: the rest is measured already.
         drawings.append(drawing if dimension else dataclasses.replace(drawing, geometry=None))
     return _rows(spec, drawings, dimension, last)
-
-
-def _words(spec: Spec, n: int, max_symbols: int) -> Iterator[rewrite.Word | None]:
-    """The words of iterations 0..n where each comes from the one before (specs with
-    context or parameters); None where :func:`rewrite.expand` makes it (or follows it)."""
-    if spec.general:
-        yield from rewrite.iterate(spec, n, max_symbols)
-    else:
-        yield from (None for _ in range(n + 1))
 
 
 def measure_drawings(

@@ -204,8 +204,9 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
     """Iteration ``k``: every module of ``word`` rewritten by the first production that
     applies to it (see the module's docstring), or kept."""
     table = _productions_by_symbol(spec.productions)
-    bound = sum(
-        max([1, *(len(s) for p in table.get(c, ()) for s in p.successors)]) for c in word.symbols
+    longest = {c: max([1, *(len(s) for p in ps for s in p.successors)]) for c, ps in table.items()}
+    bound = len(word) + sum(
+        (longest[c] - 1) * word.symbols.count(c) for c in longest if longest[c] > 1
     )
     if bound > max_symbols:
         raise ExpansionLimitError(

@@ -130,6 +130,13 @@ class Program:
         source = np.repeat(starts[symbols] - offsets, counts) + np.arange(int(counts.sum()))
         return pool[source].tobytes()
 
+    def branches(self, word: bytes) -> bool:
+        """Whether ``word`` holds a symbol that pushes or pops."""
+        kinds = set(np.flatnonzero(np.isin(self.kinds, (PUSH, POP))).tolist())
+        return any(
+            bytes([b]) in word for b, ids in enumerate(self.symbols) if kinds.intersection(ids)
+        )
+
     def symbol_at(self, word: bytes, operation: int) -> int:
         """The position in ``word`` of the symbol that ``operation`` (an index into
         :meth:`operations`) came from."""
@@ -137,15 +144,15 @@ class Program:
         return int(np.searchsorted(ends, operation, side="right"))
 
     def turns(self, operations: bytes, unit: Fraction | None) -> np.ndarray:
-        """Each operation's turn: in units modulo a full turn (bytes when that many
-        directions divide 256), or in degrees without a unit."""
+        """Each operation's turn: in units modulo a full turn (bytes when there are at most
+        256 directions), or in degrees without a unit."""
         ids = np.frombuffer(operations, dtype=np.uint8)
         if unit is None:
             turns: np.ndarray = self.degrees[ids]
             return turns
         directions = int(360 / unit)
         units = np.rint(self.degrees / float(unit)).astype(np.int64) % directions
-        if 256 % directions == 0:  # writable, for the brackets' corrections
+        if directions <= 256:  # writable, for the brackets' corrections
             return np.frombuffer(bytearray(operations).translate(_table(units)), np.uint8)
         small = np.int16 if directions <= 1 << 15 else np.int32
         turns = units.astype(small)[ids]
@@ -304,11 +311,51 @@ def run(
     step: float,
     heading: float = 0.0,
     origin: tuple[float, float] = (0.0, 0.0),
+    *,
+    piece: int | None = None,
 ) -> Geometry:
     """Follow the whole ``word`` from ``origin``, facing ``heading`` degrees; every ``[``
-    must be closed."""
-    geometry, _ = trace(program, word, step, State(origin[0], origin[1], heading), closed=True)
-    return geometry
+    must be closed.
+
+    A long branched word is followed in pieces of ``piece`` symbols (default
+    :data:`PIECE`), the state and stack carried across (:func:`trace`): each piece's arrays
+    fit in the processor's cache, which makes the dozen numpy passes over them faster than
+    over the whole word at once. Unbranched words gain nothing by it: running sums are one
+    pass each."""
+    piece = piece or PIECE
+    start = State(origin[0], origin[1], heading)
+    if len(word) <= 2 * piece or not program.branches(word):
+        geometry, _ = trace(program, word, step, start, closed=True)
+        return geometry
+    pieces, state = [], start
+    for begin in range(0, len(word), piece):
+        drawn, state = trace(program, word[begin : begin + piece], step, state, offset=begin)
+        pieces.append(drawn)
+    if state.stack:  # said with the position of the first [ never closed
+        trace(program, word, step, start, closed=True)
+    return _joined(pieces)
+
+
+#: Symbols of a word followed at once by :func:`run`.
+PIECE = 1 << 18
+
+
+def _joined(pieces: list[Geometry]) -> Geometry:
+    """One geometry of pieces drawn one after another, each starting where the one before
+    ended (its first vertex, that same point, is left out)."""
+    vertices = [pieces[0].vertices] + [piece.vertices[1:] for piece in pieces[1:]]
+    counts = np.cumsum([0] + [v.shape[0] for v in vertices[:-1]])
+    draws = [piece.draws + max(count - 1, 0) for piece, count in zip(pieces, counts, strict=True)]
+    first, last = pieces[0], pieces[-1]
+    return Geometry(
+        np.concatenate(vertices),
+        np.concatenate(draws),
+        np.concatenate([piece.leaves for piece in pieces]),
+        first.start,
+        last.end,
+        first.start_heading,
+        last.end_heading,
+    )
 
 
 def trace(
@@ -339,18 +386,34 @@ def trace(
 def _drop_idle_branches(program: Program, operations: bytes) -> bytes:
     """``operations`` without the branches that only turn and move: a ``[`` of them and
     its ``]`` leave the turtle as it was and draw nothing (plants are full of them: ``[X]``
-    where X does nothing). Innermost first, so a branch of idle branches goes too."""
+    where X does nothing). Innermost first, so a branch of idle branches goes too.
+
+    Branches of nothing or of one turn or move are found by comparing shifted codes (numpy
+    does that far faster than searching the bytes for each pattern), longer ones are left."""
     if not program.has(operations, (PUSH, POP)):
         return operations
-    push, pops = bytes([program.id_of(PUSH)]), program.ids_of(POP)
-    idle = [b""] + [bytes([i]) for i in program.ids_of(TURN, MOVE)]
+    codes = np.zeros(len(program.kinds), dtype=np.uint8)
+    codes[np.isin(program.kinds, (TURN, MOVE))] = _IDLE
+    codes[program.kinds == PUSH] = _OPEN
+    codes[program.kinds == POP] = _CLOSE
+    table = _table(codes)
     while True:
-        before = len(operations)
-        for pop in pops:
-            for inner in idle:
-                operations = operations.replace(push + inner + bytes([pop]), b"")
-        if len(operations) == before:
+        code = np.frombuffer(operations.translate(table), dtype=np.uint8)
+        opens = code[:-1] == _OPEN
+        empty = opens & (code[1:] == _CLOSE)  # [ ] at i, i + 1
+        one = opens[:-1] & (code[1:-1] == _IDLE) & (code[2:] == _CLOSE)  # [ t ] at i .. i + 2
+        if not (empty.any() or one.any()):
             return operations
+        drop = np.zeros(code.size, dtype=bool)
+        drop[:-1] |= empty
+        drop[1:] |= empty
+        for shift in range(3):
+            drop[shift : code.size - 2 + shift] |= one
+        operations = np.frombuffer(operations, dtype=np.uint8)[~drop].tobytes()
+
+
+# Codes of the operations for _drop_idle_branches.
+_IDLE, _OPEN, _CLOSE = 1, 2, 3
 
 
 def _trace(
@@ -368,19 +431,23 @@ def _trace(
     directions = 0 if unit is None else int(360 / unit)
     branches = reentry = None
     if program.has(operations, (PUSH, POP)):
-        branches = _Branches(program, operations)
-        lowest = int(branches.depth.min())
+        bracket_at = np.flatnonzero(program.mask(operations, (PUSH, POP)))
+        pops = program.mask(program.only(operations, (PUSH, POP)), (POP,))
+        depth = np.cumsum(1 - 2 * pops.astype(np.int8), dtype=np.int32)  # after each bracket
+        lowest = int(depth.min())
         if lowest < -len(start.stack):
-            first = int(branches.at[np.argmax(branches.depth < -len(start.stack))])
-            at = program.symbol_at(word, first)
+            first = int(bracket_at[np.argmax(depth < -len(start.stack))])
+            where = program.symbol_at(word, first)
             raise InterpretError(
-                f"{chr(word[at])!r} at position {offset + at + 1} of the word "
-                f"pops an empty stack{_near(word, at)}"
+                f"{chr(word[where])!r} at position {offset + where + 1} of the word "
+                f"pops an empty stack{_near(word, where)}"
             )
         if lowest < 0:  # pops reach into states saved before this word
             reentry = _Reentry(program, start, -lowest, unit)
             operations = reentry.operations + operations
-            branches = _Branches(program, operations)
+            bracket_at = np.concatenate([reentry.pushes, bracket_at + len(reentry.operations)])
+            pops = np.concatenate([np.zeros(reentry.needed, dtype=bool), pops])
+        branches = _Branches(bracket_at, pops)
     skipped = 0 if reentry is None else len(reentry.operations)
 
     turns = program.turns(operations, unit)
@@ -415,6 +482,10 @@ def _trace(
             )
         ]
         stack = kept + tuple(states)
+    if reentry is not None:  # the turtle's jumps to the saved states and back are no vertices
+        jumped = reentry.jumps.size
+        vertices = np.delete(vertices, np.s_[1 : jumped + 1], axis=0)
+        draws = draws - jumped
     geometry = Geometry(
         vertices, draws, leaves, (start.x, start.y), end, start.heading, end_heading
     )
@@ -503,9 +574,11 @@ def _vertices(
     branches.correct(delta, ends)
     np.cumsum(delta, axis=0, out=delta)
     np.multiply(delta, quantum, out=vertices[1:])
-    if start.x or start.y:
-        vertices[1:] += vertices[0]
-    return vertices, np.flatnonzero(program.mask(places, (DRAW,))) + 1, ends
+    if start.x or start.y:  # x + iy: one pass, not a (2,) row broadcast over each vertex
+        vertices.view(np.complex128)[1:] += complex(start.x, start.y)
+    moved = program.has(places, (MOVE,))
+    draws = np.flatnonzero(program.mask(places, (DRAW,))) if moved else steps
+    return vertices, draws + 1, ends
 
 
 #: Two int64 side by side, as one item: gathering and scattering rows is then one pass.
@@ -532,9 +605,10 @@ class _Branches:
     itself, so one ``cumsum`` in that order gives every branch's total.
     """
 
-    def __init__(self, program: Program, operations: bytes) -> None:
-        self.at = np.flatnonzero(program.mask(operations, (PUSH, POP)))
-        pops = program.mask(program.only(operations, (PUSH, POP)), (POP,))
+    def __init__(self, at: np.ndarray, pops: np.ndarray) -> None:
+        """``at``: where each bracket is among the operations; ``pops``: whether it is a
+        ``]``."""
+        self.at = at
         change = 1 - 2 * pops.astype(np.int8)
         self.is_push = ~pops
         self.depth = np.cumsum(change, dtype=np.int32)  # after each bracket
@@ -629,6 +703,7 @@ class _Reentry:
         jump, push = program.id_of(JUMP), program.id_of(PUSH)
         self.operations = bytes([jump, push] * needed + [jump])
         self.jumps = np.arange(0, 2 * needed + 1, 2)
+        self.pushes = self.jumps[:-1] + 1
         turns, moves = [], []
         x, y, heading = start.x, start.y, start.heading
         for px, py, ph in [*saved, (start.x, start.y, start.heading)]:
@@ -642,12 +717,13 @@ class _Reentry:
 
 
 def _running_sum(turns: np.ndarray, directions: int) -> np.ndarray:
-    """The cumulative turn after each operation. Bytes wrap modulo 256 by themselves; whole
-    units, each below ``directions``, sum to at most ``size * directions``."""
-    if turns.dtype == np.uint8:
-        return np.cumsum(turns, dtype=np.uint8)
+    """The cumulative turn after each operation. In bytes when the directions divide 256
+    (they wrap around by themselves); else whole units, each below ``directions``, sum to at
+    most ``size * directions``."""
     if turns.dtype.kind == "f":
         return np.cumsum(turns)
+    if 256 % directions == 0:
+        return np.cumsum(turns, dtype=np.uint8)
     wide = np.int32 if turns.size * directions < 2**31 else np.int64
     return np.cumsum(turns, dtype=wide)
 

@@ -6,7 +6,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from lsyspipe.rewrite import expand
-from lsyspipe.turtle import State, interpret, program_for, trace
+from lsyspipe.turtle import State, interpret, program_for, run, trace
 
 from ..reference import turtle_naive
 from ..strategies import specs
@@ -101,3 +101,17 @@ def test_composing_equals_interpreting_the_word(spec, n):
     size = max(drawn.bounds().size, 1.0) if drawn.bounds() else 1.0
     np.testing.assert_allclose(composed.segments, drawn.segments, atol=1e-9 * size)
     np.testing.assert_allclose(composed.leaves, drawn.leaves, atol=1e-9 * size)
+
+
+@given(specs(stochastic=True), st.integers(0, 4), st.integers(1, 40))
+def test_a_word_run_in_pieces_of_any_size_draws_what_the_reference_turtle_draws(spec, n, piece):
+    word = expand(spec, n)
+    geometry = run(program_for(spec), word, spec.step_at(n), spec.heading.value, piece=piece)
+    segments, leaves = turtle_naive(spec, word.decode(), spec.step_at(n))
+    size = 1 + (geometry.bounds().size if geometry.bounds() else 0)
+    np.testing.assert_allclose(
+        geometry.segments, np.asarray(segments, float).reshape(-1, 2, 2), atol=1e-9 * size
+    )
+    np.testing.assert_allclose(
+        geometry.leaves, np.asarray(leaves, float).reshape(-1, 2), atol=1e-9 * size
+    )

@@ -4,7 +4,7 @@ import pytest
 from lsyspipe.errors import InterpretError
 from lsyspipe.rewrite import expand
 from lsyspipe.spec import loads
-from lsyspipe.turtle import _stretch_sums, interpret
+from lsyspipe.turtle import _stretch_sums, interpret, program_for, run
 
 from ..reference import turtle_naive
 
@@ -105,3 +105,14 @@ def test_branches_that_only_turn_and_move_are_dropped_and_errors_keep_their_posi
         interpret(spec, word + b"]", 0)
     with pytest.raises(InterpretError, match=r"'\[' at position 15 of the word is never closed"):
         interpret(spec, word + b"[F", 0)
+
+
+def test_a_word_run_in_pieces_says_where_its_brackets_go_wrong():
+    program = program_for(SQUARE)
+    word = b"F[+F]" * 20  # 100 symbols, in pieces of 7; the [ at 7 is left open below
+    with pytest.raises(InterpretError, match=r"'\]' at position 101 of the word pops an empty"):
+        run(program, word + b"]F", 1.0, piece=7)
+    with pytest.raises(InterpretError, match=r"'\[' at position 7 of the word is never closed"):
+        run(program, word[:8] + b"[" + word[8:], 1.0, piece=7)
+    whole = run(program, word, 1.0)
+    np.testing.assert_allclose(run(program, word, 1.0, piece=7).segments, whole.segments)

@@ -35,6 +35,7 @@ chooses.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
@@ -160,26 +161,47 @@ class Program:
 
     def has(self, operations: bytes, kinds: tuple[int, ...]) -> bool:
         """Whether ``operations`` holds one of ``kinds``."""
-        ids = np.flatnonzero(np.isin(self.kinds, kinds)).tolist()
-        return any(bytes((i,)) in operations for i in ids)
+        return any(bytes((i,)) in operations for i in self._of(kinds)[0])
 
     def mask(self, operations: bytes, kinds: tuple[int, ...]) -> np.ndarray:
         """Whether each operation is of one of ``kinds``."""
-        table = _table(np.isin(self.kinds, kinds))
-        return np.frombuffer(operations.translate(table), dtype=bool)
+        return np.frombuffer(operations.translate(self._of(kinds)[1]), dtype=bool)
 
     def only(self, operations: bytes, kinds: tuple[int, ...]) -> bytes:
         """The operations of ``kinds``, in order."""
-        others = bytes(i for i, kind in enumerate(self.kinds) if kind not in kinds)
-        return operations.translate(None, others)
+        return operations.translate(None, self._of(kinds)[2])
 
     def ids_of(self, *kinds: int) -> list[int]:
         """The operation ids of ``kinds``."""
-        return np.flatnonzero(np.isin(self.kinds, kinds)).tolist()
+        return list(self._of(kinds)[0])
+
+    def _of(self, kinds: tuple[int, ...]) -> tuple[bytes, bytes, bytes]:
+        """The ids of ``kinds``, a translate table marking them, and the other ids: made once
+        for each ``kinds`` (these are asked for a dozen times for each piece of a word)."""
+        found = self._made.get(kinds)
+        if found is None:
+            ids = bytes(i for i, kind in enumerate(self.kinds.tolist()) if kind in kinds)
+            table = bytes(int(i in ids) for i in range(256))
+            others = bytes(i for i in range(len(self.kinds)) if i not in ids)
+            found = self._made[kinds] = (ids, table, others)
+        return found
+
+    @cached_property
+    def _made(self) -> dict[tuple[int, ...], tuple[bytes, bytes, bytes]]:
+        return {}
 
     def id_of(self, kind: int) -> int:
         """The operation id of ``kind`` (PUSH, JUMP: every program has one)."""
         return int(np.flatnonzero((self.kinds == kind) & (self.degrees == 0))[0])
+
+    @cached_property
+    def codes(self) -> bytes:
+        """A translate table of each operation to its code for :func:`_drop_idle_branches`."""
+        codes = np.zeros(len(self.kinds), dtype=np.uint8)
+        codes[np.isin(self.kinds, (TURN, MOVE))] = _IDLE
+        codes[self.kinds == PUSH] = _OPEN
+        codes[self.kinds == POP] = _CLOSE
+        return _table(codes)
 
     @cached_property
     def _counts(self) -> np.ndarray:
@@ -392,11 +414,7 @@ def _drop_idle_branches(program: Program, operations: bytes) -> bytes:
     does that far faster than searching the bytes for each pattern), longer ones are left."""
     if not program.has(operations, (PUSH, POP)):
         return operations
-    codes = np.zeros(len(program.kinds), dtype=np.uint8)
-    codes[np.isin(program.kinds, (TURN, MOVE))] = _IDLE
-    codes[program.kinds == PUSH] = _OPEN
-    codes[program.kinds == POP] = _CLOSE
-    table = _table(codes)
+    table = program.codes
     while True:
         code = np.frombuffer(operations.translate(table), dtype=np.uint8)
         opens = code[:-1] == _OPEN
@@ -447,7 +465,9 @@ def _trace(
             operations = reentry.operations + operations
             bracket_at = np.concatenate([reentry.pushes, bracket_at + len(reentry.operations)])
             pops = np.concatenate([np.zeros(reentry.needed, dtype=bool), pops])
-        branches = _Branches(bracket_at, pops)
+            depth = np.concatenate([np.arange(1, reentry.needed + 1, dtype=np.int32), depth])
+            depth[reentry.needed :] += reentry.needed
+        branches = _Branches(bracket_at, pops, depth)
     skipped = 0 if reentry is None else len(reentry.operations)
 
     turns = program.turns(operations, unit)
@@ -483,8 +503,9 @@ def _trace(
         ]
         stack = kept + tuple(states)
     if reentry is not None:  # the turtle's jumps to the saved states and back are no vertices
-        jumped = reentry.jumps.size
-        vertices = np.delete(vertices, np.s_[1 : jumped + 1], axis=0)
+        jumped = reentry.jumps.size  # the last jump is back at the start
+        vertices = vertices[jumped:]
+        vertices[0] = start.x, start.y
         draws = draws - jumped
     geometry = Geometry(
         vertices, draws, leaves, (start.x, start.y), end, start.heading, end_heading
@@ -518,15 +539,23 @@ class _Moves:
         most = float(np.max(np.abs(self.table.real) + np.abs(self.table.imag), initial=0.0))
         return self.count * self.step * most
 
-    def quanta(self, quantum: float) -> np.ndarray:
-        """(dx, dy) of each step in whole quanta, each rounded once, ``(count, 2)``."""
-        if self.table is None:
-            rounded = np.rint(self.values / quantum)
-            return np.stack([rounded.real, rounded.imag], axis=1).astype(np.int64)
-        if not self.count:  # no step: the quantum may be far below the step, unused
-            return np.zeros((0, 2), dtype=np.int64)
-        table = np.stack([self.table.real, self.table.imag], axis=1) * (self.step / quantum)
-        return np.take(np.rint(table).astype(np.int64), self.index, axis=0)
+    def quanta(self, quantum: float, places: int, steps: np.ndarray) -> np.ndarray:
+        """(dx, dy) in whole quanta, each rounded once, of each of ``places`` operations
+        (``(places, 2)``, int64): the steps' moves at ``steps``, nothing elsewhere."""
+        if self.table is None or not self.count:  # no step: the quantum may be far below it
+            delta = np.zeros((places, 2), np.int64)
+            if self.count:
+                rounded = np.rint(self.values / quantum)
+                _put_rows(delta, steps, np.stack([rounded.real, rounded.imag], axis=1))
+            return delta
+        # The table's entries in quanta and a last row of zeros; each place's entry in it.
+        table = np.zeros((self.table.size + 1, 2), np.int64)
+        scale = self.step / quantum
+        table[:-1, 0] = np.rint(self.table.real * scale)
+        table[:-1, 1] = np.rint(self.table.imag * scale)
+        entries = np.full(places, self.table.size, dtype=np.intp)
+        entries[steps] = self.index
+        return np.take(table, entries, axis=0)
 
 
 def _vertices(
@@ -564,13 +593,12 @@ def _vertices(
     # side, (dx, dy) rows, so that each gather and scatter of the corrections is one.
     reach = moves.reach() + float(np.abs(jumps.real).sum() + np.abs(jumps.imag).sum())
     quantum = reach / 2**61 or 1.0
-    delta = np.zeros((len(places), 2), np.int64)
-    _put_rows(delta, steps, moves.quanta(quantum))
+    delta = moves.quanta(quantum, len(places), steps)
     delta[: jumps.size, 0] = np.rint(jumps.real / quantum)  # a reentry's first places
     delta[: jumps.size, 1] = np.rint(jumps.imag / quantum)
     with_pushes = program.only(operations, (*PLACES, PUSH))
     brackets = np.flatnonzero(program.mask(with_pushes, (PUSH, POP)))
-    ends = brackets + 1 - np.cumsum(branches.is_push)
+    ends = brackets + 1 - branches.pushes_so_far()
     branches.correct(delta, ends)
     np.cumsum(delta, axis=0, out=delta)
     np.multiply(delta, quantum, out=vertices[1:])
@@ -605,25 +633,23 @@ class _Branches:
     itself, so one ``cumsum`` in that order gives every branch's total.
     """
 
-    def __init__(self, at: np.ndarray, pops: np.ndarray) -> None:
+    def __init__(self, at: np.ndarray, pops: np.ndarray, depth: np.ndarray) -> None:
         """``at``: where each bracket is among the operations; ``pops``: whether it is a
-        ``]``."""
+        ``]``; ``depth``: the depth after it, never below 0."""
         self.at = at
-        change = 1 - 2 * pops.astype(np.int8)
         self.is_push = ~pops
-        self.depth = np.cumsum(change, dtype=np.int32)  # after each bracket
-        before = self.depth - change  # the depth of the run that ends at each bracket
-        lowest = int(before.min(initial=0))
-        key = before - lowest
-        deepest = int(key.max(initial=0))
-        small = np.min_scalar_type(deepest)  # bytes or 16-bit keys sort by radix
-        self.order = np.argsort(key.astype(small), kind="stable")
-        ordered = key[self.order]
+        self.depth = depth
+        # The depth of the run that ends at each bracket: one less after a [, one more.
+        before = depth + (2 * pops.view(np.int8) - 1)
+        deepest = int(before.max(initial=0))
+        key = before.astype(np.min_scalar_type(deepest))  # bytes or 16-bit: radix sorts
+        self.order = np.argsort(key, kind="stable")
         self.pops = np.flatnonzero(pops[self.order])  # in that order
         self.targets = self.order[self.pops]  # the same pops, among the brackets
         # Where each pop's depth begins in that order.
-        starts = np.searchsorted(ordered, np.arange(deepest + 1))
-        group = starts[ordered[self.pops]]
+        sizes = np.bincount(key, minlength=deepest + 1)
+        starts = np.cumsum(sizes) - sizes
+        group = starts[key[self.targets]]
         previous = np.concatenate([[-1], self.pops[:-1]])
         # A branch's runs are (previous pop or group start, pop] in that order; as bounds of
         # a running sum with a leading zero:
@@ -648,11 +674,13 @@ class _Branches:
             small = modulus is not None and values.size * modulus < 2**31
             wide = np.int32 if small else np.int64
             rest = values.shape[1:]  # (2,) for rows of (dx, dy)
-            running = np.zeros((values.shape[0] + 1, *rest), dtype=wide)
+            running = np.empty((values.shape[0] + 1, *rest), dtype=wide)
+            running[0] = 0
             np.cumsum(values, axis=0, dtype=wide, out=running[1:])
             at = np.take(running, ends, axis=0)  # the running sum at each bracket
-            runs = at.copy()
-            runs[1:] -= at[:-1]  # what each run added
+            runs = np.empty_like(at)  # what each run added
+            runs[0] = at[0]
+            np.subtract(at[1:], at[:-1], out=runs[1:])
             totals = np.zeros((ends.size + 1, *rest), dtype=wide)
             # Over the runs in depth order:
             np.cumsum(np.take(runs, self.order, axis=0), axis=0, out=totals[1:])
@@ -660,6 +688,11 @@ class _Branches:
             if modulus is not None:
                 correction %= modulus
         _put_rows(values, ends[self.targets] - 1, correction)
+
+    def pushes_so_far(self) -> np.ndarray:
+        """How many of the brackets up to each are ``[``: with k brackets, depth d, (k + d) / 2."""
+        pushes: np.ndarray = (np.arange(1, self.depth.size + 1) + self.depth) >> 1
+        return pushes
 
     def open(self) -> np.ndarray:
         """The ``[`` never closed (indices among the brackets), first to last."""
@@ -743,13 +776,20 @@ def _direction_table(
     """A table of unit vectors (complex) and each heading's entry in it, headings counted in
     units from the ``start`` heading."""
     directions = int(360 / unit)
-    first = round(start / float(unit))
-    turn = np.arange(directions) * (2 * np.pi / directions)
-    table = _clean(np.cos(turn)) + 1j * _clean(np.sin(turn))
-    table = np.roll(table, -first)  # table[k] faces k units from the start heading
+    first = round(start / float(unit)) % directions
     if headings.dtype == np.uint8:  # 256 is a whole number of turns
-        return np.resize(table, 256), headings
-    return table, headings % directions
+        return _unit_vectors(directions, first, 256), headings
+    return _unit_vectors(directions, first, directions), headings % directions
+
+
+@functools.cache
+def _unit_vectors(directions: int, first: int, size: int) -> np.ndarray:
+    """``size`` unit vectors (complex), the k-th facing ``first + k`` of ``directions``
+    equal turns (read-only: they are shared)."""
+    turn = (first + np.arange(size)) % directions * (2 * np.pi / directions)
+    table = _clean(np.cos(turn)) + 1j * _clean(np.sin(turn))
+    table.setflags(write=False)
+    return table
 
 
 def _directions(headings: np.ndarray, unit: Fraction | None, start: float) -> np.ndarray:

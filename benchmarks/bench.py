@@ -7,7 +7,8 @@ loop, a Python sum of segment lengths, an SVG of one ``<line>`` per segment, and
 ``cairosvg.svg2png`` of that SVG. If ``node`` and ``npm`` are on the machine it also times
 the npm package ``lindenmayer`` expanding the same words, installed into a temporary folder.
 
-Times are medians of several runs (one for a run that takes seconds); peak memory is how far
+Times are medians of several runs (one for a run that takes seconds), lsyspipe's and the
+baseline's taken in turn so that the machine's slow spells fall on both; peak memory is how far
 a run of lsyspipe's own raises the process's resident memory over what it held before (the
 kernel's high-water mark, reset before the run: Linux). The machine is noisy: read the
 ratios, not the seconds.
@@ -218,20 +219,47 @@ class Timing:
 def timed(work: Callable[[], Any], repeat: int) -> Timing:
     """The median time of ``work`` over ``repeat`` runs (one if a run is slow), the peak
     memory of its first run, and its last result."""
-    times: list[float] = []
-    result, peak = None, None
-    for run in range(repeat):
-        result = None  # let the last result go before the next run
-        before = _reset_peak() if run == 0 else None
+    return paired(work, repeat)[0]
+
+
+def paired(
+    work: Callable[[], Any], repeat: int, baseline: Callable[[], Any] | None = None, runs: int = 0
+) -> tuple[Timing, Timing | None]:
+    """:func:`timed` of ``work`` and of ``baseline`` (``runs`` times), their runs taken in
+    turn, ours then the baseline's: a noisy machine's slow and fast spells then fall on both
+    alike, and their ratio holds still from one bench run to the next."""
+    jobs = [_Runs(work, repeat, peak=True)] + ([_Runs(baseline, runs)] if baseline else [])
+    while any(job.more() for job in jobs):
+        for job in jobs:
+            if job.more():
+                job.run()
+    return jobs[0].timing(), jobs[1].timing() if baseline else None
+
+
+class _Runs:
+    """The runs of one piece of work: at most ``repeat``, one if it is slow."""
+
+    def __init__(self, work: Callable[[], Any], repeat: int, peak: bool = False) -> None:
+        self.work, self.repeat, self.peak = work, repeat, peak
+        self.times: list[float] = []
+        self.result: Any = None
+        self.peak_mb: float | None = None
+
+    def more(self) -> bool:
+        return len(self.times) < self.repeat and not (self.times and self.times[-1] > SLOW)
+
+    def run(self) -> None:
+        self.result = None  # let the last result go before the next run
+        before = _reset_peak() if self.peak and not self.times else None
         start = time.perf_counter()
-        result = work()
-        times.append(time.perf_counter() - start)
+        self.result = self.work()
+        self.times.append(time.perf_counter() - start)
         if before is not None:
             high = _status("VmHWM")
-            peak = None if high is None else max(0, high - before) / 1e3
-        if times[-1] > SLOW:
-            break
-    return Timing(statistics.median(times), len(times), peak, result)
+            self.peak_mb = None if high is None else max(0, high - before) / 1e3
+
+    def timing(self) -> Timing:
+        return Timing(statistics.median(self.times), len(self.times), self.peak_mb, self.result)
 
 
 def _reset_peak() -> int | None:
@@ -354,31 +382,37 @@ def run_case(
     case = f"{name} n={n}"
     few = min(repeat, 3)  # runs of a baseline
 
-    def ours(stage: str, work: Callable[[], Any]) -> tuple[Row, Any]:
+    def ours(
+        stage: str,
+        work: Callable[[], Any],
+        baseline: Callable[[], Any] | None = None,
+        runs: int = few,
+    ) -> tuple[Row, Any, Any]:
+        """The row of ``stage``, lsyspipe's result and the baseline's (runs in turn)."""
         log(f"{case}: {stage}")
-        timing = timed(work, repeat)
-        return Row(case, stage, timing.seconds, timing.runs, timing.peak_mb), timing.result
-
-    def against(row: Row, work: Callable[[], Any], runs: int = few) -> Any:
-        timing = timed(work, runs)
-        row.baseline_seconds, row.baseline_runs = timing.seconds, timing.runs
-        return timing.result
+        timing, base = paired(work, repeat, baseline, runs)
+        row = Row(case, stage, timing.seconds, timing.runs, timing.peak_mb)
+        if base is None:
+            return row, timing.result, None
+        row.baseline_seconds, row.baseline_runs = base.seconds, base.runs
+        return row, timing.result, base.result
 
     # Expansion, against the character loop and a copy of the same bytes.
-    expansion, word = ours("expansion", lambda: rewrite.expand(spec, n, 10**10))
+    choices = {s: (list(r.successors), list(r.weights)) for s, r in spec.rules.items()}
+
+    def loop() -> str:
+        if spec.stochastic:
+            return char_loop_stochastic(spec.axiom, choices, n, spec.seed)
+        return char_loop(spec.axiom, {s: words[0] for s, (words, _) in choices.items()}, n)
+
+    expansion, word, text = ours("expansion", lambda: rewrite.expand(spec, n, 10**10), loop)
+    if not spec.stochastic and text.encode("ascii") != word:
+        raise AssertionError(f"{case}: the character loop made another word")
+    del text
     copy = timed(lambda: bytearray(word), max(repeat, 5)).seconds
     expansion.extra |= {"symbols": len(word), "copy_seconds": copy}
     ratio = expansion.seconds / copy
     expansion.note = f"{len(word):,} symbols; copying them {copy * 1e3:.1f} ms ({ratio:.1f}x)"
-    if spec.stochastic:
-        choices = {s: (list(r.successors), list(r.weights)) for s, r in spec.rules.items()}
-        text = against(expansion, lambda: char_loop_stochastic(spec.axiom, choices, n, spec.seed))
-    else:
-        plain = {s: r.successors[0] for s, r in spec.rules.items()}
-        text = against(expansion, lambda: char_loop(spec.axiom, plain, n))
-        if text.encode("ascii") != word:
-            raise AssertionError(f"{case}: the character loop made another word")
-    del text
     expansion.lindenmayer_seconds, reason = npm.expand(spec, n, few)
     if reason:
         expansion.note += f"; {reason}"
@@ -386,20 +420,24 @@ def run_case(
     # Interpretation, against the Python turtle loop.
     program = turtle.program_for(spec)
     step, heading = spec.step_at(n), spec.heading.value
-    interpretation, geometry = ours(
-        "interpretation", lambda: turtle.run(program, word, step, heading)
-    )
-    interpretation.note = f"{geometry.segment_count:,} segments"
-    segments: list[tuple[float, float, float, float]] | None = None
+    turtle_baseline = None
     if len(word) <= BASELINE_TURTLE_SYMBOLS:
         actions = {
             symbol: [(a.kind, a.degrees.value if a.degrees else 0.0) for a in symbol_actions]
             for symbol, symbol_actions in {**turtle.DEFAULT_ACTIONS, **spec.actions}.items()
         }
         text = word.decode("ascii")
-        segments, _ = against(
-            interpretation, lambda: turtle_loop(text, actions, spec.angle.value, heading, step)
-        )
+
+        def turtle_baseline() -> tuple[list[Any], list[Any]]:
+            return turtle_loop(text, actions, spec.angle.value, heading, step)
+
+    interpretation, geometry, looped = ours(
+        "interpretation", lambda: turtle.run(program, word, step, heading), turtle_baseline
+    )
+    interpretation.note = f"{geometry.segment_count:,} segments"
+    segments: list[tuple[float, float, float, float]] | None = None
+    if looped is not None:
+        segments, _ = looped
         agreement(interpretation, segments, geometry)
     else:
         interpretation.note += f"; loop not run (over {BASELINE_TURTLE_SYMBOLS:,} symbols)"
@@ -409,47 +447,56 @@ def run_case(
     # Drawing by composition (what render, measure and the gallery use where it applies),
     # against the same turtle loop: the geometry of iteration n, from the spec.
     if compose.applies(spec):
-        drawing, composed = ours("drawing", lambda: compose.draw(spec, n))
+        drawing, composed, _ = ours("drawing", lambda: compose.draw(spec, n), turtle_baseline)
         drawing.note = "composed from the drawings of n - 1, without the word"
-        drawing.baseline_seconds = interpretation.baseline_seconds
-        drawing.baseline_runs = interpretation.baseline_runs
         if segments is not None:
             agreement(drawing, segments, composed)
         rows.append(drawing)
         del composed
 
     # Measuring the drawn length.
-    measuring, length = ours("length", geometry.length)
+    plain_segments = segments
+    measuring, length, _ = ours(
+        "length",
+        geometry.length,
+        None if plain_segments is None else lambda: length_loop(plain_segments),
+    )
     measuring.note = f"L = {length:.10g}"
-    if segments is not None:
-        against(measuring, lambda: length_loop(segments))
 
     # SVG writing, against one element per segment.
     style = Style(**{**asdict(spec.style), "size": PNG_SIZE})
     svg_path = out / f"{name}-{n}.svg"
-    svg_row, _ = ours(
-        "svg", lambda: render.write_svg(svg_path, render.svg_document(geometry, style))
-    )
-    svg_row.note = f"{svg_path.stat().st_size / 1e6:.1f} MB"
-    plain_svg = None
-    if segments is not None and len(segments) <= BASELINE_IMAGE_SEGMENTS:
-        plain_path = out / f"{name}-{n}-plain.svg"
+    plain_path = out / f"{name}-{n}-plain.svg"
+    write_plain = None
+    if plain_segments is not None and len(plain_segments) <= BASELINE_IMAGE_SEGMENTS:
 
         def write_plain() -> str:
-            text = one_element_svg(segments, style)
+            text = one_element_svg(plain_segments, style)
             plain_path.write_text(text)
             return text
 
-        plain_svg = against(svg_row, write_plain)
+    svg_row, _, plain_svg = ours(
+        "svg",
+        lambda: render.write_svg(svg_path, render.svg_document(geometry, style)),
+        write_plain,
+    )
+    svg_row.note = f"{svg_path.stat().st_size / 1e6:.1f} MB"
+    if plain_svg is not None:
         svg_row.note += f" (one element per segment: {plain_path.stat().st_size / 1e6:.1f} MB)"
 
     # PNG rendering, against cairosvg of one element per segment.
-    png_row, png = ours("png", lambda: render.png_drawing(geometry, style))
-    png_row.note = f"{PNG_SIZE} px"
+    svg2png = None
     if plain_svg is not None:
         import cairosvg
 
-        against(png_row, lambda: cairosvg.svg2png(bytestring=plain_svg.encode("ascii")), 2)
+        plain_bytes = plain_svg.encode("ascii")
+
+        def svg2png() -> Any:
+            return cairosvg.svg2png(bytestring=plain_bytes)
+
+    png_row, png, _ = ours("png", lambda: render.png_drawing(geometry, style), svg2png, 2)
+    png_row.note = f"{PNG_SIZE} px"
+    if plain_svg is not None:
         rms = regress.compare_images(render.png_bytes(render.svg_document(geometry, style)), png)
         png_row.extra["rms_against_cairosvg"] = rms
         tolerance = regress.RMS_TOLERANCE

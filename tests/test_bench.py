@@ -44,3 +44,15 @@ def test_the_baselines_agree_with_lsyspipe_on_a_small_plant():
     segments, _ = bench.turtle_loop(word, actions, 25.0, 65.0, 1.0)
     assert len(segments) == word.count("F")
     assert abs(bench.length_loop(segments) - len(segments)) < 1e-9
+
+
+def test_paired_timing_takes_the_runs_of_ours_and_the_baselines_in_turn():
+    bench = load_bench()
+    order = []
+    ours, base = bench.paired(
+        lambda: order.append("ours") or 1, 3, lambda: order.append("base") or 2, 2
+    )
+    assert order == ["ours", "base", "ours", "base", "ours"]
+    assert (ours.runs, ours.result, base.runs, base.result) == (3, 1, 2, 2)
+    alone, none = bench.paired(lambda: order.append("alone"), 2)
+    assert none is None and alone.runs == 2 and order[-2:] == ["alone", "alone"]

@@ -41,6 +41,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -151,10 +152,13 @@ class Program:
         if unit is None:
             turns: np.ndarray = self.degrees[ids]
             return turns
-        directions = int(360 / unit)
-        units = np.rint(self.degrees / float(unit)).astype(np.int64) % directions
-        if directions <= 256:  # writable, for the brackets' corrections
-            return np.frombuffer(bytearray(operations).translate(_table(units)), np.uint8)
+        directions, size = _grid(unit)
+        units = self._made.get(unit)
+        if units is None:
+            whole = np.rint(self.degrees / size).astype(np.int64) % directions
+            units = self._made[unit] = _table(whole) if directions <= 256 else whole
+        if isinstance(units, bytes):  # writable, for the brackets' corrections
+            return np.frombuffer(bytearray(operations).translate(units), np.uint8)
         small = np.int16 if directions <= 1 << 15 else np.int32
         turns = units.astype(small)[ids]
         return turns
@@ -187,12 +191,13 @@ class Program:
         return found
 
     @cached_property
-    def _made(self) -> dict[tuple[int, ...], tuple[bytes, bytes, bytes]]:
+    def _made(self) -> dict[Any, Any]:
+        """What :meth:`_of` and :meth:`turns` make once."""
         return {}
 
     def id_of(self, kind: int) -> int:
         """The operation id of ``kind`` (PUSH, JUMP: every program has one)."""
-        return int(np.flatnonzero((self.kinds == kind) & (self.degrees == 0))[0])
+        return self._of((kind,))[0][0]
 
     @cached_property
     def codes(self) -> bytes:
@@ -279,6 +284,12 @@ def _primitive(action: Action, spec: Spec) -> tuple[int, float, Fraction | None]
         case "leaf":
             return LEAF, 0.0, None
     raise ValueError(f"unknown action {action.kind!r}")
+
+
+@functools.cache
+def _grid(unit: Fraction) -> tuple[int, float]:
+    """The number of directions of ``unit``'s grid, and the unit as a float."""
+    return int(360 / unit), float(unit)
 
 
 def _unit(angles: Iterable[Fraction | None]) -> Fraction | None:
@@ -446,7 +457,7 @@ def _trace(
     unit = program.unit
     if unit is not None and not all(_whole(h, unit) for h in _stack_headings(start)):
         unit = None  # a start heading off the unit's grid: count in degrees
-    directions = 0 if unit is None else int(360 / unit)
+    directions = 0 if unit is None else _grid(unit)[0]
     branches = reentry = None
     if program.has(operations, (PUSH, POP)):
         bracket_at = np.flatnonzero(program.mask(operations, (PUSH, POP)))
@@ -536,8 +547,7 @@ class _Moves:
         """At least the sum of the steps' |dx| + |dy|."""
         if self.table is None:
             return float(np.abs(self.values.real).sum() + np.abs(self.values.imag).sum())
-        most = float(np.max(np.abs(self.table.real) + np.abs(self.table.imag), initial=0.0))
-        return self.count * self.step * most
+        return self.count * self.step * math.sqrt(2)  # |cos| + |sin| <= sqrt 2
 
     def quanta(self, quantum: float, places: int, steps: np.ndarray) -> np.ndarray:
         """(dx, dy) in whole quanta, each rounded once, of each of ``places`` operations
@@ -738,11 +748,12 @@ class _Reentry:
         self.jumps = np.arange(0, 2 * needed + 1, 2)
         self.pushes = self.jumps[:-1] + 1
         turns, moves = [], []
+        grid = _grid(unit) if unit else None
         x, y, heading = start.x, start.y, start.heading
         for px, py, ph in [*saved, (start.x, start.y, start.heading)]:
             turn = ph - heading
             # In units, turns are kept in 0 .. directions - 1 like every other.
-            turns.append(round(turn / float(unit)) % int(360 / unit) if unit else turn)
+            turns.append(round(turn / grid[1]) % grid[0] if grid else turn)
             moves.append(complex(px - x, py - y))
             x, y, heading = px, py, ph
         self.turns = np.asarray(turns)
@@ -775,8 +786,8 @@ def _direction_table(
 ) -> tuple[np.ndarray, np.ndarray]:
     """A table of unit vectors (complex) and each heading's entry in it, headings counted in
     units from the ``start`` heading."""
-    directions = int(360 / unit)
-    first = round(start / float(unit)) % directions
+    directions, size = _grid(unit)
+    first = round(start / size) % directions
     if headings.dtype == np.uint8:  # 256 is a whole number of turns
         return _unit_vectors(directions, first, 256), headings
     return _unit_vectors(directions, first, directions), headings % directions
@@ -806,8 +817,8 @@ def _degrees(heading: float, unit: Fraction | None, start: float) -> float:
     """A heading of :func:`_running_sum` in degrees."""
     if unit is None:
         return start + float(heading)
-    directions = int(360 / unit)
-    return float((round(start / float(unit)) + int(heading)) % directions * unit)
+    directions, size = _grid(unit)
+    return float((round(start / size) + int(heading)) % directions * unit)
 
 
 def _stack_headings(start: State) -> list[float]:
@@ -815,7 +826,7 @@ def _stack_headings(start: State) -> list[float]:
 
 
 def _whole(heading: float, unit: Fraction) -> bool:
-    steps = heading / float(unit)
+    steps = heading / _grid(unit)[1]
     return abs(steps - round(steps)) < 1e-9
 
 

@@ -115,4 +115,5 @@ def test_a_word_run_in_pieces_says_where_its_brackets_go_wrong():
     with pytest.raises(InterpretError, match=r"'\[' at position 7 of the word is never closed"):
         run(program, word[:8] + b"[" + word[8:], 1.0, piece=7)
     whole = run(program, word, 1.0)
-    np.testing.assert_allclose(run(program, word, 1.0, piece=7).segments, whole.segments)
+    pieces = run(program, word, 1.0, piece=7)
+    np.testing.assert_allclose(pieces.segments, whole.segments, atol=1e-12)

@@ -462,7 +462,7 @@ def _trace(
     if program.has(operations, (PUSH, POP)):
         bracket_at = np.flatnonzero(program.mask(operations, (PUSH, POP)))
         pops = program.mask(program.only(operations, (PUSH, POP)), (POP,))
-        depth = np.cumsum(1 - 2 * pops.astype(np.int8), dtype=np.int32)  # after each bracket
+        depth = _running_total(1 - 2 * pops.view(np.int8), np.int32)  # after each bracket
         lowest = int(depth.min())
         if lowest < -len(start.stack):
             first = int(bracket_at[np.argmax(depth < -len(start.stack))])
@@ -686,14 +686,14 @@ class _Branches:
             rest = values.shape[1:]  # (2,) for rows of (dx, dy)
             running = np.empty((values.shape[0] + 1, *rest), dtype=wide)
             running[0] = 0
-            np.cumsum(values, axis=0, dtype=wide, out=running[1:])
+            _running_total(values, wide, out=running[1:])
             at = np.take(running, ends, axis=0)  # the running sum at each bracket
             runs = np.empty_like(at)  # what each run added
             runs[0] = at[0]
             np.subtract(at[1:], at[:-1], out=runs[1:])
             totals = np.zeros((ends.size + 1, *rest), dtype=wide)
             # Over the runs in depth order:
-            np.cumsum(np.take(runs, self.order, axis=0), axis=0, out=totals[1:])
+            _running_total(np.take(runs, self.order, axis=0), wide, out=totals[1:])
             correction = np.take(totals, self.first, axis=0) - np.take(totals, self.last, axis=0)
             if modulus is not None:
                 correction %= modulus
@@ -767,9 +767,32 @@ def _running_sum(turns: np.ndarray, directions: int) -> np.ndarray:
     if turns.dtype.kind == "f":
         return np.cumsum(turns)
     if 256 % directions == 0:
-        return np.cumsum(turns, dtype=np.uint8)
+        return _running_total(turns, np.uint8)
     wide = np.int32 if turns.size * directions < 2**31 else np.int64
-    return np.cumsum(turns, dtype=wide)
+    return _running_total(turns, wide)
+
+
+def _running_total(
+    values: np.ndarray, dtype: type[np.integer[Any]], out: np.ndarray | None = None
+) -> np.ndarray:
+    """``np.cumsum(values, axis=0, dtype=dtype, out=out)`` of whole numbers, faster in one
+    dimension: numpy carries one running total from element to element, but two side by
+    side (rows of two) at nearly the speed of one. So the even and the odd elements are
+    summed apart, E and O, and then S[2i + 1] = E[i] + O[i] and S[2i] = S[2i + 1] - a[2i + 1]:
+    exact in whole numbers (in bytes too, modulo 256)."""
+    if out is None:
+        out = np.empty(values.shape, dtype=dtype)
+    if values.ndim != 1 or values.size < 2:
+        return np.cumsum(values, axis=0, dtype=dtype, out=out)
+    pairs = values.size // 2 * 2
+    sums = out[:pairs].reshape(-1, 2)
+    np.cumsum(values[:pairs].reshape(-1, 2), axis=0, dtype=dtype, out=sums)
+    even, odd = sums[:, 0], sums[:, 1]
+    np.add(odd, even, out=odd)
+    np.subtract(odd, values[1:pairs:2], out=even, casting="unsafe")
+    if pairs < values.size:  # as arrays: whole numbers wrap without a warning
+        np.add(out[-2:-1], values[-1:], out=out[-1:], casting="unsafe")
+    return out
 
 
 def _positions(displacement: np.ndarray, start: State) -> np.ndarray:

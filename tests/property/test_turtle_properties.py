@@ -115,3 +115,16 @@ def test_a_word_run_in_pieces_of_any_size_draws_what_the_reference_turtle_draws(
     np.testing.assert_allclose(
         geometry.leaves, np.asarray(leaves, float).reshape(-1, 2), atol=1e-9 * size
     )
+
+
+@given(
+    st.lists(st.integers(0, 255), max_size=60),
+    st.sampled_from([np.uint8, np.int32, np.int64]),
+)
+def test_running_totals_of_whole_numbers_are_numpys_cumsum(values, dtype):
+    from lsyspipe.turtle import _running_total
+
+    array = np.asarray(values, dtype=np.uint8)
+    expected = np.cumsum(array, dtype=dtype)  # bytes wrap around modulo 256
+    assert np.array_equal(_running_total(array, dtype), expected)
+    assert _running_total(array, dtype).dtype == dtype

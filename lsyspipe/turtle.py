@@ -8,7 +8,7 @@ its operations by one ``bytes.translate`` (when no symbol stands for more than o
 Without brackets the heading is a running sum of the turns and the position a running sum of
 the steps, so each is one ``cumsum``. Positions are complex numbers x + iy: one ``cumsum``
 gives both coordinates, and its memory is already the ``(N, 2)`` array of vertices (with
-brackets, x and y are summed apart: numpy gathers floats faster).
+brackets, x and y go side by side as rows of whole numbers, see below).
 
 With brackets, a ``]`` must bring the turtle back to the state of its ``[``. Both the heading
 and the position are sums, so the ``]`` is given a correction: minus what was added inside
@@ -26,7 +26,9 @@ bytes, which wrap around by themselves.
 
 :func:`trace` follows a word from any :class:`State`, stack included, and returns the state
 it ends in, so a word too long to hold can be followed in pieces (as
-:func:`lsyspipe.measure.follow` does).
+:func:`lsyspipe.measure.follow` does). :func:`run` follows a long branched word in pieces
+too, of :data:`PIECE` symbols: the dozen passes over each piece's arrays then stay in the
+processor's cache, and fractal-plant n=10 takes four fifths of the time.
 
 Words with parameters, or whose symbols stand for ABOP's drawing state (width, colour,
 polygons, step scaling), are drawn by :mod:`lsyspipe.pen` instead; :func:`interpret`
@@ -491,7 +493,9 @@ def _trace(
 
     places = program.only(operations, PLACES)
     vertices, draws, ends = _vertices(program, operations, places, moves, start, branches, reentry)
-    leaves = vertices[np.flatnonzero(program.mask(places, (LEAF,))) + 1]
+    leaves = np.zeros((0, 2))
+    if program.has(places, (LEAF,)):
+        leaves = vertices[np.flatnonzero(program.mask(places, (LEAF,))) + 1]
     end = (float(vertices[-1, 0]), float(vertices[-1, 1]))
     end_heading = _degrees(headings[-1], unit, start.heading) if headings.size else start.heading
 

@@ -155,10 +155,10 @@ class Program:
             turns: np.ndarray = self.degrees[ids]
             return turns
         directions, size = _grid(unit)
-        units = self._made.get(unit)
+        units = self._turn_units.get(unit)
         if units is None:
             whole = np.rint(self.degrees / size).astype(np.int64) % directions
-            units = self._made[unit] = _table(whole) if directions <= 256 else whole
+            units = self._turn_units[unit] = _table(whole) if directions <= 256 else whole
         if isinstance(units, bytes):  # writable, for the brackets' corrections
             return np.frombuffer(bytearray(operations).translate(units), np.uint8)
         small = np.int16 if directions <= 1 << 15 else np.int32
@@ -184,17 +184,21 @@ class Program:
     def _of(self, kinds: tuple[int, ...]) -> tuple[bytes, bytes, bytes]:
         """The ids of ``kinds``, a translate table marking them, and the other ids: made once
         for each ``kinds`` (these are asked for a dozen times for each piece of a word)."""
-        found = self._made.get(kinds)
+        found = self._kinds_of.get(kinds)
         if found is None:
             ids = bytes(i for i, kind in enumerate(self.kinds.tolist()) if kind in kinds)
             table = bytes(int(i in ids) for i in range(256))
             others = bytes(i for i in range(len(self.kinds)) if i not in ids)
-            found = self._made[kinds] = (ids, table, others)
+            found = self._kinds_of[kinds] = (ids, table, others)
         return found
 
     @cached_property
-    def _made(self) -> dict[Any, Any]:
-        """What :meth:`_of` and :meth:`turns` make once."""
+    def _kinds_of(self) -> dict[tuple[int, ...], tuple[bytes, bytes, bytes]]:
+        return {}
+
+    @cached_property
+    def _turn_units(self) -> dict[Fraction, bytes | np.ndarray]:
+        """Each operation's turn in units of a grid: a translate table up to 256 directions."""
         return {}
 
     def id_of(self, kind: int) -> int:
@@ -820,7 +824,7 @@ def _direction_table(
     return _unit_vectors(directions, first, directions), headings % directions
 
 
-@functools.cache
+@functools.lru_cache(maxsize=64)
 def _unit_vectors(directions: int, first: int, size: int) -> np.ndarray:
     """``size`` unit vectors (complex), the k-th facing ``first + k`` of ``directions``
     equal turns (read-only: they are shared)."""

@@ -136,9 +136,9 @@ class Program:
 
     def branches(self, word: bytes) -> bool:
         """Whether ``word`` holds a symbol that pushes or pops."""
-        kinds = set(np.flatnonzero(np.isin(self.kinds, (PUSH, POP))).tolist())
+        brackets = set(self._of((PUSH, POP))[0])
         return any(
-            bytes([b]) in word for b, ids in enumerate(self.symbols) if kinds.intersection(ids)
+            bytes([b]) in word for b, ids in enumerate(self.symbols) if brackets.intersection(ids)
         )
 
     def symbol_at(self, word: bytes, operation: int) -> int:

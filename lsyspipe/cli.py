@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
+import traceback
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, TextIO
@@ -226,9 +228,30 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"error: {error}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # `lsyspipe expand ... | head`
-        sys.stderr.close()
+        _quiet_stdout()
         return 0
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception as error:  # a bug: one line, reported as one, never hidden
+        if os.environ.get("LSYSPIPE_DEBUG") == "1":
+            traceback.print_exc()
+        message = " ".join(str(error).split())[:300]
+        print(
+            f"internal error: {type(error).__name__}: {message} (lsyspipe {__version__}, please "
+            "report; rerun with LSYSPIPE_DEBUG=1 for the traceback)",
+            file=sys.stderr,
+        )
+        return 3
     return code
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe: send what is left of stdout nowhere, so that Python's flush at
+    exit does not fail a second time."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
 
 
 def _validate(arguments: argparse.Namespace) -> int:

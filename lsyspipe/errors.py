@@ -12,8 +12,10 @@ from dataclasses import dataclass
 __all__ = [
     "ExpansionLimitError",
     "ExpressionError",
+    "InputError",
     "InterpretError",
     "LsysError",
+    "OutputError",
     "Problem",
     "RenderError",
     "SpecError",
@@ -26,8 +28,9 @@ __all__ = [
 class Problem:
     """One located mistake in a spec file.
 
-    ``line`` and ``column`` count from 1; ``field`` is the path of keys to the offending value,
-    empty for the document itself.
+    ``line`` and ``column`` count from 1 (0 where the mistake is the file as a whole, which
+    could not be read); ``field`` is the path of keys to the offending value, empty for the
+    document itself.
     """
 
     file: str
@@ -37,7 +40,7 @@ class Problem:
     message: str
 
     def __str__(self) -> str:
-        where = f"{self.file}:{self.line}:{self.column}: "
+        where = f"{self.file}:{self.line}:{self.column}: " if self.line else f"{self.file}: "
         field = " -> ".join(self.field)
         return where + (f"{field}: {self.message}" if field else self.message)
 
@@ -81,3 +84,21 @@ class InterpretError(LsysError):
 
 class RenderError(LsysError):
     """The geometry could not be written as an image."""
+
+
+class InputError(LsysError):
+    """A file could not be read: missing, not a regular file, unreadable, or too large."""
+
+    def __init__(self, path: object, reason: str) -> None:
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{path}: cannot read: {reason}")
+
+
+class OutputError(LsysError):
+    """A file could not be written: the path names what is in the way and why."""
+
+    def __init__(self, path: object, reason: str) -> None:
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{path}: cannot write: {reason}")

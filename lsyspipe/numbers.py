@@ -27,6 +27,7 @@ from __future__ import annotations
 import ast
 import math
 import operator
+import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from fractions import Fraction
@@ -49,10 +50,18 @@ Value = Fraction | float
 #: A compiled expression: its variables' values, in order, to a float (a bool for a condition).
 Compiled = Callable[..., float]
 
-#: The largest integer exponent evaluated exactly; beyond it an expression is refused, so that
-#: ``"9^9^9"`` cannot make a number with hundreds of millions of digits.
-MAX_EXACT_EXPONENT = 100_000
+#: The most binary digits of an exact value's numerator or denominator (about 1,200 decimal
+#: digits, well under Python's 4,300-digit limit for printing one). A power is refused before
+#: it is computed when its result would be larger, so that neither ``"9^9^9"`` nor
+#: ``"(10^999)^999"`` can make a number with millions of digits, one step at a time.
+MAX_EXACT_BITS = 4_000
 MAX_TEXT = 500
+_TOO_LARGE = (
+    f"too large to compute exactly: more than {MAX_EXACT_BITS:,} binary digits "
+    f"(about {MAX_EXACT_BITS * 3 // 10:,} decimal digits)"
+)
+#: How deeply an expression may nest (``-(-(-1))`` is three); evaluation recurses.
+MAX_DEPTH = 64
 
 
 def _sqrt(x: Value) -> Value:
@@ -113,6 +122,8 @@ class Expression:
         def evaluate(*values: float) -> float:
             try:
                 result: float = function(values)
+                if result - result != 0:  # inf or nan (a bool or a finite float gives 0)
+                    raise ExpressionError(f"{text!r} gives {result}, not a finite number")
                 return result
             except ZeroDivisionError:
                 raise ExpressionError(f"division by zero in {text!r}") from None
@@ -133,6 +144,8 @@ class Expression:
             raise ExpressionError(f"division by zero in {self.text!r}") from None
         except (OverflowError, ValueError) as error:
             raise ExpressionError(f"{self.text!r} cannot be evaluated: {error}") from None
+        except ExpressionError as error:
+            raise ExpressionError(f"{self.text!r}: {error}") from None
 
 
 @dataclass(frozen=True)
@@ -161,8 +174,10 @@ def parse_expression(
         source = source.replace("&&", " and ").replace("||", " or ")
     try:
         tree = ast.parse(source, mode="eval").body
-    except SyntaxError:
-        raise ExpressionError(f"{text!r} is not a valid expression") from None
+    except (SyntaxError, ValueError, RecursionError, MemoryError):
+        raise ExpressionError(f"{_shown(text)} is not a valid expression") from None
+    if _depth(tree) > MAX_DEPTH:
+        raise ExpressionError(f"{_shown(text)} is nested more than {MAX_DEPTH} levels deep")
     _check(tree, source, text, variables, conditions)
     return Expression(text=text, variables=variables, tree=tree, source=source)
 
@@ -172,17 +187,47 @@ def parse_number(raw: int | float | str) -> Number:
     if isinstance(raw, bool):
         raise ExpressionError(f"{raw!r} is not a number")
     if isinstance(raw, int):
-        return Number(str(raw), float(raw), Fraction(raw))
+        exact = _bounded(Fraction(raw))
+        return Number(str(raw), _finite(exact, str(raw)), exact)
     if isinstance(raw, float):
         if not math.isfinite(raw):
             raise ExpressionError(f"{raw!r} is not a finite number")
         return Number(repr(raw), raw, Fraction(repr(raw)))
     value = parse_expression(raw).evaluate()
     if isinstance(value, Fraction):
-        return Number(raw, float(value), value)
+        return Number(raw, _finite(value, raw), value)
     if not math.isfinite(value):
         raise ExpressionError(f"{raw!r} is not a finite number")
     return Number(raw, value, None)
+
+
+def _finite(value: Fraction, text: str) -> float:
+    """The float nearest ``value``; a value beyond the floats' range is refused."""
+    try:
+        return float(value)
+    except OverflowError:
+        raise ExpressionError(f"{_shown(text)} is too large to be a number here") from None
+
+
+def _shown(text: str) -> str:
+    return repr(text) if len(text) <= 40 else f"{text[:20]!r}... ({len(text):,} characters)"
+
+
+def _bounded(value: Fraction) -> Fraction:
+    """``value`` if its numerator and denominator fit :data:`MAX_EXACT_BITS`."""
+    if max(value.numerator.bit_length(), value.denominator.bit_length()) > MAX_EXACT_BITS:
+        raise ExpressionError(_TOO_LARGE)
+    return value
+
+
+def _depth(tree: ast.AST) -> int:
+    """How deeply ``tree`` nests, without recursion."""
+    deepest, stack = 0, [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        deepest = max(deepest, depth)
+        stack += [(child, depth + 1) for child in ast.iter_child_nodes(node)]
+    return deepest
 
 
 def _check(
@@ -234,13 +279,16 @@ def _check(
 
 
 def _evaluate(node: ast.expr, text: str, values: Mapping[str, Value]) -> Value:
+    result = _evaluate_node(node, text, values)
+    return _bounded(result) if isinstance(result, Fraction) else result
+
+
+def _evaluate_node(node: ast.expr, text: str, values: Mapping[str, Value]) -> Value:
     match node:
         case ast.Constant(value=int() as value):
             return Fraction(value)
         case ast.Constant(value=float() as value):
-            # The literal as written ("0.1"), not its binary approximation.
-            segment = ast.get_source_segment(text, node)
-            return Fraction(segment) if segment else Fraction(value)
+            return _decimal(node, text, value)
         case ast.Name(id=name):
             return values[name] if name in values else CONSTANTS[name]
         case ast.UnaryOp(op=ast.USub(), operand=operand):
@@ -256,14 +304,23 @@ def _evaluate(node: ast.expr, text: str, values: Mapping[str, Value]) -> Value:
     raise ExpressionError(f"cannot evaluate {text!r}")  # unreachable after _check
 
 
+def _decimal(node: ast.expr, text: str, value: float) -> Value:
+    """A decimal literal as written (``0.1``, not its binary approximation), exactly where
+    its exponent keeps it within :data:`MAX_EXACT_BITS` (``1e999999999`` would take minutes)."""
+    segment = ast.get_source_segment(text, node) or repr(value)
+    exponent = re.search(r"[eE]([-+]?\d+)", segment)
+    if exponent and abs(int(exponent.group(1))) > MAX_EXACT_BITS * 3 // 10:
+        raise ExpressionError(f"{segment} is too large or too small to be a number")
+    return Fraction(segment)
+
+
 def _power(base: Value, exponent: Value, text: str) -> Value:
     if isinstance(base, Fraction) and isinstance(exponent, Fraction) and exponent.denominator == 1:
-        if abs(exponent) > MAX_EXACT_EXPONENT:
-            raise ExpressionError(
-                f"exponent {exponent} is too large (at most {MAX_EXACT_EXPONENT})"
-            )
         if base == 0 and exponent < 0:
             raise ZeroDivisionError
+        bits = max(base.numerator.bit_length(), base.denominator.bit_length())
+        if abs(base) != 1 and (bits - 1) * abs(exponent) > MAX_EXACT_BITS:
+            raise ExpressionError(_TOO_LARGE)
         result: Value = base ** int(exponent)
         return result
     if base < 0:

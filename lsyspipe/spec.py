@@ -15,6 +15,7 @@ Typed objects are built only once all three passes found nothing.
 from __future__ import annotations
 
 import json
+import math
 import types
 import unicodedata
 from collections.abc import Iterable, Mapping
@@ -27,7 +28,8 @@ from typing import Any
 import jsonschema
 import yaml
 
-from .errors import ExpressionError, Problem, SpecSyntaxError, SpecValidationError
+from .errors import ExpressionError, InputError, Problem, SpecSyntaxError, SpecValidationError
+from .files import EXCERPT, excerpt, read_input
 from .modules import (
     ModuleWord,
     Pattern,
@@ -42,6 +44,7 @@ from .numbers import Expression, Number, parse_expression, parse_number
 
 __all__ = [
     "MAX_FILE_BYTES",
+    "MAX_NESTING",
     "Action",
     "BoxDimension",
     "Expectations",
@@ -55,6 +58,8 @@ __all__ = [
 ]
 
 MAX_FILE_BYTES = 1 << 20
+#: How deep YAML collections may nest (a spec needs four or five levels).
+MAX_NESTING = 32
 
 #: Primitives written as a name; ``width`` sets the width to a module's argument, or
 #: multiplies it by ``render.width_factor`` without one.
@@ -238,14 +243,9 @@ def load_spec(path: str | Path) -> Spec:
     path = Path(path)
     shown = str(path)
     try:
-        size = path.stat().st_size
-        if size > MAX_FILE_BYTES:
-            raise SpecSyntaxError([Problem(shown, 1, 1, (), _too_large(size))])
-        raw = path.read_bytes()
-    except OSError as error:
-        raise SpecSyntaxError(
-            [Problem(shown, 1, 1, (), f"cannot read: {error.strerror}")]
-        ) from None
+        raw = read_input(path, MAX_FILE_BYTES, "spec file")
+    except InputError as error:
+        raise SpecSyntaxError([Problem(shown, 0, 0, (), f"cannot read: {error.reason}")]) from None
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as error:
@@ -257,8 +257,9 @@ def load_spec(path: str | Path) -> Spec:
 
 def loads(text: str, file: str = "<string>", stem: str | None = None) -> Spec:
     """Check and build a spec from YAML ``text``; ``stem``, if given, must equal ``name``."""
-    if len(text.encode("utf-8")) > MAX_FILE_BYTES:
-        raise SpecSyntaxError([Problem(file, 1, 1, (), _too_large(len(text.encode("utf-8"))))])
+    size = len(text.encode("utf-8", "surrogatepass"))
+    if size > MAX_FILE_BYTES:
+        raise SpecSyntaxError([Problem(file, 1, 1, (), _too_large(size))])
     document = _Document.parse(text, file)
     problems = list(document.problems)
     data = document.data
@@ -270,7 +271,7 @@ def loads(text: str, file: str = "<string>", stem: str | None = None) -> Spec:
     )
     problems += schema_problems
     if isinstance(data, dict):
-        builder = _Builder(document, stem, typed=not schema_problems)
+        builder = _Builder(document, stem, typed=not schema_problems and not document.refused)
         spec = builder.build()
         problems += builder.problems
     else:
@@ -304,7 +305,11 @@ def _unique(problems: list[Problem]) -> list[Problem]:
 
 
 class _Composer(yaml.SafeLoader):
-    """Composes the node tree only, refusing aliases and anchors before anything is walked."""
+    """Composes the node tree only, refusing aliases and anchors before anything is walked,
+    and collections nested deeper than :data:`MAX_NESTING` (the composer recurses: 400
+    nested ``[`` would exhaust Python's stack)."""
+
+    depth = 0
 
     def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
         event = self.peek_event()  # type: ignore[no-untyped-call]
@@ -312,7 +317,15 @@ class _Composer(yaml.SafeLoader):
             raise _Refused(event.start_mark, "YAML aliases (*name) are not allowed in a spec")
         if getattr(event, "anchor", None):
             raise _Refused(event.start_mark, "YAML anchors (&name) are not allowed in a spec")
-        return super().compose_node(parent, index)
+        if self.depth >= MAX_NESTING:
+            raise _Refused(
+                event.start_mark, f"collections are nested deeper than {MAX_NESTING} levels"
+            )
+        self.depth += 1
+        try:
+            return super().compose_node(parent, index)
+        finally:
+            self.depth -= 1
 
 
 class _Refused(Exception):
@@ -335,7 +348,10 @@ class _Document:
     @classmethod
     def parse(cls, text: str, file: str) -> _Document:
         document = cls(file)
-        loader = _Composer(text)
+        try:
+            loader = _Composer(text)
+        except yaml.reader.ReaderError as error:  # the reader checks the whole text at once
+            raise SpecSyntaxError([document.reader_problem(text, error)]) from None
         try:
             node = loader.get_single_node()
         except _Refused as refused:
@@ -346,6 +362,8 @@ class _Document:
             mark = error.problem_mark or error.context_mark
             message = error.problem or error.context or "invalid YAML"
             raise SpecSyntaxError([document.problem_at(mark, (), f"YAML: {message}")]) from None
+        except yaml.reader.ReaderError as error:  # a control character, before any token
+            raise SpecSyntaxError([document.reader_problem(text, error)]) from None
         except yaml.YAMLError as error:
             raise SpecSyntaxError([Problem(file, 1, 1, (), f"YAML: {error}")]) from None
         finally:
@@ -356,6 +374,15 @@ class _Document:
         document.data = document.convert(node, (), loader)
         return document
 
+    def reader_problem(self, text: str, error: yaml.reader.ReaderError) -> Problem:
+        """Where a character YAML does not allow stands, and which it is."""
+        before = text[: error.position]
+        line, column = before.count("\n") + 1, error.position - (before.rfind("\n") + 1) + 1
+        code = error.character if isinstance(error.character, int) else ord(error.character)
+        name = unicodedata.name(chr(code), "a control character")
+        message = f"YAML: the character U+{code:04X} ({name}) is not allowed in a YAML file"
+        return Problem(self.file, line, column, (), message)
+
     def problem_at(self, mark: Any, path: Path_, message: str) -> Problem:
         line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
         return Problem(self.file, line, column, tuple(map(str, path)), message)
@@ -364,10 +391,7 @@ class _Document:
         self.values[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
         if node.tag not in _PLAIN_TAGS:
             tag = node.tag.replace("tag:yaml.org,2002:", "!!")
-            message = f"the YAML tag {tag} is not allowed in a spec"
-            self.problems.append(self.problem_at(node.start_mark, path, message))
-            self.refused.add(tuple(map(str, path)))
-            return None
+            return self.refuse(node, path, f"the YAML tag {excerpt(tag)} is not allowed in a spec")
         if isinstance(node, yaml.MappingNode):
             result: dict[str, Any] = {}
             for key_node, value_node in node.value:
@@ -389,7 +413,26 @@ class _Document:
             return [self.convert(item, (*path, i), loader) for i, item in enumerate(node.value)]
         if node.tag == _TIMESTAMP:
             return str(node.value)  # a date-like title stays the text that was written
-        return loader.construct_object(node)
+        return self.scalar(node, path, loader)
+
+    def scalar(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> Any:
+        """The value of a scalar, or None after a problem: a value its tag cannot read
+        (``!!int abc``, ``!!bool 5``, an integer of 5,000 digits), or a float that is not
+        finite (``.nan`` passes a schema's ``minimum``, ``.inf`` wrecks a drawing)."""
+        try:
+            value = loader.construct_object(node)
+        except (yaml.YAMLError, ArithmeticError, KeyError, ValueError):
+            tag = node.tag.replace("tag:yaml.org,2002:", "!!")
+            message = f"{excerpt(str(node.value))!r} is not a valid {tag}"
+            return self.refuse(node, path, message)
+        if isinstance(value, float) and not math.isfinite(value):
+            return self.refuse(node, path, f"{node.value} is not a finite number")
+        return value
+
+    def refuse(self, node: yaml.Node, path: Path_, message: str) -> None:
+        """Report ``message`` at ``node``; the schema says nothing more of that value."""
+        self.problems.append(self.problem_at(node.start_mark, path, message))
+        self.refused.add(tuple(map(str, path)))
 
     def key(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> str | None:
         if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
@@ -451,8 +494,17 @@ def _schema_problems(document: _Document) -> list[Problem]:
                 )
             )
         else:
-            problems.append(document.problem(path, error.message))
+            problems.append(document.problem(path, _shorten(error.message, error.instance)))
     return problems
+
+
+def _shorten(message: str, instance: Any) -> str:
+    """A schema message with the value it quotes cut to an excerpt: a file that is not a
+    spec (``/etc/passwd`` behind a link) is not printed whole."""
+    shown = repr(instance)
+    if len(shown) <= 2 * EXCERPT or shown not in message:
+        return message
+    return message.replace(shown, excerpt(shown))
 
 
 # --- pass 3: meaning, and the typed objects ------------------------------------------------
@@ -665,10 +717,13 @@ class _Builder:
             return [(value, path, 1.0)]
         if isinstance(value, list) and self.typed:
             choices = [
-                (c.get("successor"), (*path, i, "successor"), float(c.get("weight", 1.0)))
+                (c.get("successor"), (*path, i, "successor"), _float(c.get("weight", 1.0)))
                 for i, c in enumerate(value)
                 if isinstance(c, dict)
             ]
+            if not math.isfinite(math.fsum(weight for _, _, weight in choices)):
+                self.fail(path, "the weights are too large: their sum is not a finite number")
+                return None
             if all(isinstance(text, str) for text, _, _ in choices):
                 return choices  # type: ignore[return-value]
         return None
@@ -764,10 +819,10 @@ class _Builder:
         return Style(
             stroke=raw.get("stroke", Style.stroke),
             background=raw.get("background", Style.background),
-            stroke_width=float(raw.get("stroke_width", Style.stroke_width)),
+            stroke_width=_float(raw.get("stroke_width", Style.stroke_width)),
             size=raw.get("size", Style.size),
             leaf_color=raw.get("leaf_color", Style.leaf_color),
-            leaf_size=float(raw.get("leaf_size", Style.leaf_size)),
+            leaf_size=_float(raw.get("leaf_size", Style.leaf_size)),
             palette=tuple(raw.get("palette", ())),
             width_factor=self.positive(raw, "width_factor", Style.width_factor),
         )
@@ -793,7 +848,8 @@ class _Builder:
         segments = None
         segments_at: dict[int, int] = {}
         if isinstance(raw.get("segments"), dict):
-            segments_at = {int(k): v for k, v in raw["segments"].items()}
+            if self.typed:  # the schema has checked that the keys are depths
+                segments_at = {int(k): v for k, v in raw["segments"].items()}
         elif "segments" in raw:
             try:
                 segments = parse_expression(str(raw["segments"]), variables=("n",))
@@ -816,7 +872,7 @@ class _Builder:
                 elif largest is not None:
                     box = BoxDimension(
                         value,
-                        float(spec.get("tolerance", 0.05)),
+                        _float(spec.get("tolerance", 0.05)),
                         spec.get("iterations"),
                         largest.value,
                     )
@@ -829,6 +885,15 @@ class _Builder:
             closed=raw.get("closed"),
             area_ratio=numbers.get("area_ratio"),
         )
+
+
+def _float(value: int | float) -> float:
+    """A number the schema has checked, as a float; an integer too large for one is
+    infinite, which a finiteness check then refuses."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
 
 
 def _written_with_parameters(data: dict[str, Any]) -> bool:

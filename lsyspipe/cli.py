@@ -184,8 +184,8 @@ def _parser() -> argparse.ArgumentParser:
     mode.add_argument(
         "--update",
         action="store_true",
-        help="accept a fresh rendering as the new baseline (the same as no "
-        "flag; says so for scripts)",
+        help="accept a fresh rendering as the new baseline even where specs failed "
+        "(without it, a build with failures keeps the previous gallery)",
     )
     return parser
 
@@ -345,9 +345,9 @@ def _measure(arguments: argparse.Namespace) -> int:
         )
     if not rows[-1].segments:
         print(f"note: {spec.name} draws nothing", file=sys.stderr)
-    reason = measure.no_prediction(spec)
-    if reason:
-        print(f"note: {reason}", file=sys.stderr)
+    for reason in (measure.no_prediction(spec), measure.fixed_point_note(spec, arguments.max_n)):
+        if reason:
+            print(f"note: {reason}", file=sys.stderr)
     return 0
 
 
@@ -405,10 +405,18 @@ def _gallery(arguments: argparse.Namespace) -> int:
             "'lsyspipe gallery --update'"
         )
         return 1
-    result = gallery.build(arguments.paths, arguments.out, arguments.jobs, progress)
+    result = gallery.build(
+        arguments.paths, arguments.out, arguments.jobs, progress, replace_failed=arguments.update
+    )
     progress.close()
     for entry in result.failed:
         print(f"failed: {entry.name}: {entry.error}")
+    if not result.replaced:
+        print(
+            f"{len(result.failed)} of {len(result.entries)} specs failed: the gallery in "
+            f"{result.out_dir} is kept as it was; accept one with failures with --update"
+        )
+        return 1
     print(
         f"{len(result.entries) - len(result.failed)} of {len(result.entries)} specs in "
         f"{result.out_dir / 'index.html'}"

@@ -25,10 +25,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import growth, pen, rewrite, turtle
-from .geometry import Geometry
+from .errors import InterpretError
+from .geometry import MAX_COORDINATE, Geometry
 from .spec import Action, Spec
 
-__all__ = ["applies", "draw", "drawing", "drawings"]
+__all__ = ["applies", "check_step", "draw", "drawing", "drawings", "in_range"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -59,13 +60,15 @@ def draw(spec: Spec, n: int) -> Geometry | None:
     table = np.exp(2j * np.pi * np.arange(directions) / directions)
     table.real[np.abs(table.real) < 1e-15] = 0.0  # cos 90 is 0, not 6e-17
     table.imag[np.abs(table.imag) < 1e-15] = 0.0
-    rules = {s: r.successors[0] for s, r in spec.rules.items()}
+    step = spec.step_at(n)
+    n = rewrite.effective_depth(spec, n)
+    reachable = set(growth.alphabet(spec, reachable=True))
+    rules = {s: r.successors[0] for s, r in spec.rules.items() if s in reachable}
     level = {s: _layout([s], {}, steps, table) for s in rules}  # iteration 0
     for _ in range(n - 1):
         level = {s: _layout(rules[s], level, steps, table) for s in rules}
     word = spec.axiom if n == 0 else "".join(rules.get(c, c) for c in spec.axiom)
     top = _layout(word, level if n else {}, steps, table, heading=first)
-    step = spec.step_at(n)
     vertices = (top.vertices * step).view(np.float64).reshape(-1, 2)
     leaves = (top.leaves * step).view(np.float64).reshape(-1, 2)
     end = complex(top.end) * step
@@ -87,11 +90,12 @@ def drawing(
     """The length of the word of iteration ``n`` and its geometry: composed where that
     applies (the word is never made), else the word expanded and drawn."""
     rewrite.check_budget(spec, n, max_symbols)
+    check_step(spec, n)
     composed = draw(spec, n)
     if composed is not None:
-        return growth.word_length(spec, n), composed
+        return growth.word_length(spec, n), in_range(spec, n, composed)
     word = rewrite.expand(spec, n, max_symbols)
-    return len(word), turtle.interpret(spec, word, n)
+    return len(word), in_range(spec, n, turtle.interpret(spec, word, n))
 
 
 def drawings(
@@ -101,10 +105,34 @@ def drawings(
     word is rewritten from the one before rather than from the axiom."""
     if spec.general:
         for n, word in enumerate(rewrite.iterate(spec, last, max_symbols)):
-            yield len(word), turtle.interpret(spec, word, n)
+            check_step(spec, n)
+            yield len(word), in_range(spec, n, turtle.interpret(spec, word, n))
     else:
         for n in range(last + 1):
             yield drawing(spec, n, max_symbols)
+
+
+def check_step(spec: Spec, n: int) -> None:
+    """Refuse to draw iteration ``n`` where its step, ``step * scale^n``, leaves the range
+    a drawing may have (before any work, so no infinity reaches numpy)."""
+    step = spec.step_at(n)
+    if not 0 <= step <= MAX_COORDINATE:
+        raise InterpretError(
+            f"{spec.name}: the step at n={n} (step {spec.step.text} times scale "
+            f"{spec.scale.text} to the power {n}) is {step:g}, beyond {MAX_COORDINATE:g}; "
+            "lower -n or change step or scale"
+        )
+
+
+def in_range(spec: Spec, n: int, geometry: Geometry) -> Geometry:
+    """``geometry``, refused if a point is not finite or beyond :data:`MAX_COORDINATE`."""
+    if not geometry.within_range():
+        raise InterpretError(
+            f"{spec.name}: the drawing at n={n} reaches coordinates beyond "
+            f"{MAX_COORDINATE:g} (or not finite numbers); lower -n or a step, a scale or a "
+            "module's argument"
+        )
+    return geometry
 
 
 #: What a symbol does, as composition needs it: ("draw" | "move" | "push" | "pop" | "leaf",

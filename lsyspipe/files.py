@@ -19,7 +19,7 @@ from pathlib import Path
 
 from .errors import InputError, OutputError
 
-__all__ = ["excerpt", "read_input", "write_atomic"]
+__all__ = ["excerpt", "os_reason", "read_input", "write_atomic"]
 
 #: How much of a foreign file a message may quote.
 EXCERPT = 60
@@ -35,7 +35,7 @@ def read_input(path: str | Path, limit: int, what: str = "file") -> bytes:
     try:
         descriptor = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
     except OSError as error:
-        raise InputError(path, _reason(error)) from None
+        raise InputError(path, os_reason(error)) from None
     mode = os.fstat(descriptor).st_mode
     if not stat.S_ISREG(mode):
         os.close(descriptor)
@@ -44,7 +44,7 @@ def read_input(path: str | Path, limit: int, what: str = "file") -> bytes:
         try:
             data = handle.read(limit + 1)
         except OSError as error:
-            raise InputError(path, _reason(error)) from None
+            raise InputError(path, os_reason(error)) from None
     if len(data) > limit:
         raise InputError(path, f"over the limit of {limit:,} bytes for a {what}")
     return data
@@ -66,7 +66,7 @@ def write_atomic(path: str | Path, data: bytes | str) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)
         descriptor, temporary = tempfile.mkstemp(prefix=f".{path.name}.", dir=path.parent)
     except OSError as error:
-        raise OutputError(_blocking(path, error), _reason(error)) from None
+        raise OutputError(_blocking(path, error), os_reason(error)) from None
     try:
         with os.fdopen(descriptor, "wb") as handle:
             handle.write(payload)
@@ -74,7 +74,7 @@ def write_atomic(path: str | Path, data: bytes | str) -> Path:
         os.replace(temporary, path)
     except OSError as error:
         Path(temporary).unlink(missing_ok=True)
-        raise OutputError(path, _reason(error)) from None
+        raise OutputError(path, os_reason(error)) from None
     except BaseException:
         Path(temporary).unlink(missing_ok=True)
         raise
@@ -103,7 +103,8 @@ _REASONS = {
 }
 
 
-def _reason(error: OSError) -> str:
+def os_reason(error: OSError) -> str:
+    """What an ``OSError`` means, in a few plain words."""
     return _REASONS.get(error.errno or 0, error.strerror or type(error).__name__)
 
 

@@ -12,20 +12,21 @@ process pool; one that fails is reported and the others still render.
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import json
 import os
 import shutil
 import tempfile
-from collections.abc import Callable, Iterable, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from html import escape
 from pathlib import Path
 from typing import Any
 
-from . import __version__, compose, measure, verify
-from .errors import LsysError
-from .files import write_atomic
+from . import __version__, compose, measure, verify, workers
+from .errors import LsysError, OutputError
+from .files import os_reason, write_atomic
 from .geometry import Geometry
 from .render import png_bytes, png_drawing, svg_document, svg_strip
 from .spec import Spec, Style, find_spec_files, load_spec
@@ -60,6 +61,7 @@ class Entry:
 class GalleryResult:
     out_dir: Path
     entries: tuple[Entry, ...]
+    replaced: bool = True  # False: a spec failed, and the previous gallery was kept
 
     @property
     def failed(self) -> tuple[Entry, ...]:
@@ -71,26 +73,90 @@ def build(
     out_dir: str | Path = "outputs",
     jobs: int | None = None,
     progress: Progress | None = None,
+    replace_failed: bool = False,
+    seconds: float = workers.DEFAULT_SECONDS,
 ) -> GalleryResult:
     """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
 
     ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery already.
+    A build in which a spec failed leaves a previous gallery in place (the result says so)
+    unless ``replace_failed``. Each spec has ``seconds`` to render.
     """
     out = Path(out_dir)
     _check_replaceable(out)
     files = find_spec_files(paths)
     if not files:
         raise LsysError(f"no spec files in {', '.join(map(str, paths))}")
-    out.parent.mkdir(parents=True, exist_ok=True)
-    staging = Path(tempfile.mkdtemp(prefix=f".{out.name}-", dir=out.parent))
+    _check_unique_names(files)
     try:
-        entries = _render_all(files, staging, jobs or os.cpu_count() or 1, progress)
-        _write_index(staging, entries)
-        _swap_into_place(staging, out)
-    except BaseException:
-        shutil.rmtree(staging, ignore_errors=True)
-        raise
-    return GalleryResult(out, tuple(entries))
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise OutputError(out.parent, os_reason(error)) from None
+    with _locked(out):
+        _remove_leftovers(out)
+        staging = _scratch(out, "staging")
+        try:
+            entries = _render_all(files, staging, jobs or os.cpu_count() or 1, progress, seconds)
+            _write_index(staging, entries)
+            kept = any(not e.ok for e in entries) and not replace_failed and out.exists()
+            if kept:
+                shutil.rmtree(staging)
+            else:
+                _swap_into_place(staging, out)
+        except BaseException:
+            shutil.rmtree(staging, ignore_errors=True)
+            raise
+    return GalleryResult(out, tuple(entries), replaced=not kept)
+
+
+def _check_unique_names(files: Sequence[Path]) -> None:
+    """Two files of one stem would be rendered into one folder: refuse before any work."""
+    seen: dict[str, Path] = {}
+    for file in files:
+        if file.stem in seen:
+            raise LsysError(
+                f"{seen[file.stem]} and {file} are both named {file.stem!r}: a gallery holds "
+                "one spec of a name; rename or leave out one of them"
+            )
+        seen[file.stem] = file
+
+
+#: Scratch folders beside the gallery start with this (and .gitignore names it).
+SCRATCH = ".lsyspipe-"
+
+
+def _scratch(out: Path, kind: str) -> Path:
+    try:
+        return Path(tempfile.mkdtemp(prefix=f"{SCRATCH}{kind}-{out.name}-", dir=out.parent))
+    except OSError as error:
+        raise OutputError(out.parent, os_reason(error)) from None
+
+
+def _remove_leftovers(out: Path) -> None:
+    """Scratch folders of earlier builds into ``out`` that were killed before they could
+    clean up (the lock says no build is running)."""
+    for kind in ("staging", "old"):
+        for folder in out.parent.glob(f"{SCRATCH}{kind}-{out.name}-*"):
+            shutil.rmtree(folder, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def _locked(out: Path) -> Iterator[None]:
+    """Hold the lock of ``out`` for a build: a second build into it is refused at once."""
+    lock = out.parent / f"{SCRATCH}{out.name}.lock"
+    try:
+        handle = open(lock, "a+b")  # noqa: SIM115 (held for the with block of the caller)
+    except OSError as error:
+        raise OutputError(lock, os_reason(error)) from None
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        handle.close()
+        raise LsysError(f"another build is writing {out}: wait for it to finish") from None
+    try:
+        yield
+    finally:
+        handle.close()  # releases the lock; the file stays, harmless and ignored by git
 
 
 def _check_replaceable(out: Path) -> None:
@@ -104,23 +170,23 @@ def _check_replaceable(out: Path) -> None:
 
 
 def _render_all(
-    files: Sequence[Path], staging: Path, jobs: int, progress: Progress | None
+    files: Sequence[Path], staging: Path, jobs: int, progress: Progress | None, seconds: float
 ) -> list[Entry]:
-    entries: dict[str, Entry] = {}
-    with ProcessPoolExecutor(max_workers=min(jobs, len(files))) as pool:
-        futures: dict[Future[Entry], Path] = {
-            pool.submit(_render_one, str(file), str(staging)): file for file in files
-        }
-        for done, future in enumerate(as_completed(futures), start=1):
-            file = futures[future]
-            try:
-                entry = future.result()
-            except Exception as error:  # a crashed worker: report it, keep the others
-                entry = Entry(file.stem, str(file), error=f"{type(error).__name__}: {error}")
-            entries[entry.file] = entry
-            if progress:
-                progress(entry, done, len(files))
-    return [entries[str(file)] for file in files]
+    entries: dict[int, Entry] = {}
+    tasks = [(str(file), str(staging)) for file in files]
+    jobs = min(jobs, len(files))
+    for done, (index, outcome) in enumerate(
+        workers.run_isolated(_render_one, tasks, jobs, seconds), start=1
+    ):
+        file = files[index]
+        if isinstance(outcome, workers.Failure):
+            entry = Entry(file.stem, str(file), error=f"{file}: {outcome.reason}")
+        else:
+            entry = outcome
+        entries[index] = entry
+        if progress:
+            progress(entry, done, len(files))
+    return [entries[i] for i in range(len(files))]
 
 
 def _render_one(file: str, staging: str) -> Entry:
@@ -280,14 +346,17 @@ def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes
 
 def _swap_into_place(staging: Path, out: Path) -> None:
     """Put the finished gallery where the old one was; the old one goes only then."""
-    os.chmod(staging, 0o755)
-    if out.exists():
-        old = Path(tempfile.mkdtemp(prefix=f".{out.name}-old-", dir=out.parent))
-        os.replace(out, old / out.name)
-        os.replace(staging, out)
-        shutil.rmtree(old)
-    else:
-        os.replace(staging, out)
+    try:
+        os.chmod(staging, 0o755)
+        if out.exists():
+            old = _scratch(out, "old")
+            os.replace(out, old / out.name)
+            os.replace(staging, out)
+            shutil.rmtree(old)
+        else:
+            os.replace(staging, out)
+    except OSError as error:
+        raise OutputError(out, os_reason(error)) from None
 
 
 def _write_index(folder: Path, entries: Sequence[Entry]) -> None:

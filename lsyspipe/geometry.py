@@ -18,7 +18,11 @@ from functools import cached_property
 
 import numpy as np
 
-__all__ = ["GRID_OFFSET", "Bounds", "Geometry", "Polygon"]
+__all__ = ["GRID_OFFSET", "MAX_COORDINATE", "Bounds", "Geometry", "Polygon"]
+
+#: The largest coordinate a drawing may reach: far beyond any picture, and far enough below
+#: the floats' limit (1.8e308) that lengths, areas and squared distances stay finite.
+MAX_COORDINATE = 1e100
 
 #: Where a fingerprint's grid cells begin, in cells. Drawings are full of coordinates that
 #: are exact halves, quarters, ... of their size; rounding those to the nearest cell would
@@ -92,6 +96,13 @@ class Geometry:
     @classmethod
     def empty(cls) -> Geometry:
         return cls(np.zeros((1, 2)), np.zeros(0, dtype=np.int64), np.zeros((0, 2)))
+
+    def within_range(self) -> bool:
+        """Whether every point is finite and within :data:`MAX_COORDINATE` of the origin."""
+        arrays = [self.vertices, self.leaves, *(p.points for p in self.polygons)]
+        return all(
+            bool(np.all(np.abs(a) <= MAX_COORDINATE)) for a in arrays if a.size
+        )  # NaN compares false, so it fails too
 
     @property
     def segment_count(self) -> int:

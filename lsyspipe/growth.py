@@ -14,8 +14,9 @@ For stochastic rules the entry-wise maximum over a symbol's successors gives an 
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
+from typing import TypeVar
 
 import numpy as np
 
@@ -27,20 +28,38 @@ __all__ = [
     "growth_matrix",
     "growth_rate",
     "max_word_length",
+    "reachable_from",
     "symbol_counts",
     "word_length",
 ]
 
 Matrix = list[list[int]]
+T = TypeVar("T")
 
 
-def alphabet(spec: Spec) -> tuple[str, ...]:
-    """Every symbol of the axiom and of the rules, sorted."""
+def alphabet(spec: Spec, reachable: bool = False) -> tuple[str, ...]:
+    """Every symbol of the axiom and of the rules, sorted; with ``reachable``, only those
+    that the axiom can rewrite to."""
+    if reachable:
+        successors = {s: "".join(rule.successors) for s, rule in spec.rules.items()}
+        return tuple(sorted(reachable_from(spec.axiom, successors)))
     symbols = set(spec.axiom) | set(spec.rules)
     for rule in spec.rules.values():
         for successor in rule.successors:
             symbols |= set(successor)
     return tuple(sorted(symbols))
+
+
+def reachable_from(start: Iterable[T], successors: Mapping[T, Iterable[T]]) -> set[T]:
+    """The symbols that ``start`` rewrites to in any number of steps, ``start`` included:
+    the rules of the others are never used, so nothing need expand them."""
+    found, frontier = set(start), list(start)
+    while frontier:
+        for c in successors.get(frontier.pop(), ()):
+            if c not in found:
+                found.add(c)
+                frontier.append(c)
+    return found
 
 
 def growth_matrix(spec: Spec, bound: str = "upper") -> tuple[tuple[str, ...], Matrix]:

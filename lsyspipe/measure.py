@@ -33,6 +33,7 @@ __all__ = [
     "divider_dimension",
     "divider_lengths",
     "drawn_segments",
+    "fixed_point_note",
     "follow",
     "is_closed",
     "measure",
@@ -173,6 +174,8 @@ def measure(
     is measured when it is within ``max_symbols``.
     """
     last = spec.iterations if max_n is None else max_n
+    if fixed_point_note(spec, last):  # more rows than lsyspipe iterates, all alike
+        last = rewrite.fixed_point(spec) + 1  # type: ignore[operator]
     rewrite.check_budget(spec, last, max_symbols)
     try:
         rewrite.check_budget(spec, last + 1, max_symbols)
@@ -256,6 +259,7 @@ def follow(
     """Measure iteration ``n`` of a deterministic spec without holding its word or drawing:
     the word is expanded in pieces and the turtle follows them one after another, carrying
     its state and stack across, while the totals are added up."""
+    compose.check_step(spec, n)
     program = program or turtle.program_for(spec)
     total = growth.word_length(spec, n)
     start = turtle.State(0.0, 0.0, spec.heading.value)
@@ -352,6 +356,20 @@ def no_prediction(spec: Spec) -> str:
     return (
         f"no prediction applies: {' and '.join(found)} decide growth module by module; "
         "every figure is measured from the drawing"
+    )
+
+
+def fixed_point_note(spec: Spec, max_n: int | None = None) -> str:
+    """Why the rows of :func:`measure` stop early (empty if they do not): more were asked
+    for than :data:`~lsyspipe.rewrite.MAX_ITERATIONS`, and the word stops changing."""
+    last = spec.iterations if max_n is None else max_n
+    fixed = rewrite.fixed_point(spec)
+    if fixed is None or last <= rewrite.MAX_ITERATIONS:
+        return ""
+    return (
+        f"the word stops changing at n={fixed} (a fixed point): the rows stop at n={fixed + 1}; "
+        f"every later one up to n={last:,} has the same word, its step times {spec.scale.text} "
+        "at each iteration"
     )
 
 

@@ -28,6 +28,9 @@ from .spec import Action, Spec
 
 __all__ = ["STYLE_ACTIONS", "draw", "needs_pen", "uses"]
 
+#: The largest colour index (an index into the palette, counted round it).
+MAX_COLOR = 2**31 - 1
+
 #: Actions only the pen performs.
 STYLE_ACTIONS = frozenset(
     {
@@ -82,6 +85,24 @@ def draw(
         symbols, args = word.symbols, word.args
     else:
         symbols, args = word.decode("ascii"), ((),) * len(word)
+    try:
+        return _follow(spec, actions, symbols, args, step, heading, origin)
+    except (ValueError, OverflowError) as error:  # math's domain error, an infinite heading
+        raise InterpretError(
+            f"{spec.name}: the drawing leaves the range of floating-point numbers ({error}); "
+            "lower -n or a step, a scale, an angle or a module's argument"
+        ) from None
+
+
+def _follow(
+    spec: Spec,
+    actions: Mapping[str, tuple[Action, ...]],
+    symbols: str,
+    args: tuple[tuple[float, ...], ...],
+    step: float,
+    heading: float,
+    origin: tuple[float, float],
+) -> Geometry:
     angle = spec.angle.value
     factor = spec.style.width_factor
     state = _State(origin[0], origin[1], heading, step)
@@ -160,6 +181,8 @@ def draw(
         i += 1
     if stack:
         raise InterpretError(f"{len(stack)} '[' of the word are never closed")
+    if any(abs(c) > MAX_COLOR for c in colors):
+        raise InterpretError(f"{spec.name}: a colour index beyond {MAX_COLOR:,}")
     return Geometry(
         np.asarray(vertices, dtype=np.float64).reshape(-1, 2),
         np.asarray(draws, dtype=np.int64),

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import compose, fractint, growth, measure, rewrite, verify
-from .errors import LsysError, Problem, SpecError
+from .errors import ExpansionLimitError, LsysError, Problem, SpecError
 from .geometry import Geometry
 from .render import svg_document, write_png, write_svg
 from .spec import Spec, find_spec_files, load_spec
@@ -36,6 +36,9 @@ __all__ = [
 
 DEFAULT_SPECS = Path("specs")
 FORMATS = ("svg", "png")
+#: Exact counts are printed in full: at most this many digits (Python prints 4,300 at most).
+MAX_COUNT_DIGITS = 4_000
+MAX_COUNT = 10**MAX_COUNT_DIGITS
 
 
 @dataclass(frozen=True)
@@ -58,10 +61,6 @@ def load(path: str | Path) -> Spec:
 
 def validate(paths: Iterable[str | Path] = (DEFAULT_SPECS,)) -> Validation:
     """Load every spec file named or found in the folders named, collecting all problems."""
-    paths = list(paths)
-    for entry in paths:
-        if not Path(entry).exists():
-            raise LsysError(f"{entry}: no such file or folder")
     files = find_spec_files(paths)
     specs: list[Spec] = []
     problems: list[Problem] = []
@@ -87,7 +86,16 @@ def counts(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -
     expanding, for any n; the others count the expanded word (modules by their symbol).
     """
     if spec.predictable:
-        return {s: c for s, c in growth.symbol_counts(spec, n).items() if c}
+        depth = rewrite.effective_depth(spec, n)
+        longest, where = growth.max_word_length(spec, depth, stop_above=MAX_COUNT)
+        if longest > MAX_COUNT:
+            raise ExpansionLimitError(
+                f"{spec.name}: the word at n={where:,} has more than {MAX_COUNT_DIGITS:,} "
+                "digits of symbols: too many to count exactly and print; lower -n",
+                predicted=longest,
+                budget=MAX_COUNT,
+            )
+        return {s: c for s, c in growth.symbol_counts(spec, depth).items() if c}
     word = expand(spec, n, max_symbols)
     symbols = word.decode("ascii") if isinstance(word, bytes) else word.symbols
     return dict(sorted(Counter(symbols).items()))

@@ -73,11 +73,14 @@ def _frame(geometry: Geometry, style: Style) -> _Frame:
     bounds = geometry.bounds()
     size = style.size
     widest = max((width for _, _, width in _strokes(geometry, style)), default=0.0)
-    margin = max(MARGIN * size, style.stroke_width, widest, style.leaf_size) + 1
+    # A stroke wider than a quarter of the picture is drawn, but widens the frame no more.
+    margin = min(max(MARGIN * size, style.stroke_width, widest, style.leaf_size), size / 4) + 1
     if bounds is None:
         return _Frame(size, size, 1.0, 0.0, 0.0, margin)
     extent = bounds.size or 1.0
     scale = (size - 2 * margin) / extent
+    if not math.isfinite(scale):  # a drawing too small for floats to enlarge: a point
+        scale = 0.0
     width = max(1, _ceil(bounds.width * scale + 2 * margin))
     height = max(1, _ceil(bounds.height * scale + 2 * margin))
     return _Frame(width, height, scale, bounds.xmin, bounds.ymax, margin)

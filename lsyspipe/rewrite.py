@@ -30,17 +30,20 @@ from collections.abc import Iterator, Mapping
 import numpy as np
 
 from .errors import ExpansionLimitError, ExpressionError
-from .growth import max_word_length, word_length
+from .growth import max_word_length, reachable_from, word_length
 from .modules import ModuleWord, Production, match_left, match_right, partners
 from .spec import Rule, Spec
 
 __all__ = [
     "DEFAULT_CHUNK",
     "DEFAULT_MAX_SYMBOLS",
+    "MAX_ITERATIONS",
     "check_budget",
+    "effective_depth",
     "expand",
     "expand_chunks",
     "expand_word",
+    "fixed_point",
     "iterate",
 ]
 
@@ -48,6 +51,8 @@ __all__ = [
 Word = bytes | ModuleWord
 
 DEFAULT_MAX_SYMBOLS = 200_000_000
+#: The most iterations any stage runs; a word that stops changing stops there, for any n.
+MAX_ITERATIONS = 10_000
 #: Symbols per piece of :func:`expand_chunks`.
 DEFAULT_CHUNK = 1 << 22
 
@@ -57,11 +62,51 @@ _GOLDEN = 0x9E3779B97F4A7C15
 _MASK = (1 << 64) - 1
 
 
+def fixed_point(spec: Spec) -> int | None:
+    """The first iteration from which the word of a deterministic context-free spec no
+    longer changes, found from which symbols it holds: once every symbol it holds is
+    rewritten to itself (or has no rule), rewriting changes nothing. None if that never
+    happens (or the spec is stochastic, or has context or parameters)."""
+    if not spec.predictable:
+        return None
+    rules = {s: r.successors[0] for s, r in spec.rules.items()}
+    stable = {s for s, successor in rules.items() if successor == s}
+    held, seen = frozenset(spec.axiom), set()
+    for k in range(MAX_ITERATIONS + 1):
+        if all(s in stable or s not in rules for s in held):
+            return k
+        if held in seen:  # the symbols held come round again: never fixed
+            return None
+        seen.add(held)
+        held = frozenset("".join(rules.get(s, s) for s in held))
+    return None
+
+
+def effective_depth(spec: Spec, n: int) -> int:
+    """The iteration whose word is that of iteration ``n``: ``n`` itself, or the fixed point
+    if the word stops changing before; refused past :data:`MAX_ITERATIONS` otherwise."""
+    fixed = fixed_point(spec)
+    if fixed is not None and fixed < n:
+        return fixed
+    if n > MAX_ITERATIONS:
+        raise ExpansionLimitError(
+            f"{spec.name}: n={n:,} is over the limit of {MAX_ITERATIONS:,} iterations (its "
+            "word changes at every one); lower -n",
+            predicted=n,
+            budget=MAX_ITERATIONS,
+        )
+    return n
+
+
 def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> int:
-    """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``.
-    Specs with context or parameters are checked as they expand instead (returns 0)."""
+    """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``
+    (or ``n`` over :data:`MAX_ITERATIONS` while the word still changes). Specs with context
+    or parameters are checked as they expand instead (returns 0)."""
     if spec.general:
+        if n > MAX_ITERATIONS:
+            effective_depth(spec, n)
         return 0
+    n = effective_depth(spec, n)
     longest, where = max_word_length(spec, n, stop_above=max_symbols)
     if longest <= max_symbols:
         return longest
@@ -83,6 +128,7 @@ def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Word:
     if spec.general:
         return _general(spec, _expand_modules(spec, n, max_symbols))
     check_budget(spec, n, max_symbols)
+    n = effective_depth(spec, n)
     axiom = spec.axiom.encode("ascii")
     if spec.stochastic:
         return _expand_stochastic(axiom, spec.rules, n, spec.seed)
@@ -113,9 +159,7 @@ def expand_word(word: bytes, rules: dict[str, str], n: int) -> bytes:
     if n == 0 or not rules:
         return bytes(word)
     table = {ord(s): successor.encode("ascii") for s, successor in rules.items()}
-    symbols = set(word) | set(table)
-    for successor in table.values():
-        symbols |= set(successor)
+    symbols = reachable_from(set(word), table)
     # level[s]: the expansion of symbol s after k iterations, starting at k = 0. The word is
     # joined from level n - 1 and the successors, which saves building level n for symbols
     # the axiom does not hold.
@@ -145,6 +189,7 @@ def expand_chunks(
     if n < 0:
         raise ValueError("n must be at least 0")
     check_budget(spec, n, max_symbols)
+    n = effective_depth(spec, n)
     text_rules = {s: r.successors[0] for s, r in spec.rules.items()}
     rules = {ord(s): successor.encode("ascii") for s, successor in text_rules.items()}
     sizes = _subtree_sizes(rules, n)

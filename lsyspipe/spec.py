@@ -221,8 +221,12 @@ class Spec:
         return "".join(sorted(found))
 
     def step_at(self, n: int) -> float:
-        """The step length used to draw iteration ``n``: ``step * scale**n``."""
-        return self.step.value * self.scale.value**n
+        """The step length used to draw iteration ``n``: ``step * scale**n`` (infinite
+        where that is beyond the floats, which the drawers refuse)."""
+        try:
+            return self.step.value * self.scale.value**n
+        except OverflowError:
+            return math.inf
 
 
 @cache
@@ -286,6 +290,8 @@ def find_spec_files(paths: Iterable[str | Path]) -> list[Path]:
     """The ``*.yaml``/``*.yml`` files named or found (not recursively) in the folders named."""
     found: list[Path] = []
     for entry in map(Path, paths):
+        if not entry.exists() and not entry.is_symlink():
+            raise InputError(entry, "no such file or folder")
         if entry.is_dir():
             found += sorted(p for p in entry.iterdir() if p.suffix in (".yaml", ".yml"))
         else:

@@ -86,4 +86,5 @@ def test_an_interrupted_gallery_leaves_the_previous_one_intact(few_specs, tmp_pa
         gallery.build([few_specs], out, jobs=1)
     after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     assert after == before
-    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+    left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert left == [".lsyspipe-out.lock"]  # the lock, empty, kept (removing it would race)

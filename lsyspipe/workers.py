@@ -1,0 +1,157 @@
+"""Tasks run in worker processes, each isolated from the others and from its caller.
+
+A gallery renders its specs in worker processes, and what kills one spec (a signal from a
+native library, memory exhausted, a time budget spent) is that spec's failure, never the
+whole build's: its worker is replaced and the others go on. Workers are forked from a clean
+``forkserver``, so their state never depends on what the caller did before (fonts loaded,
+caches filled); each has a memory cap (``RLIMIT_AS``), each task a time budget, and a worker
+dies with its parent (``PR_SET_PDEATHSIG``), so a killed build leaves no worker behind.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import multiprocessing
+import multiprocessing.connection
+import os
+import resource
+import signal
+import sys
+import time
+from collections.abc import Callable, Iterator, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["DEFAULT_MEMORY", "DEFAULT_SECONDS", "Failure", "run_isolated"]
+
+#: Address space a worker may map: room for numpy, cairo and a large drawing.
+DEFAULT_MEMORY = 4 << 30
+#: Seconds one task may take.
+DEFAULT_SECONDS = 300.0
+
+
+@dataclass(frozen=True)
+class Failure:
+    """Why a task gave no result: its worker died or ran out of time."""
+
+    reason: str
+
+
+def run_isolated(
+    function: Callable[..., Any],
+    tasks: Sequence[tuple[Any, ...]],
+    jobs: int,
+    seconds: float = DEFAULT_SECONDS,
+    memory: int = DEFAULT_MEMORY,
+) -> Iterator[tuple[int, Any]]:
+    """``function(*task)`` for each task in ``jobs`` worker processes; yields ``(index,
+    result)`` as they finish, a :class:`Failure` as the result of a task whose worker died
+    or overran ``seconds`` (that worker is replaced by a fresh one). Exceptions are the
+    function's to catch: one that escapes is a failure too."""
+    context = multiprocessing.get_context("forkserver")
+    # The server imports the function's module once; each worker is forked from it ready.
+    context.set_forkserver_preload([function.__module__])
+    waiting = list(enumerate(tasks))[::-1]
+    idle: list[_Worker] = []
+    busy: dict[Any, tuple[_Worker, int, float]] = {}  # a worker's pipe: it, its task, start
+    try:
+        while waiting or busy:
+            while waiting and len(busy) < jobs:
+                worker = idle.pop() if idle else _Worker.start(context, function, memory)
+                index, task = waiting.pop()
+                worker.pipe.send(task)
+                busy[worker.pipe] = (worker, index, time.monotonic())
+            now = time.monotonic()
+            deadline = min(started + seconds for _, _, started in busy.values())
+            for pipe in multiprocessing.connection.wait(list(busy), max(0.0, deadline - now)):
+                worker, index, _ = busy.pop(pipe)
+                outcome = worker.receive()
+                if isinstance(outcome, Failure):
+                    worker.stop()
+                else:
+                    idle.append(worker)
+                yield index, outcome
+            for pipe, (worker, index, started) in list(busy.items()):
+                if time.monotonic() - started > seconds:
+                    del busy[pipe]
+                    worker.stop()
+                    yield index, Failure(f"took longer than {seconds:g} s (the time budget)")
+    finally:
+        for worker in [*idle, *(w for w, _, _ in busy.values())]:
+            worker.stop()
+
+
+@dataclass
+class _Worker:
+    process: Any
+    pipe: Any
+
+    @classmethod
+    def start(cls, context: Any, function: Callable[..., Any], memory: int) -> _Worker:
+        mine, theirs = context.Pipe()
+        process = context.Process(target=_serve, args=(function, theirs, memory), daemon=True)
+        process.start()
+        theirs.close()
+        return cls(process, mine)
+
+    def receive(self) -> Any:
+        """The result of the task sent, or why there is none (the worker then is dead)."""
+        try:
+            message = self.pipe.recv()
+        except EOFError:  # it died before it could answer
+            self.process.join()
+            return Failure(_death(self.process.exitcode))
+        if isinstance(message, _Escaped):
+            return Failure(f"internal error: {message.text}")
+        return message.value
+
+    def stop(self) -> None:
+        self.process.kill()
+        self.process.join()
+        self.pipe.close()
+
+
+def _death(code: int | None) -> str:
+    if code is not None and code < 0:
+        reason = f"its worker was killed by {signal.Signals(-code).name}"
+        if -code in (signal.SIGSEGV, signal.SIGBUS, signal.SIGABRT):
+            reason += " (a native library crashed; this is a bug, please report it)"
+        return reason
+    return f"its worker exited with status {code} without a result"
+
+
+@dataclass(frozen=True)
+class _Result:
+    value: Any
+
+
+@dataclass(frozen=True)
+class _Escaped:
+    text: str
+
+
+def _serve(function: Callable[..., Any], pipe: Any, memory: int) -> None:
+    """In the worker: die with the parent, cap memory, then run the tasks sent, one by one."""
+    _die_with_parent()
+    resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop
+    while True:
+        try:
+            task = pipe.recv()
+        except EOFError:
+            return
+        try:
+            message: Any = _Result(function(*task))
+        except MemoryError:
+            message = _Escaped(f"MemoryError: over the worker's memory cap of {memory >> 20:,} MiB")
+        except Exception as error:
+            message = _Escaped(f"{type(error).__name__}: {error}")
+        pipe.send(message)
+
+
+def _die_with_parent() -> None:
+    if sys.platform.startswith("linux"):
+        libc = ctypes.CDLL(None, use_errno=True)
+        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
+        if os.getppid() == 1:  # the parent is already gone
+            os._exit(1)

@@ -1,0 +1,55 @@
+"""Every stage of lsyspipe run on one spec text with small budgets: the harness of the fuzz
+suite. Each stage must end in a result or an LsysError; anything else is a finding."""
+
+from __future__ import annotations
+
+import tempfile
+from dataclasses import replace
+from pathlib import Path
+
+from lsyspipe import measure, pipeline, verify
+from lsyspipe.errors import LsysError
+from lsyspipe.spec import Spec, loads
+
+#: Small budgets: a fuzz example must take milliseconds, not seconds.
+MAX_SYMBOLS = 20_000
+MAX_N = 12
+SIZE = 64
+
+
+def load(text: str) -> Spec | None:
+    """The spec of ``text``, or None where it is (rightly) refused."""
+    try:
+        return loads(text, file="fuzz.yaml")
+    except LsysError as error:
+        problems = getattr(error, "problems", ())
+        assert all(p.line >= 1 and p.column >= 1 for p in problems), error
+        return None
+
+
+def run_stages(spec: Spec, out: Path) -> list[str]:
+    """Run every stage; return the names of those that refused (cleanly)."""
+    small = replace(spec, style=replace(spec.style, size=min(spec.style.size, SIZE)))
+    n = min(spec.iterations, MAX_N)
+    refused = []
+    stages = {
+        "expand": lambda: pipeline.expand(small, n, MAX_SYMBOLS),
+        "counts": lambda: pipeline.counts(small, spec.iterations, MAX_SYMBOLS),
+        "render": lambda: pipeline.render(small, n, out, max_symbols=MAX_SYMBOLS),
+        "measure": lambda: measure.measure(small, n, True, MAX_SYMBOLS),
+        "verify": lambda: verify.verify(small, MAX_SYMBOLS),
+    }
+    for name, stage in stages.items():
+        try:
+            stage()
+        except LsysError:
+            refused.append(name)
+    return refused
+
+
+def run_text(text: str) -> list[str]:
+    spec = load(text)
+    if spec is None:
+        return ["load"]
+    with tempfile.TemporaryDirectory() as folder:
+        return run_stages(spec, Path(folder))

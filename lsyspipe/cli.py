@@ -19,6 +19,7 @@ from typing import Any, TextIO
 from . import __version__
 
 DEFAULT_MAX_SYMBOLS = 200_000_000  # mirrors rewrite.DEFAULT_MAX_SYMBOLS; --help stays instant
+DEFAULT_MAX_MEMORY = 2 << 30  # mirrors pipeline.DEFAULT_MAX_MEMORY
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -80,6 +81,13 @@ def _parser() -> argparse.ArgumentParser:
         help="comma-separated formats: svg, png (default: svg,png)",
     )
     _add_budget(render)
+    render.add_argument(
+        "--max-memory",
+        type=_bytes,
+        default=DEFAULT_MAX_MEMORY,
+        metavar="SIZE",
+        help="refuse drawings that would take more memory, e.g. 512M, 8G (default: 2G)",
+    )
 
     measure = commands.add_parser(
         "measure",
@@ -210,6 +218,20 @@ def _natural(text: str) -> int:
     return value
 
 
+def _bytes(text: str) -> int:
+    """``512M``, ``2G``, ``1.5G`` or a number of bytes."""
+    units = {"K": 1 << 10, "M": 1 << 20, "G": 1 << 30, "T": 1 << 40}
+    cleaned = text.strip().upper().removesuffix("B").removesuffix("I")
+    factor = units.get(cleaned[-1:], 1)
+    try:
+        value = float(cleaned[:-1] if cleaned[-1:] in units else cleaned) * factor
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a size (say 512M or 2G)") from None
+    if not 0 < value < 1 << 60:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a size (say 512M or 2G)")
+    return int(value)
+
+
 def _formats(text: str) -> list[str]:
     formats = [f.strip().lower() for f in text.split(",") if f.strip()]
     unknown = sorted(set(formats) - {"svg", "png"})
@@ -291,7 +313,12 @@ def _render(arguments: argparse.Namespace) -> int:
 
     spec = pipeline.load(arguments.spec)
     result = pipeline.render(
-        spec, arguments.n, Path(arguments.out), arguments.format, arguments.max_symbols
+        spec,
+        arguments.n,
+        Path(arguments.out),
+        arguments.format,
+        arguments.max_symbols,
+        arguments.max_memory,
     )
     for path in result.paths:
         print(path)
@@ -310,7 +337,7 @@ def _measure(arguments: argparse.Namespace) -> int:
     )
     progress.close()
     if arguments.json:
-        print(json.dumps([row.as_json() for row in rows], indent=2))
+        print(json.dumps([row.as_json() for row in rows], indent=2, allow_nan=False))
         return 0
     header = ["n", "symbols", "segments", "predicted", "length", "predicted"]
     header += ["L(n+1)/L(n)", "predicted", "bounds"]

@@ -34,7 +34,7 @@ from pathlib import Path
 
 from . import growth, measure, pen, turtle
 from .errors import LsysError
-from .files import write_atomic
+from .files import read_input, write_atomic
 from .spec import Spec, loads
 
 __all__ = ["Entry", "Imported", "import_file", "parse", "spec_name", "translate"]
@@ -48,6 +48,11 @@ MOST_SEGMENTS = 60_000
 #: ... and less for entries drawn by the pen (a Python loop): colours, ``!``, ``@``.
 MOST_PEN_SEGMENTS = 15_000
 MOST_ITERATIONS = 16
+#: A Fractint file is text of some kilobytes (Fractint's own: 20 KB, 69 entries).
+MAX_FILE_BYTES = 1 << 20
+MAX_ENTRIES = 1_000
+#: Digits of a number in a command or an angle; Fractint reads no more.
+MAX_DIGITS = 12
 
 _FRESH = "abcdefghijklmnopqrstuvwxyz"
 
@@ -80,7 +85,8 @@ def parse(text: str) -> list[Entry]:
     """The entries of a ``.l`` file, in order."""
     entries: list[Entry] = []
     current: Entry | None = None
-    for number, raw in enumerate(text.splitlines(), start=1):
+    # Lines end at "\n" only: splitlines() would also end one at a form feed or U+0085.
+    for number, raw in enumerate(text.replace("\r\n", "\n").split("\n"), start=1):
         if current is None:
             code = raw.split(";", 1)[0]
             if "{" not in code:
@@ -112,6 +118,9 @@ def _read_line(entry: Entry, code: str, number: int) -> bool:
             entry.axiom = value
         else:
             digits = re.match(r"[+-]?\d+", value)
+            if digits and len(digits.group()) > MAX_DIGITS:
+                entry.problems.append(f"line {number}: the angle has over {MAX_DIGITS} digits")
+                return False
             entry.angle = int(digits.group()) if digits else 0
     elif len(first) == 1:
         if first in RESERVED:
@@ -287,6 +296,8 @@ def _numbered_action(command: _Command, degree_turns: bool) -> object:
     assert flags is not None
     digits = re.match(r"\d*(\.\d*)?", (command.number or "")[flags.end() :])
     text = digits.group() if digits else ""
+    if len(text) > MAX_DIGITS:
+        raise LsysError(f"{command.text[:20]}...: a number of over {MAX_DIGITS} digits")
     value = float(text) if text not in ("", ".") else 0.0
     number = _decimal(text) if value > 0 else "0"  # Fractint takes 0 for anything not above
     match command.char:
@@ -386,12 +397,13 @@ def _yaml(
     iterations: int,
 ) -> str:
     def q(value: object) -> str:
-        return json.dumps(value, ensure_ascii=False)  # a JSON string is a YAML string
+        # A JSON string is a YAML string; what YAML may not hold raw goes as an escape.
+        return _printable(json.dumps(value, ensure_ascii=False))
 
     lines = [
         "# yaml-language-server: $schema=../schemas/lsystem.schema.json",
-        f"# Imported by `lsyspipe import fractint` from {source}, entry {entry.name} (line "
-        f"{entry.line}).",
+        f"# Imported by `lsyspipe import fractint` from {_printable(source)}, entry "
+        f"{_printable(entry.name)} (line {entry.line}).",
         f"name: {name}",
         f"title: {q(entry.name)}",
     ]
@@ -415,15 +427,27 @@ def _yaml(
     return "\n".join(lines) + "\n"
 
 
+#: What a YAML file may not hold as it is (YAML 1.1's printable set, less tab and newlines).
+_UNPRINTABLE = re.compile("[^\t\n\r\x20-\x7e\x85\xa0-\ud7ff\ue000-\ufffd\U00010000-\U0010ffff]")
+
+
+def _printable(text: str) -> str:
+    """``text`` with what YAML may not hold raw written as ``\\uXXXX`` (an escape inside
+    a JSON string, plain text in a comment)."""
+    return _UNPRINTABLE.sub(lambda match: f"\\u{ord(match.group()):04x}", text)
+
+
 def import_file(path: str | Path, out_dir: str | Path, only: Sequence[str] = ()) -> list[Imported]:
     """Translate the entries of ``path`` (those named in ``only``, any case, if given) into
     ``out_dir/NAME.yaml``; an entry that cannot be translated is reported, not written."""
     path = Path(path)
-    try:
-        text = path.read_text("utf-8", errors="replace")
-    except OSError as error:
-        raise LsysError(f"{path}: cannot read: {error.strerror}") from None
+    text = read_input(path, MAX_FILE_BYTES, "Fractint file").decode("utf-8", errors="replace")
     entries = parse(text)
+    if len(entries) > MAX_ENTRIES and not only:
+        raise LsysError(
+            f"{path}: {len(entries):,} entries, more than the {MAX_ENTRIES:,} one import "
+            "takes; pick some with --only"
+        )
     if only:
         known = {e.name.lower() for e in entries}
         missing = [n for n in only if n.lower() not in known]

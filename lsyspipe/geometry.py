@@ -193,6 +193,16 @@ class Geometry:
         breaks = np.flatnonzero(np.any(starts[1:] != ends[:-1], axis=1)) + 1
         return np.concatenate([np.zeros(min(1, self.segment_count), dtype=np.int64), breaks])
 
+    @property
+    def run_count(self) -> int:
+        """How many polylines :meth:`paths` gives (runs of joined segments)."""
+        return int(self._run_starts.size)
+
+    @property
+    def path_points(self) -> int:
+        """How many points :meth:`paths` gives, without making them."""
+        return self.segment_count + self.run_count
+
     def paths(self) -> tuple[np.ndarray, np.ndarray]:
         """The segments as polylines laid end to end: ``(points (P, 2), firsts)``, where
         polyline k begins at ``points[firsts[k]]`` and runs to the next one's beginning. A

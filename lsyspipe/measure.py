@@ -13,6 +13,7 @@ import math
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 
@@ -73,6 +74,17 @@ class SimilarityDimension:
     reason: str = ""
 
 
+def _finite(value: Any) -> Any:
+    """``value`` with every float that is not finite replaced by None, all the way down."""
+    if isinstance(value, float):
+        return value if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_finite(v) for v in value]
+    return value
+
+
 @dataclass(frozen=True)
 class Row:
     """The measurements of one iteration; ``length_ratio`` is L(n+1)/L(n)."""
@@ -95,6 +107,12 @@ class Row:
     streamed: bool = False
 
     def as_json(self) -> dict[str, object]:
+        """The row as JSON data; a value that is not a finite number is null, so the text
+        is JSON (which has no NaN or Infinity)."""
+        data: dict[str, object] = _finite(self._json())
+        return data
+
+    def _json(self) -> dict[str, object]:
         bounds = self.bounds
         data: dict[str, object] = {
             "n": self.n,
@@ -470,6 +488,12 @@ def _sample(segments: np.ndarray, spacing: float) -> np.ndarray:
     return np.concatenate([points, segments[-1:, 1]])
 
 
+#: Points sampled along a drawing for box counting, at most (about 16 bytes each).
+MAX_SAMPLES = 4_000_000
+#: Steps of one divider walk, at most (each is a few numpy calls).
+MAX_DIVIDER_STEPS = 200_000
+
+
 def box_dimension(
     geometry: Geometry, finest: float | None = None, largest: float = 1 / 4
 ) -> DimensionFit | None:
@@ -485,7 +509,10 @@ def box_dimension(
     if bounds is None or geometry.segment_count == 0 or bounds.size == 0:
         return None
     delta = geometry.segments[:, 1] - geometry.segments[:, 0]
-    finest = finest or float(np.median(np.hypot(delta[:, 0], delta[:, 1])))
+    lengths = np.hypot(delta[:, 0], delta[:, 1])
+    finest = finest or float(np.median(lengths))
+    # No finer than the sampling budget allows, nor finer than floats resolve the drawing.
+    finest = max(finest, 2 * float(lengths.sum()) / MAX_SAMPLES, bounds.size * 1e-12)
     sizes = []
     eps = bounds.size * largest
     while eps >= finest * (1 - 1e-9):
@@ -535,7 +562,9 @@ def divider_lengths(geometry: Geometry) -> tuple[np.ndarray, np.ndarray] | None:
     bounds = geometry.bounds()
     if path is None or bounds is None:
         return None
-    ruler = 2 * float(np.median(np.hypot(*np.diff(path, axis=0).T)))
+    steps = np.hypot(*np.diff(path, axis=0).T)
+    # Each ruler walks about length / ruler steps, one at a time: no more than the budget.
+    ruler = max(2 * float(np.median(steps)), float(steps.sum()) / MAX_DIVIDER_STEPS)
     if ruler <= 0:
         return None
     rulers, lengths = [], []

@@ -33,6 +33,7 @@ from .numbers import Compiled, parse_expression
 __all__ = [
     "ANY",
     "ModuleWord",
+    "Neighbours",
     "Pattern",
     "Production",
     "Template",
@@ -221,52 +222,90 @@ def partners(symbols: str) -> list[int]:
     return partner
 
 
-def match_left(
-    symbols: str, partner: Sequence[int], i: int, pattern: Sequence[Pattern], ignore: str
-) -> list[int] | None:
+@dataclass(frozen=True)
+class Neighbours:
+    """Where context matching goes next from each position of a word, worked out once per
+    word (a scan per module would make rewriting a long bracketed word quadratic).
+
+    - ``before[j]``: the first position at or left of ``j`` that a left context counts:
+      finished branches (``[...]``), ``[`` and ignored symbols skipped; -1 if none;
+    - ``after[j]``: the first position at or right of ``j`` that a right context counts,
+      branches the pattern does not name and ignored symbols skipped; ``len`` if none;
+    - ``shown[j]``: the same, but stopping at a ``[`` (for a pattern that names it);
+    - ``close[j]``: the ``]`` that ends the branch holding ``j``; -1 at the top level.
+    """
+
+    symbols: str
+    before: list[int]
+    after: list[int]
+    shown: list[int]
+    close: list[int]
+
+    @classmethod
+    def of(cls, symbols: str, ignore: str) -> Neighbours:
+        partner = partners(symbols)
+        size = len(symbols)
+        before = [-1] * size
+        for j, s in enumerate(symbols):
+            if s == "]":
+                k = partner[j] - 1 if partner[j] >= 0 else -1
+                before[j] = before[k] if k >= 0 else -1
+            elif s == "[" or s in ignore:
+                before[j] = before[j - 1] if j else -1
+            else:
+                before[j] = j
+        after, shown = [size] * (size + 1), [size] * (size + 1)
+        for j in range(size - 1, -1, -1):
+            s = symbols[j]
+            shown[j] = shown[j + 1] if s in ignore else j
+            if s in ignore:
+                after[j] = after[j + 1]
+            elif s == "[":
+                after[j] = after[partner[j] + 1] if partner[j] >= 0 else size
+            else:
+                after[j] = j
+        close = [-1] * size
+        open_at: list[int] = []  # the [ of the branches that hold j
+        for j, s in enumerate(symbols):
+            if s == "]":
+                close[j] = j
+                if open_at:
+                    open_at.pop()
+                continue
+            close[j] = partner[open_at[-1]] if open_at else -1
+            if s == "[" and partner[j] >= 0:  # a branch of its own from the next position
+                open_at.append(j)
+        return cls(symbols, before, after[:size], shown[:size], close)
+
+
+def match_left(near: Neighbours, i: int, pattern: Sequence[Pattern]) -> list[int] | None:
     """The positions, right to left, of the modules matching the left context ``pattern`` of
     the module at ``i``, or None."""
     found = []
     j = i - 1
     for p in reversed(pattern):
-        while j >= 0:
-            s = symbols[j]
-            if s == "]":  # a finished branch: skip back to its [
-                j = partner[j] - 1 if partner[j] >= 0 else -1
-            elif s == "[" or s in ignore:  # out of the current branch, or not counted
-                j -= 1
-            else:
-                break
-        if j < 0 or symbols[j] != p.symbol:
+        j = near.before[j] if j >= 0 else -1
+        if j < 0 or near.symbols[j] != p.symbol:
             return None
         found.append(j)
         j -= 1
     return found
 
 
-def match_right(
-    symbols: str, partner: Sequence[int], i: int, pattern: Sequence[Pattern], ignore: str
-) -> list[int] | None:
+def match_right(near: Neighbours, i: int, pattern: Sequence[Pattern]) -> list[int] | None:
     """The positions of the modules matching the right context ``pattern`` of the module at
     ``i`` (the brackets of the pattern take no position), or None."""
     found = []
-    j, end = i + 1, len(symbols)
+    symbols, end = near.symbols, len(near.symbols)
+    j = i + 1
     for p in pattern:
         if p.symbol == "]":  # the rest of this branch, whatever it holds, and its ]
-            while j < end and symbols[j] != "]":
-                j = partner[j] + 1 if symbols[j] == "[" and partner[j] >= 0 else j + 1
-            if j >= end:
+            if j >= end or near.close[j] < 0:
                 return None
-            j += 1
+            j = near.close[j] + 1
             continue
-        while j < end:
-            s = symbols[j]
-            if s in ignore:
-                j += 1
-            elif s == "[" and p.symbol != "[":  # a branch the pattern does not name
-                j = partner[j] + 1 if partner[j] >= 0 else end
-            else:
-                break
+        if j < end:
+            j = near.shown[j] if p.symbol == "[" else near.after[j]
         if j >= end or symbols[j] == "]" or symbols[j] != p.symbol:
             return None
         if p.symbol != "[":

@@ -26,7 +26,7 @@ import numpy as np
 
 from . import gallery
 from .errors import LsysError
-from .files import write_atomic
+from .files import read_input, write_atomic
 
 __all__ = ["DIFF_FOLDER", "RMS_TOLERANCE", "Change", "CheckReport", "check", "compare_images"]
 
@@ -65,7 +65,7 @@ def check(
         raise LsysError(
             f"{base} holds no gallery ({gallery.MANIFEST} is missing): run 'lsyspipe gallery' first"
         )
-    before = json.loads((base / gallery.MANIFEST).read_text("utf-8"))["specs"]
+    before = _baseline_manifest(base / gallery.MANIFEST)
     diff_dir = base / DIFF_FOLDER
     shutil.rmtree(diff_dir, ignore_errors=True)
     with tempfile.TemporaryDirectory(prefix="lsyspipe-check-") as scratch:
@@ -87,7 +87,7 @@ def check(
                 if not old.exists():
                     reasons.append(f"{file} is missing from the baseline")
                     continue
-                rms = compare_images(old.read_bytes(), new.read_bytes())
+                rms = _compare_with_baseline(old, new.read_bytes())
                 if rms is None or rms > RMS_TOLERANCE:
                     shown = "a different size" if rms is None else f"RMS {rms:.2f}"
                     reasons.append(f"{file} differs ({shown} > {RMS_TOLERANCE})")
@@ -100,6 +100,41 @@ def check(
     if changes:
         write_atomic(diff_dir / "report.html", _report(changes, diff_dir))
     return CheckReport(base, len(set(before) & set(after)), tuple(changes))
+
+
+#: A baseline's manifest and pictures are at most this large.
+MAX_BASELINE_FILE = 64 << 20
+
+
+def _corrupt(path: Path, what: str) -> LsysError:
+    return LsysError(
+        f"{path}: {what}: the baseline is damaged; rebuild it with 'lsyspipe gallery --update'"
+    )
+
+
+def _baseline_manifest(path: Path) -> dict[str, str]:
+    """The fingerprints a baseline's manifest lists, refused (naming the file) unless it is
+    a gallery manifest."""
+    try:
+        data = json.loads(read_input(path, MAX_BASELINE_FILE, "manifest"))
+    except (ValueError, UnicodeDecodeError):
+        raise _corrupt(path, "not JSON") from None
+    specs = data.get("specs") if isinstance(data, dict) else None
+    if not isinstance(specs, dict) or not all(
+        isinstance(k, str) and isinstance(v, str) for k, v in specs.items()
+    ):
+        raise _corrupt(path, "not a gallery manifest (no 'specs' of names and fingerprints)")
+    return specs
+
+
+def _compare_with_baseline(path: Path, fresh: bytes) -> float | None:
+    """:func:`compare_images` of the baseline picture at ``path`` and ``fresh``, refused
+    (naming the file) where the baseline's does not decode."""
+    data = read_input(path, MAX_BASELINE_FILE, "picture")
+    try:
+        return compare_images(data, fresh)
+    except Exception:  # Pillow raises many types for a damaged file
+        raise _corrupt(path, "not a picture that decodes") from None
 
 
 def _pixels(data: bytes) -> np.ndarray:

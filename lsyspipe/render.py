@@ -46,6 +46,9 @@ __all__ = [
 SUBPIXELS = 10
 #: The blank border around the drawing, as a fraction of the image's longer side.
 MARGIN = 0.02
+#: Points cairo strokes at a time: its stroker takes up to about 500 bytes a point (the
+#: Heighway dragon at n = 22, 4 million points in one stroke, peaked at 2.3 GB).
+_STROKE_BLOCK = 1 << 18
 #: Points formatted or handed to cairo at a time.
 _BLOCK = 1 << 20
 
@@ -214,14 +217,16 @@ def _path_data(geometry: Geometry, frame: _Frame) -> str:
     return b"".join(parts).decode("ascii")
 
 
-def _blocks(geometry: Geometry, frame: _Frame) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-    """The drawing's polylines as integer SVG units, a block of points at a time, with
+def _blocks(
+    geometry: Geometry, frame: _Frame, block: int = _BLOCK
+) -> Iterator[tuple[np.ndarray, np.ndarray]]:
+    """The drawing's polylines as integer SVG units, ``block`` points at a time, with
     whether each point begins a polyline: memory stays bounded for any drawing."""
     points, firsts = geometry.paths()
     is_first = np.zeros(len(points), dtype=bool)
     is_first[firsts] = True
-    for low in range(0, len(points), _BLOCK):
-        yield frame.units(points[low : low + _BLOCK]), is_first[low : low + _BLOCK]
+    for low in range(0, len(points), block):
+        yield frame.units(points[low : low + block]), is_first[low : low + block]
 
 
 def _circles(points: np.ndarray, frame: _Frame, radius: float) -> str:
@@ -258,13 +263,12 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
     context.scale(1 / SUBPIXELS, 1 / SUBPIXELS)  # as the SVG's viewBox does
     context.set_source_rgb(*_rgb(style.background))
     context.paint()
+    context.set_line_cap(cairo.LINE_CAP_ROUND)
+    context.set_line_join(cairo.LINE_JOIN_ROUND)
     for lines, color, width in _strokes(geometry, style):
-        _append_path(cairo, context, lines, frame)
         context.set_line_width(width * SUBPIXELS)
-        context.set_line_cap(cairo.LINE_CAP_ROUND)
-        context.set_line_join(cairo.LINE_JOIN_ROUND)
         context.set_source_rgb(*_rgb(color))
-        context.stroke()
+        _stroke_path(cairo, context, lines, frame)
     for polygon in geometry.polygons:
         (x, y), *rest = frame.units(polygon.points).tolist()
         context.move_to(x, y)
@@ -275,21 +279,32 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
         context.fill()
     if geometry.leaves.shape[0]:
         radius = max(1, round(style.leaf_size * SUBPIXELS))
-        for x, y in frame.units(geometry.leaves).tolist():
-            context.new_sub_path()
-            context.arc(x, y, radius, 0, 2 * math.pi)
         context.set_source_rgb(*_rgb(style.leaf_color))
-        context.fill()
+        centres = frame.units(geometry.leaves).tolist()
+        for low in range(0, len(centres), _STROKE_BLOCK // 16):  # an arc is ~16 path items
+            for x, y in centres[low : low + _STROKE_BLOCK // 16]:
+                context.new_sub_path()
+                context.arc(x, y, radius, 0, 2 * math.pi)
+            context.fill()
     out = io.BytesIO()
     surface.write_to_png(out)
     return out.getvalue()
 
 
-def _append_path(cairo: Any, context: Any, geometry: Geometry, frame: _Frame) -> None:
-    """Add the drawing's polylines to the context's path, a block of points per call:
+def _stroke_path(cairo: Any, context: Any, geometry: Geometry, frame: _Frame) -> None:
+    """Stroke the drawing's polylines, a block of points at a time: cairo's stroker takes
+    some hundred bytes a point of the path it strokes (running out of memory inside it is a
+    crash), so no path it is handed is longer than :data:`_STROKE_BLOCK`. A polyline that
+    goes on into the next block starts there again from its last point; round caps on both
+    sides of the cut cover what the round join would have.
+
     cairo's path data is an array of 16-byte items, a header (kind, item count) before each
-    point. A polyline that goes on into the next block goes on in cairo's path too."""
-    for units, first in _blocks(geometry, frame):
+    point, which numpy fills for the whole block."""
+    last: np.ndarray | None = None
+    for units, first in _blocks(geometry, frame, _STROKE_BLOCK):
+        if last is not None and not first[0]:
+            units = np.concatenate([last[None], units])
+            first = np.concatenate([[True], first])
         data = np.zeros((2 * len(units), 2))
         data[1::2] = units
         headers = data[0::2].view(np.int32)  # the first two ints of each header item
@@ -300,6 +315,8 @@ def _append_path(cairo: Any, context: Any, geometry: Geometry, frame: _Frame) ->
         path.data = cairo.ffi.cast("cairo_path_data_t *", cairo.ffi.from_buffer(data))
         path.num_data = data.shape[0]
         cairo.cairo.cairo_append_path(context._pointer, path)
+        context.stroke()
+        last = units[-1]
 
 
 def _rgb(color: str) -> tuple[float, float, float]:

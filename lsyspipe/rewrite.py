@@ -31,7 +31,7 @@ import numpy as np
 
 from .errors import ExpansionLimitError, ExpressionError
 from .growth import max_word_length, reachable_from, word_length
-from .modules import ModuleWord, Production, match_left, match_right, partners
+from .modules import ModuleWord, Neighbours, Production, match_left, match_right
 from .spec import Rule, Spec
 
 __all__ = [
@@ -261,9 +261,9 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
             predicted=bound,
             budget=max_symbols,
         )
-    symbols, args, ignore = word.symbols, word.args, spec.ignore
+    symbols, args = word.symbols, word.args
     context = any(p.has_context for p in spec.productions)
-    partner = partners(symbols) if context else []
+    near = Neighbours.of(symbols, spec.ignore) if context else None
     chance = (
         _uniform(spec.seed, k, np.arange(len(symbols), dtype=np.uint64)).tolist()
         if spec.stochastic
@@ -279,7 +279,7 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
     out_args: list[tuple[float, ...]] = []
     for i, symbol in enumerate(symbols):
         for production in table.get(symbol, ()):
-            values = _bind(production, symbols, args, partner, i, ignore)
+            values = _bind(production, args, near, i)
             if values is None:
                 continue
             choice = 0
@@ -311,24 +311,23 @@ def _productions_by_symbol(productions: tuple[Production, ...]) -> dict[str, lis
 
 def _bind(
     production: Production,
-    symbols: str,
     args: tuple[tuple[float, ...], ...],
-    partner: list[int],
+    near: Neighbours | None,
     i: int,
-    ignore: str,
 ) -> list[float] | None:
-    """The values of the production's parameters where it applies at ``i``, else None."""
+    """The values of the production's parameters where it applies at ``i``, else None
+    (``near``: the word's context tables, where any production has a context)."""
     if len(args[i]) != len(production.strict.params):
         return None
     left: list[int] = []
     right: list[int] = []
-    if production.left:
-        found = match_left(symbols, partner, i, production.left, ignore)
+    if production.left and near is not None:
+        found = match_left(near, i, production.left)
         if found is None:
             return None
         left = found[::-1]
-    if production.right:
-        found = match_right(symbols, partner, i, production.right, ignore)
+    if production.right and near is not None:
+        found = match_right(near, i, production.right)
         if found is None:
             return None
         right = found

@@ -12,6 +12,14 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.register_profile("dev", max_examples=100, deadline=None)
+# tox -e fuzz: the fuzz suite run long; what it finds is kept in .hypothesis/ and tried first
+# on the next run.
+settings.register_profile(
+    "fuzz",
+    max_examples=int(os.environ.get("LSYSPIPE_FUZZ_EXAMPLES", "5000")),
+    deadline=None,
+    suppress_health_check=list(HealthCheck),
+)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "dev"))
 
 ROOT = Path(__file__).resolve().parent.parent

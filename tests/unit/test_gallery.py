@@ -88,3 +88,38 @@ def test_an_interrupted_gallery_leaves_the_previous_one_intact(few_specs, tmp_pa
     assert after == before
     left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
     assert left == [".lsyspipe-out.lock"]  # the lock, empty, kept (removing it would race)
+
+
+def test_a_build_with_failures_keeps_the_previous_gallery_unless_asked(few_specs, tmp_path):
+    out = tmp_path / "out"
+    gallery.build([few_specs], out, jobs=2)
+    before = (out / "gallery.json").read_bytes()
+    (few_specs / "broken.yaml").write_text("name: broken\naxiom: F\nrules: {F: 7}\n")
+    result = gallery.build([few_specs], out, jobs=2)
+    assert not result.replaced and (out / "gallery.json").read_bytes() == before
+    result = gallery.build([few_specs], out, jobs=2, replace_failed=True)
+    assert result.replaced and "broken" in json.loads((out / "gallery.json").read_text())["failed"]
+
+
+def test_a_spec_over_its_time_budget_fails_alone(few_specs, tmp_path):
+    result = gallery.build([few_specs], tmp_path / "out", jobs=2, seconds=0.001)
+    assert all("time budget" in e.error for e in result.failed)
+
+
+def test_two_specs_of_one_name_are_refused_before_any_work(few_specs, tmp_path):
+    shutil.copy(few_specs / "algae.yaml", few_specs / "algae.yml")
+    with pytest.raises(LsysError, match="are both named 'algae'"):
+        gallery.build([few_specs], tmp_path / "out", jobs=1)
+
+
+def test_scratch_folders_of_a_killed_build_are_removed_by_the_next(few_specs, tmp_path):
+    left = tmp_path / ".lsyspipe-staging-out-abc123"
+    (left / "koch-curve").mkdir(parents=True)
+    gallery.build([few_specs], tmp_path / "out", jobs=1)
+    assert not left.exists()
+
+
+def test_a_second_build_into_the_same_folder_is_refused_while_one_runs(few_specs, tmp_path):
+    out = tmp_path / "out"
+    with gallery._locked(out), pytest.raises(LsysError, match="another build is writing"):
+        gallery.build([few_specs], out, jobs=1)

@@ -2,9 +2,11 @@
 result), never another exception and never a hang. The fuzz suite (tests/fuzz/) finds new
 cases; each root cause it found stands here as a regression test of its own."""
 
+import json
 import os
 import stat
 
+import numpy as np
 import pytest
 
 from lsyspipe import cli
@@ -151,3 +153,191 @@ def test_unreadable_file_is_a_located_error(tmp_path):
     with pytest.raises(SpecError, match="permission denied"):
         load_spec(path)
     path.chmod(stat.S_IRUSR | stat.S_IWUSR)
+
+
+# --- budgets: work that is bounded before it starts -----------------------------------------
+
+
+def spec_of(text):
+    return loads(text, file="x.yaml")
+
+
+def test_a_word_that_never_changes_stops_iterating_for_any_n(tmp_path):
+    from lsyspipe import pipeline
+
+    spec = spec_of("name: x\naxiom: F+F\nrules: {F: F}\n")
+    assert pipeline.expand(spec, 10**9) == b"F+F"
+    assert pipeline.counts(spec, 10**9) == {"+": 1, "F": 2}
+    assert pipeline.render(spec, 10**9, tmp_path, ["svg"]).geometry.segment_count == 2
+
+
+def test_measure_past_the_iteration_limit_stops_at_the_fixed_point_and_says_so():
+    from lsyspipe import measure
+
+    spec = spec_of("name: x\naxiom: A\nrules: {A: F, F: F}\n")
+    rows = measure.measure(spec, 10**9)
+    assert [row.segments for row in rows] == [0, 1, 1]
+    assert "stops changing at n=1" in measure.fixed_point_note(spec, 10**9)
+
+
+def test_a_word_that_changes_is_refused_past_the_iteration_limit():
+    from lsyspipe import pipeline
+    from lsyspipe.errors import ExpansionLimitError
+
+    spec = spec_of("name: x\naxiom: F\nrules: {F: FG}\n")
+    with pytest.raises(ExpansionLimitError, match="over the limit of 10,000 iterations"):
+        pipeline.expand(spec, 10**8)
+
+
+def test_rules_the_axiom_never_reaches_are_never_expanded():
+    from lsyspipe import pipeline
+
+    spec = spec_of("name: x\naxiom: F\nrules: {F: F, B: BB}\niterations: 40\n")
+    assert pipeline.expand(spec, 40) == b"F"  # B's word would be 2^40 symbols
+
+
+def test_exact_counts_too_long_to_print_are_refused_not_crashed():
+    from lsyspipe import pipeline
+    from lsyspipe.errors import ExpansionLimitError
+
+    spec = spec_of("name: x\naxiom: F\nrules: {F: F+F--F+F}\n")
+    assert len(str(pipeline.counts(spec, 6000)["F"])) > 3000  # exact, for large n
+    with pytest.raises(ExpansionLimitError, match="too many to count exactly"):
+        pipeline.counts(spec, 10000)
+
+
+def test_a_drawing_over_the_memory_budget_is_refused_before_it_is_drawn(monkeypatch):
+    from lsyspipe import compose, pipeline
+    from lsyspipe.errors import ExpansionLimitError
+
+    def never(*_):
+        raise AssertionError("drawn despite the budget")
+
+    monkeypatch.setattr(compose, "drawing", never)
+    koch = load_spec("specs/koch-curve.yaml")
+    with pytest.raises(ExpansionLimitError, match=r"over the memory budget of 2\.0 GiB"):
+        pipeline.render(koch, 13)
+
+
+@pytest.mark.parametrize(
+    ("text", "n"),
+    [
+        ("name: x\naxiom: F\nstep: 1e300\nrules: {F: F+F}\nscale: 1e10\n", 5),
+        ("name: x\naxiom: F\nrules: {F: F}\nscale: 1e30\n", 30),
+        ("name: x\naxiom: " + "F(1e99)" * 20 + "\nrules: {}\n", 0),
+    ],
+)
+def test_coordinates_beyond_the_range_never_reach_the_drawing(text, n):
+    from lsyspipe import pipeline
+    from lsyspipe.errors import InterpretError
+
+    with pytest.raises(InterpretError, match="beyond 1e\\+100"):
+        pipeline.draw(spec_of(text), n)
+
+
+def test_module_arguments_that_overflow_are_refused_where_they_are_made():
+    from lsyspipe import pipeline
+    from lsyspipe.errors import ExpressionError
+
+    spec = spec_of("name: x\naxiom: A(1)\nrules: {A(x): F(x) A(x*1e200)}\n")
+    with pytest.raises(ExpressionError, match="'x\\*1e200' gives inf, not a finite number"):
+        pipeline.draw(spec, 4)
+
+
+def test_measurements_of_degenerate_drawings_are_bounded():
+    from lsyspipe import measure
+    from lsyspipe.geometry import Geometry
+
+    # One long segment after many tiny ones: a ruler twice the median segment would walk
+    # 10^12 steps, and boxes as small would need as many samples.
+    x = np.concatenate([np.arange(1001) * 1e-9, [1000.0]])
+    vertices = np.stack([x, np.zeros_like(x)], axis=1)
+    geometry = Geometry(vertices, np.arange(1, len(x)), np.zeros((0, 2)))
+    assert measure.divider_lengths(geometry) is not None
+    assert measure.box_dimension(geometry) is not None
+
+
+def test_json_of_measurements_has_no_nan_or_infinity():
+    from lsyspipe import measure
+
+    row = measure.Row(0, 1, 1, float("inf"), float("nan"), None, None, False)
+    assert json.dumps(row.as_json(), allow_nan=False)
+
+
+# --- the importer ---------------------------------------------------------------------------
+
+
+def imported(tmp_path, text):
+    from lsyspipe import fractint
+
+    source = tmp_path / "x.l"
+    source.write_bytes(text)
+    return fractint.import_file(source, tmp_path / "out")
+
+
+def test_a_control_character_in_a_fractint_comment_is_escaped_in_the_spec(tmp_path):
+    [result] = imported(
+        tmp_path, b"Koch {; a \x0b\x7f\xc2\x85 comment\nangle 6\naxiom F\nF=F+F--F+F\n}\n"
+    )
+    assert result.path is not None
+    assert "\x7f" in load_spec(result.path).description
+
+
+@pytest.mark.parametrize(
+    ("entry", "message"),
+    [
+        (b"angle " + b"9" * 5000 + b"\naxiom F\n", "over 12 digits"),
+        (b"angle 6\naxiom F@" + b"9" * 400 + b"F\n", "over 12 digits"),
+        (b"angle 6\naxiom FC" + b"9" * 400 + b"F\n", "over 12 digits"),
+    ],
+)
+def test_huge_numbers_in_a_fractint_entry_refuse_that_entry_with_its_line(tmp_path, entry, message):
+    good, bad = imported(tmp_path, b"Good {\nangle 6\naxiom F\n}\nBad {\n" + entry + b"}\n")
+    assert good.path is not None
+    assert bad.path is None and bad.line == 5 and message in bad.error
+
+
+def test_a_huge_fractint_file_is_refused_by_its_size(tmp_path):
+    from lsyspipe.errors import InputError
+
+    with pytest.raises(InputError, match="over the limit"):
+        imported(tmp_path, b"E {\nangle 6\naxiom F\n}\n" * 300_000)
+
+
+# --- outputs and baselines ------------------------------------------------------------------
+
+
+def test_writing_under_a_file_is_a_one_line_error_naming_it(tmp_path, capsys):
+    blocker = tmp_path / "taken"
+    blocker.write_text("a file")
+    code = cli.main(["render", "specs/koch-curve.yaml", "-o", str(blocker / "deeper")])
+    err = capsys.readouterr().err
+    assert code == 1
+    assert err == f"error: {blocker}: cannot write: a file stands where a folder is needed\n"
+
+
+def test_writing_where_a_folder_stands_is_a_one_line_error(tmp_path, capsys):
+    (tmp_path / "koch-curve" / "koch-curve-n2.svg").mkdir(parents=True)
+    code = cli.main(["render", "specs/koch-curve.yaml", "-n", "2", "-o", str(tmp_path)])
+    err = capsys.readouterr().err
+    assert code == 1 and err.startswith("error: ") and "is a folder" in err
+
+
+@pytest.mark.parametrize("manifest", ["{not json", "[1, 2]", '{"specs": [1]}'])
+def test_a_corrupt_baseline_manifest_names_the_file_and_the_remedy(tmp_path, manifest):
+    from lsyspipe import regress
+    from lsyspipe.errors import LsysError
+
+    (tmp_path / "gallery.json").write_text(manifest)
+    with pytest.raises(LsysError, match=r"gallery\.json: .*rebuild it with 'lsyspipe gallery"):
+        regress.check(["specs/koch-curve.yaml"], tmp_path)
+
+
+def test_context_matching_skips_many_finished_branches_at_once():
+    # Each A's left context is B, past every finished branch before it: scanned one branch
+    # at a time, 100,000 siblings would take 5 * 10^9 steps.
+    from lsyspipe import pipeline
+
+    siblings = 100_000
+    spec = spec_of(f"name: x\naxiom: B{'[A]' * siblings}\nrules: {{'B<A': C}}\n")
+    assert pipeline.expand(spec, 1).count(b"C") == siblings

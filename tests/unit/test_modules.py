@@ -5,12 +5,12 @@ import pytest
 
 from lsyspipe.errors import ExpressionError
 from lsyspipe.modules import (
+    Neighbours,
     Pattern,
     match_left,
     match_right,
     parse_modules,
     parse_predecessor,
-    partners,
 )
 
 
@@ -19,12 +19,12 @@ def pattern(symbols):
 
 
 def left_of(word, i, context, ignore=""):
-    found = match_left(word, partners(word), i, pattern(context), ignore)
+    found = match_left(Neighbours.of(word, ignore), i, pattern(context))
     return None if found is None else [word[j] for j in reversed(found)]
 
 
 def right_of(word, i, context, ignore=""):
-    found = match_right(word, partners(word), i, pattern(context), ignore)
+    found = match_right(Neighbours.of(word, ignore), i, pattern(context))
     return None if found is None else [word[j] for j in found]
 
 

@@ -19,7 +19,7 @@ from typing import Any, TextIO
 from . import __version__
 
 DEFAULT_MAX_SYMBOLS = 200_000_000  # mirrors rewrite.DEFAULT_MAX_SYMBOLS; --help stays instant
-DEFAULT_MAX_MEMORY = 2 << 30  # mirrors pipeline.DEFAULT_MAX_MEMORY
+DEFAULT_MAX_MEMORY = 2 << 30  # mirrors compose.DEFAULT_MAX_MEMORY
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -81,13 +81,7 @@ def _parser() -> argparse.ArgumentParser:
         help="comma-separated formats: svg, png (default: svg,png)",
     )
     _add_budget(render)
-    render.add_argument(
-        "--max-memory",
-        type=_bytes,
-        default=DEFAULT_MAX_MEMORY,
-        metavar="SIZE",
-        help="refuse drawings that would take more memory, e.g. 512M, 8G (default: 2G)",
-    )
+    _add_memory(render)
 
     measure = commands.add_parser(
         "measure",
@@ -125,6 +119,7 @@ def _parser() -> argparse.ArgumentParser:
         help="spec files or folders of them (default: specs/)",
     )
     _add_budget(verify)
+    _add_memory(verify)
 
     importer = commands.add_parser(
         "import",
@@ -183,6 +178,7 @@ def _parser() -> argparse.ArgumentParser:
         metavar="N",
         help="worker processes (default: the number of CPUs)",
     )
+    _add_memory(gallery)
     mode = gallery.add_mutually_exclusive_group()
     mode.add_argument(
         "--check",
@@ -196,6 +192,16 @@ def _parser() -> argparse.ArgumentParser:
         "(without it, a build with failures keeps the previous gallery)",
     )
     return parser
+
+
+def _add_memory(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--max-memory",
+        type=_bytes,
+        default=DEFAULT_MAX_MEMORY,
+        metavar="SIZE",
+        help="refuse drawings that would take more memory, e.g. 512M, 8G (default: 2G)",
+    )
 
 
 def _add_budget(parser: argparse.ArgumentParser) -> None:
@@ -403,7 +409,9 @@ def _bounds(bounds: Any) -> str:
 def _verify(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
-    checks, validation = pipeline.verify_paths(arguments.paths, arguments.max_symbols)
+    checks, validation = pipeline.verify_paths(
+        arguments.paths, arguments.max_symbols, arguments.max_memory
+    )
     for problem in validation.problems:
         print(problem)
     table = [["spec", "check", "expected", "measured", ""]]
@@ -419,7 +427,9 @@ def _gallery(arguments: argparse.Namespace) -> int:
 
     progress = _Progress(sys.stderr)
     if arguments.check:
-        report = regress.check(arguments.paths, arguments.out, arguments.jobs, progress)
+        report = regress.check(
+            arguments.paths, arguments.out, arguments.jobs, progress, arguments.max_memory
+        )
         progress.close()
         for change in report.changes:
             print(f"{change.kind}: {change.name}: {change.detail}")
@@ -433,7 +443,12 @@ def _gallery(arguments: argparse.Namespace) -> int:
         )
         return 1
     result = gallery.build(
-        arguments.paths, arguments.out, arguments.jobs, progress, replace_failed=arguments.update
+        arguments.paths,
+        arguments.out,
+        arguments.jobs,
+        progress,
+        replace_failed=arguments.update,
+        max_memory=arguments.max_memory,
     )
     progress.close()
     for entry in result.failed:

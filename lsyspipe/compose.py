@@ -25,11 +25,28 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import growth, pen, rewrite, turtle
-from .errors import InterpretError
+from .errors import ExpansionLimitError, InterpretError
 from .geometry import MAX_COORDINATE, Geometry
 from .spec import Action, Spec
 
-__all__ = ["applies", "check_step", "draw", "drawing", "drawings", "in_range"]
+__all__ = [
+    "BYTES_PER_SYMBOL",
+    "DEFAULT_MAX_MEMORY",
+    "applies",
+    "check_memory",
+    "check_step",
+    "draw",
+    "drawing",
+    "drawings",
+    "in_range",
+]
+
+#: What a drawing may take by default: a laptop's share.
+DEFAULT_MAX_MEMORY = 2 << 30
+#: Peak bytes of drawing and rendering per symbol of the longest word on the way, measured
+#: with ``/usr/bin/time -v lsyspipe render``: the Koch curve at n = 12 (50 million
+#: symbols) peaks at 1.0 GB, the Heighway dragon at n = 22 (12.6 million) at 0.5 GB.
+BYTES_PER_SYMBOL = 32
 
 
 @dataclass(frozen=True, eq=False)
@@ -85,11 +102,15 @@ def draw(spec: Spec, n: int) -> Geometry | None:
 
 
 def drawing(
-    spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS
+    spec: Spec,
+    n: int,
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = DEFAULT_MAX_MEMORY,
 ) -> tuple[int, Geometry]:
     """The length of the word of iteration ``n`` and its geometry: composed where that
-    applies (the word is never made), else the word expanded and drawn."""
-    rewrite.check_budget(spec, n, max_symbols)
+    applies (the word is never made), else the word expanded and drawn. Refused before any
+    work past ``max_symbols`` or ``max_memory`` (see :func:`check_memory`)."""
+    check_memory(spec, n, max_symbols, max_memory)
     check_step(spec, n)
     composed = draw(spec, n)
     if composed is not None:
@@ -99,7 +120,10 @@ def drawing(
 
 
 def drawings(
-    spec: Spec, last: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS
+    spec: Spec,
+    last: int,
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = DEFAULT_MAX_MEMORY,
 ) -> Iterator[tuple[int, Geometry]]:
     """:func:`drawing` of iterations 0..last, one at a time; with context or parameters each
     word is rewritten from the one before rather than from the axiom."""
@@ -109,7 +133,23 @@ def drawings(
             yield len(word), in_range(spec, n, turtle.interpret(spec, word, n))
     else:
         for n in range(last + 1):
-            yield drawing(spec, n, max_symbols)
+            yield drawing(spec, n, max_symbols, max_memory)
+
+
+def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
+    """Refuse a drawing whose geometry and pictures would take over ``max_memory`` bytes,
+    estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each); the word's
+    own budget is checked on the way."""
+    symbols = rewrite.check_budget(spec, n, max_symbols)
+    needed = symbols * BYTES_PER_SYMBOL
+    if needed > max_memory:
+        raise ExpansionLimitError(
+            f"{spec.name}: drawing n={n} ({symbols:,} symbols) would take about "
+            f"{needed / 2**30:.1f} GiB, over the memory budget of {max_memory / 2**30:.1f} "
+            "GiB; lower -n or raise --max-memory",
+            predicted=needed,
+            budget=max_memory,
+        )
 
 
 def check_step(spec: Spec, n: int) -> None:
@@ -162,17 +202,15 @@ def _plan(spec: Spec) -> tuple[_Steps, int, int] | None:
     if not _balanced(spec.axiom, actions):
         return None
     directions = int(360 / unit)
-    angle = spec.angle.value / float(unit)
     steps: _Steps = {}
     for symbol, program in actions.items():
         done = []
         for action in program:
             kind = action.kind
             if kind in ("left", "right", "reverse", "turn"):
-                degrees = {"left": angle, "right": -angle, "reverse": 180 / float(unit)}.get(
-                    kind, (action.value.value if action.value else 0.0) / float(unit)
-                )
-                done.append(("turn", round(degrees) % directions))
+                # The turtle's own turn, exact: the program has a unit, so every turn has.
+                exact = turtle.primitive(action, spec)[2]
+                done.append(("turn", round((exact or 0) / unit) % directions))
             else:
                 done.append((kind, 0))
         steps[symbol] = done

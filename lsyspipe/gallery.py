@@ -75,6 +75,7 @@ def build(
     progress: Progress | None = None,
     replace_failed: bool = False,
     seconds: float = workers.DEFAULT_SECONDS,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
 ) -> GalleryResult:
     """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
 
@@ -96,7 +97,9 @@ def build(
         _remove_leftovers(out)
         staging = _scratch(out, "staging")
         try:
-            entries = _render_all(files, staging, jobs or os.cpu_count() or 1, progress, seconds)
+            entries = _render_all(
+                files, staging, jobs or os.cpu_count() or 1, progress, seconds, max_memory
+            )
             _write_index(staging, entries)
             kept = any(not e.ok for e in entries) and not replace_failed and out.exists()
             if kept:
@@ -170,10 +173,15 @@ def _check_replaceable(out: Path) -> None:
 
 
 def _render_all(
-    files: Sequence[Path], staging: Path, jobs: int, progress: Progress | None, seconds: float
+    files: Sequence[Path],
+    staging: Path,
+    jobs: int,
+    progress: Progress | None,
+    seconds: float,
+    max_memory: int,
 ) -> list[Entry]:
     entries: dict[int, Entry] = {}
-    tasks = [(str(file), str(staging)) for file in files]
+    tasks = [(str(file), str(staging), max_memory) for file in files]
     jobs = min(jobs, len(files))
     for done, (index, outcome) in enumerate(
         workers.run_isolated(_render_one, tasks, jobs, seconds), start=1
@@ -189,22 +197,22 @@ def _render_all(
     return [entries[i] for i in range(len(files))]
 
 
-def _render_one(file: str, staging: str) -> Entry:
+def _render_one(file: str, staging: str, max_memory: int) -> Entry:
     """Worker: everything the gallery shows of one spec. Runs in a pool process."""
     try:
         spec = load_spec(file)
     except LsysError as error:
         return Entry(Path(file).stem, file, error=str(error))
     try:
-        metrics = _render_spec(spec, Path(staging) / spec.name)
+        metrics = _render_spec(spec, Path(staging) / spec.name, max_memory)
     except LsysError as error:
         return Entry(spec.name, file, error=str(error))
     return Entry(spec.name, file, metrics)
 
 
-def _render_spec(spec: Spec, folder: Path) -> dict[str, Any]:
+def _render_spec(spec: Spec, folder: Path, max_memory: int) -> dict[str, Any]:
     depth = spec.iterations
-    drawn = list(compose.drawings(spec, depth + 1))
+    drawn = list(compose.drawings(spec, depth + 1, max_memory=max_memory))
     drawings = [geometry for _, geometry in drawn]
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
     drawing = drawings[depth]

@@ -19,12 +19,10 @@ from .render import svg_document, write_png, write_svg
 from .spec import Spec, find_spec_files, load_spec
 
 __all__ = [
-    "DEFAULT_MAX_MEMORY",
     "DEFAULT_SPECS",
     "FORMATS",
     "Rendered",
     "Validation",
-    "check_memory",
     "counts",
     "draw",
     "expand",
@@ -41,12 +39,6 @@ FORMATS = ("svg", "png")
 #: Exact counts are printed in full: at most this many digits (Python prints 4,300 at most).
 MAX_COUNT_DIGITS = 4_000
 MAX_COUNT = 10**MAX_COUNT_DIGITS
-#: What a drawing may take by default: a laptop's share.
-DEFAULT_MAX_MEMORY = 2 << 30
-#: Peak bytes of drawing and rendering per symbol of the longest word on the way, measured
-#: with ``/usr/bin/time -v lsyspipe render``: the Koch curve at n = 12 (50 million
-#: symbols) peaks at 1.0 GB, the Heighway dragon at n = 22 (12.6 million) at 0.5 GB.
-BYTES_PER_SYMBOL = 32
 
 
 @dataclass(frozen=True)
@@ -113,28 +105,12 @@ def draw(
     spec: Spec,
     n: int,
     max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = DEFAULT_MAX_MEMORY,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
 ) -> Geometry:
     """The geometry of iteration ``n`` (composed from the iteration before where that
     applies, see :mod:`lsyspipe.compose`), refused before any work where the growth matrix
     says it would take more than ``max_memory`` bytes."""
-    check_memory(spec, n, max_symbols, max_memory)
-    return compose.drawing(spec, n, max_symbols)[1]
-
-
-def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
-    """Refuse a drawing whose geometry and pictures would take over ``max_memory`` bytes,
-    estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each)."""
-    symbols = rewrite.check_budget(spec, n, max_symbols)
-    needed = symbols * BYTES_PER_SYMBOL
-    if needed > max_memory:
-        raise ExpansionLimitError(
-            f"{spec.name}: drawing n={n} ({symbols:,} symbols) would take about "
-            f"{needed / 2**30:.1f} GiB, over the memory budget of {max_memory / 2**30:.1f} "
-            "GiB; lower -n or raise --max-memory",
-            predicted=needed,
-            budget=max_memory,
-        )
+    return compose.drawing(spec, n, max_symbols, max_memory)[1]
 
 
 @dataclass(frozen=True)
@@ -158,7 +134,7 @@ def render(
     out_dir: str | Path = "outputs",
     formats: Sequence[str] = FORMATS,
     max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = DEFAULT_MAX_MEMORY,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
 ) -> Rendered:
     """Draw iteration ``n`` (default the spec's ``iterations``) into
     ``out_dir/NAME/NAME-nN.svg`` and ``.png``."""
@@ -201,8 +177,9 @@ def import_fractint(
 def verify_paths(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
     max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
 ) -> tuple[list[verify.Check], Validation]:
     """Check the ``expect`` block of every spec found; specs that do not load are in the
     returned :class:`Validation`."""
     validation = validate(paths)
-    return verify.verify_all(validation.specs, max_symbols), validation
+    return verify.verify_all(validation.specs, max_symbols, max_memory), validation

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import gallery
+from . import compose, gallery
 from .errors import LsysError
 from .files import read_input, write_atomic
 
@@ -58,6 +58,7 @@ def check(
     baseline: str | Path = "outputs",
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
 ) -> CheckReport:
     """Render afresh into a temporary folder and compare with ``baseline``."""
     base = Path(baseline)
@@ -70,7 +71,7 @@ def check(
     shutil.rmtree(diff_dir, ignore_errors=True)
     with tempfile.TemporaryDirectory(prefix="lsyspipe-check-") as scratch:
         fresh_dir = Path(scratch) / "gallery"
-        result = gallery.build(paths, fresh_dir, jobs, progress)
+        result = gallery.build(paths, fresh_dir, jobs, progress, max_memory=max_memory)
         changes = [Change(e.name, "failed", e.error.splitlines()[0]) for e in result.failed]
         after = {e.name: e.metrics["fingerprint"] for e in result.entries if e.metrics}
         for name in sorted(set(before) - set(after) - {c.name for c in changes}):

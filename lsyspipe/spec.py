@@ -572,8 +572,9 @@ class _Builder:
             heading=numbers["heading"],  # type: ignore[arg-type]
             step=numbers["step"],  # type: ignore[arg-type]
             scale=numbers["scale"],  # type: ignore[arg-type]
-            iterations=data.get("iterations", 4),
-            seed=data.get("seed", 0),
+            # JSON Schema's integers include 2.0: the values are made ints here.
+            iterations=int(data.get("iterations", 4)),
+            seed=int(data.get("seed", 0)),
             actions=_frozen_map(actions),
             style=style,
             expect=expect,
@@ -826,7 +827,7 @@ class _Builder:
             stroke=raw.get("stroke", Style.stroke),
             background=raw.get("background", Style.background),
             stroke_width=_float(raw.get("stroke_width", Style.stroke_width)),
-            size=raw.get("size", Style.size),
+            size=int(raw.get("size", Style.size)),
             leaf_color=raw.get("leaf_color", Style.leaf_color),
             leaf_size=_float(raw.get("leaf_size", Style.leaf_size)),
             palette=tuple(raw.get("palette", ())),
@@ -855,7 +856,7 @@ class _Builder:
         segments_at: dict[int, int] = {}
         if isinstance(raw.get("segments"), dict):
             if self.typed:  # the schema has checked that the keys are depths
-                segments_at = {int(k): v for k, v in raw["segments"].items()}
+                segments_at = {int(k): int(v) for k, v in raw["segments"].items()}
         elif "segments" in raw:
             try:
                 segments = parse_expression(str(raw["segments"]), variables=("n",))
@@ -879,7 +880,7 @@ class _Builder:
                     box = BoxDimension(
                         value,
                         _float(spec.get("tolerance", 0.05)),
-                        spec.get("iterations"),
+                        None if spec.get("iterations") is None else int(spec["iterations"]),
                         largest.value,
                     )
         return Expectations(

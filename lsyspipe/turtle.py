@@ -59,6 +59,7 @@ __all__ = [
     "State",
     "actions_for",
     "interpret",
+    "primitive",
     "program_for",
     "run",
     "segments_in",
@@ -254,7 +255,7 @@ def program_for(spec: Spec) -> Program:
     for symbol, program in actions.items():
         sequence = []
         for action in program:
-            kind, turn, turn_exact = _primitive(action, spec)
+            kind, turn, turn_exact = primitive(action, spec)
             sequence.append(ids.setdefault((kind, turn), len(ids)))
             if kind == TURN:
                 exact.append(turn_exact)
@@ -268,7 +269,9 @@ def program_for(spec: Spec) -> Program:
     return Program(tuple(symbols), kinds, degrees, _unit(exact))
 
 
-def _primitive(action: Action, spec: Spec) -> tuple[int, float, Fraction | None]:
+def primitive(action: Action, spec: Spec) -> tuple[int, float, Fraction | None]:
+    """What ``action`` is to the turtle: its operation kind, and for a turn its degrees (a
+    full turn or more reduced to less) as a float and exactly where rational."""
     angle = spec.angle
     match action.kind:
         case "draw":
@@ -276,13 +279,15 @@ def _primitive(action: Action, spec: Spec) -> tuple[int, float, Fraction | None]
         case "move":
             return MOVE, 0.0, None
         case "left":
-            return TURN, angle.value, angle.exact
+            return TURN, *_whole_turns_off(angle.value, angle.exact)
         case "right":
-            return TURN, -angle.value, None if angle.exact is None else -angle.exact
+            return TURN, *_whole_turns_off(
+                -angle.value, None if angle.exact is None else -angle.exact
+            )
         case "reverse":
             return TURN, 180.0, Fraction(180)
         case "turn" if action.degrees is not None:
-            return TURN, action.degrees.value, action.degrees.exact
+            return TURN, *_whole_turns_off(action.degrees.value, action.degrees.exact)
         case "push":
             return PUSH, 0.0, None
         case "pop":
@@ -290,6 +295,16 @@ def _primitive(action: Action, spec: Spec) -> tuple[int, float, Fraction | None]
         case "leaf":
             return LEAF, 0.0, None
     raise ValueError(f"unknown action {action.kind!r}")
+
+
+def _whole_turns_off(degrees: float, exact: Fraction | None) -> tuple[float, Fraction | None]:
+    """A turn of more than a full turn less its whole turns (``1e300`` degrees is 160):
+    the same heading, and a number that a direction table can hold. fmod is exact."""
+    if abs(degrees) <= 360:
+        return degrees, exact
+    if exact is None:
+        return math.fmod(degrees, 360.0), None
+    return float(exact % 360), exact % 360
 
 
 @functools.cache

@@ -35,12 +35,18 @@ class Check:
 
 
 def verify_all(
-    specs: Iterable[Spec], max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS
+    specs: Iterable[Spec],
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
 ) -> list[Check]:
-    return [check for spec in specs for check in verify(spec, max_symbols)]
+    return [check for spec in specs for check in verify(spec, max_symbols, max_memory)]
 
 
-def verify(spec: Spec, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> list[Check]:
+def verify(
+    spec: Spec,
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+) -> list[Check]:
     """One :class:`Check` per stated expectation of ``spec``, in the order of the format."""
     expect = spec.expect
     checks: list[Check] = []
@@ -82,7 +88,7 @@ def verify(spec: Spec, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> list[C
     if expect.box_dimension is not None:
         box = expect.box_dimension
         depth = spec.iterations if box.iterations is None else box.iterations
-        geometry = compose.drawing(spec, depth, max_symbols)[1]
+        geometry = compose.drawing(spec, depth, max_symbols, max_memory)[1]
         fit = measure.box_dimension(geometry, largest=box.largest_box)
         expected = f"{_number(box.value)} ± {box.tolerance:g}"
         if fit is None:
@@ -92,7 +98,7 @@ def verify(spec: Spec, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> list[C
             shown = f"{fit.value:.4f} at n={depth} (r²={fit.r_squared:.4f}, {fit.scales} sizes)"
             add("box_dimension", expected, shown, ok)
     if expect.closed is not None:
-        geometry = compose.drawing(spec, spec.iterations, max_symbols)[1]
+        geometry = compose.drawing(spec, spec.iterations, max_symbols, max_memory)[1]
         closed = measure.is_closed(geometry)
         add(
             "closed",
@@ -101,7 +107,7 @@ def verify(spec: Spec, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> list[C
             closed == expect.closed,
         )
     if expect.area_ratio is not None:
-        add("area_ratio", *_area_ratio(spec, expect.area_ratio, max_symbols))
+        add("area_ratio", *_area_ratio(spec, expect.area_ratio, max_symbols, max_memory))
     return checks
 
 
@@ -120,13 +126,15 @@ def _length_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, st
     return _number(stated), f"{spread} at n=0..{last}", ok
 
 
-def _area_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, str, bool]:
+def _area_ratio(
+    spec: Spec, stated: Number, max_symbols: int, max_memory: int
+) -> tuple[str, str, bool]:
     """The area of iteration n over that of iteration 0 converges geometrically for the
     island curves; Aitken's delta-squared on the last three depths estimates the limit."""
     last = max(spec.iterations, 2)
     areas = []
     for n in (0, last - 2, last - 1, last):
-        geometry = compose.drawing(spec, n, max_symbols)[1]
+        geometry = compose.drawing(spec, n, max_symbols, max_memory)[1]
         areas.append(measure.area(geometry))
     if any(a is None or a == 0 for a in areas):
         return _number(stated), "the drawing is not one closed path at every depth", False

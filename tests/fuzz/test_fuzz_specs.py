@@ -4,9 +4,9 @@ an LsysError, never another exception. ``tox -e fuzz`` runs it long (the ``fuzz`
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
-import yaml
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -52,6 +52,20 @@ HOSTILE_SCALARS = [
 ]
 
 
+# Values that pass the schema in many fields, so the mutant reaches the later stages.
+PLAUSIBLE = [
+    "'F'",
+    "'F+F'",
+    "'F[+F]F'",
+    "'F[+F][-F]'",
+    "'FF+[+F-F-F]-[-F+F+F]'",
+    "'#123456'",
+    "'F(1e300)'",
+    "'A(1)'",
+    "'+(1e308)F'",
+]
+
+
 @st.composite
 def byte_mutations(draw: st.DrawFn) -> str:
     """A bundled spec with bytes flipped, deleted, inserted or duplicated."""
@@ -70,78 +84,56 @@ def byte_mutations(draw: st.DrawFn) -> str:
     return data.decode("utf-8", errors="replace")
 
 
-def _paths(value: object, path: tuple[object, ...] = ()) -> list[tuple[object, ...]]:
-    found = [path]
-    if isinstance(value, dict):
-        for key, item in value.items():
-            found += _paths(item, (*path, key))
-    elif isinstance(value, list):
-        for i, item in enumerate(value):
-            found += _paths(item, (*path, i))
-    return found
+_FIELD = re.compile(r"^(\s*(?:- )?)([A-Za-z_][\w-]*|\"[^\"]*\"|'[^']*'|\S):[ \t]+(\S.*)$")
 
 
 @st.composite
 def field_mutations(draw: st.DrawFn) -> str:
-    """A bundled spec with a field's value replaced by a hostile one, or a field deleted,
-    or a rule's successor or an expression rewritten."""
-    data = yaml.safe_load(draw(st.sampled_from(TEXTS)))
-    paths = [p for p in _paths(data) if p]
-    for _ in range(draw(st.integers(1, 3))):
-        path = draw(st.sampled_from(paths))
-        parent = data
-        try:
-            for key in path[:-1]:
-                parent = parent[key]  # type: ignore[index]
-            kind = draw(st.sampled_from(["hostile", "delete", "text", "number"]))
-            if kind == "delete":
-                del parent[path[-1]]  # type: ignore[union-attr, arg-type]
-            elif kind == "number":
-                parent[path[-1]] = draw(  # type: ignore[index]
-                    st.one_of(st.integers(), st.floats(), st.fractions().map(str))
-                )
-            elif kind == "text":
-                parent[path[-1]] = draw(st.text(alphabet="FfGg+-[]|XY(),*/<>^n0123456789.e"))  # type: ignore[index]
-            else:
-                parent[path[-1]] = _Raw(draw(st.sampled_from(HOSTILE_SCALARS)))  # type: ignore[index]
-        except (KeyError, IndexError, TypeError):
-            continue
-    return _dump(data)
+    """A bundled spec with the values of one to three fields replaced, in place in its text
+    (the rest of the file stays as it was, so most mutants load and reach every stage): by a
+    hostile scalar, a generated number or expression, or a word of turtle symbols."""
+    lines = draw(st.sampled_from(TEXTS)).splitlines()
+    # Not the name (any change of it is refused at once) nor a block scalar's header.
+    fields = [
+        i
+        for i, line in enumerate(lines)
+        if (found := _FIELD.match(line))
+        and found.group(2) != "name"
+        and found.group(3)[0] not in ">|"
+    ]
+    for _ in range(draw(st.sampled_from([1, 1, 1, 2, 3]))):
+        i = draw(st.sampled_from(fields))
+        match = _FIELD.match(lines[i])
+        assert match is not None
+        kind = _like(match.group(3))
+        value = draw(st.one_of(st.sampled_from(HOSTILE_SCALARS), kind, kind, kind))
+        lines[i] = f"{match.group(1)}{match.group(2)}: {value}"
+    return "\n".join(lines) + "\n"
 
 
-class _Raw(str):
-    """A scalar written into the YAML exactly as given (tags, quotes and all)."""
+def _like(written: str) -> st.SearchStrategy[str]:
+    """Values of the kind a field holds (a number where a number is written), which pass
+    the schema more often than not and so reach the later stages."""
+    numbers = st.one_of(
+        st.integers(0, 12).map(str),
+        st.integers(-(10**30), 10**30).map(str),
+        st.floats(allow_nan=True, allow_infinity=True).map(repr),
+        st.text(alphabet="0123456789.e+-*/^()n", min_size=1, max_size=12).map(_quoted),
+        st.sampled_from(["'1/2'", "'1/sqrt(2)'", "'360/7'", "1e-300", "1e300", "0.5"]),
+    )
+    words = st.one_of(
+        st.text(alphabet="FfGgAB+-[]|X", min_size=1, max_size=30).map(_quoted),
+        st.sampled_from(PLAUSIBLE),
+    )
+    try:
+        float(written)
+    except ValueError:
+        return words
+    return numbers
 
 
-def _dump(value: object, indent: int = 0) -> str:
-    """YAML text of plain data, with ``_Raw`` scalars written as they are."""
-    pad = " " * indent
-    if isinstance(value, dict):
-        if not value:
-            return "{}"
-        lines = []
-        for key, item in value.items():
-            inner = _dump(item, indent + 2)
-            block = isinstance(item, (dict, list)) and item
-            lines.append(f"{pad}{_scalar(key)}:" + (f"\n{inner}" if block else f" {inner}"))
-        return "\n".join(lines)
-    if isinstance(value, list):
-        if not value:
-            return "[]"
-        return "\n".join(f"{pad}- " + _dump(item, indent + 2).lstrip() for item in value)
-    return _scalar(value)
-
-
-def _scalar(value: object) -> str:
-    if isinstance(value, _Raw):
-        return str(value)
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if value is None:
-        return "null"
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    return repr(value) if isinstance(value, float) else str(value)
+def _quoted(text: str) -> str:
+    return "'" + text.replace("'", "''") + "'"
 
 
 @given(byte_mutations())

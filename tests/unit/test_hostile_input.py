@@ -207,13 +207,14 @@ def test_exact_counts_too_long_to_print_are_refused_not_crashed():
 
 
 def test_a_drawing_over_the_memory_budget_is_refused_before_it_is_drawn(monkeypatch):
-    from lsyspipe import compose, pipeline
+    from lsyspipe import compose, pipeline, rewrite
     from lsyspipe.errors import ExpansionLimitError
 
     def never(*_):
         raise AssertionError("drawn despite the budget")
 
-    monkeypatch.setattr(compose, "drawing", never)
+    for module, name in ((compose, "draw"), (rewrite, "expand")):
+        monkeypatch.setattr(module, name, never)
     koch = load_spec("specs/koch-curve.yaml")
     with pytest.raises(ExpansionLimitError, match=r"over the memory budget of 2\.0 GiB"):
         pipeline.render(koch, 13)
@@ -341,3 +342,20 @@ def test_context_matching_skips_many_finished_branches_at_once():
     siblings = 100_000
     spec = spec_of(f"name: x\naxiom: B{'[A]' * siblings}\nrules: {{'B<A': C}}\n")
     assert pipeline.expand(spec, 1).count(b"C") == siblings
+
+
+@pytest.mark.parametrize("angle", ["1e300", "-1e300", "'10^300'", "1000"])
+def test_a_turn_of_many_full_turns_draws_as_its_remainder_composed_or_interpreted(angle):
+    from fractions import Fraction
+
+    from lsyspipe import compose, pipeline, rewrite, turtle
+
+    spec = spec_of(f"name: x\naxiom: F+F+F\nrules: {{F: F-F}}\nangle: {angle}\n")
+    rest = float(spec.angle.exact % 360) if spec.angle.exact else spec.angle.value % 360
+    reduced = spec_of(f"name: x\naxiom: F+F+F\nrules: {{F: F-F}}\nangle: '{Fraction(rest)}'\n")
+    composed = compose.draw(spec, 3)
+    interpreted = turtle.interpret(spec, rewrite.expand(spec, 3), 3)
+    expected = pipeline.draw(reduced, 3)
+    assert composed is not None
+    for drawing in (composed, interpreted):
+        assert np.allclose(drawing.vertices, expected.vertices, atol=1e-9)

@@ -188,7 +188,10 @@ def translate(entry: Entry, source: str, name: str | None = None) -> str:
     """The YAML text of the spec for ``entry``; raise :class:`LsysError` saying why there is
     none."""
     if entry.problems:
-        raise LsysError("; ".join(entry.problems))
+        first = entry.problems[:3]
+        if len(entry.problems) > len(first):  # an unclosed { can swallow the whole file
+            first.append(f"and {len(entry.problems) - len(first)} more")
+        raise LsysError("; ".join(first))
     if entry.axiom is None:
         raise LsysError("no axiom")
     if entry.angle is None or not 3 <= entry.angle <= 50:

@@ -163,8 +163,12 @@ def _locked(out: Path) -> Iterator[None]:
 
 
 def _check_replaceable(out: Path) -> None:
+    """Refuse, before any work, a folder that is not a gallery or cannot be replaced."""
     if out.exists() and not out.is_dir():
         raise LsysError(f"{out} is a file, not a gallery folder")
+    for folder in (out, out.parent):  # renaming a folder writes to both
+        if folder.exists() and not os.access(folder, os.W_OK):
+            raise OutputError(folder, "not writable, so the gallery cannot be put in place")
     if out.is_dir() and any(out.iterdir()) and not (out / MANIFEST).exists():
         raise LsysError(
             f"{out} is not empty and holds no {MANIFEST}: it is not a gallery, so it is left "
@@ -356,13 +360,22 @@ def _swap_into_place(staging: Path, out: Path) -> None:
     """Put the finished gallery where the old one was; the old one goes only then."""
     try:
         os.chmod(staging, 0o755)
-        if out.exists():
-            old = _scratch(out, "old")
+        if not out.exists():
+            os.replace(staging, out)
+            return
+        old = _scratch(out, "old")
+        try:
             os.replace(out, old / out.name)
+        except OSError:
+            old.rmdir()
+            raise
+        try:
             os.replace(staging, out)
-            shutil.rmtree(old)
-        else:
-            os.replace(staging, out)
+        except OSError:
+            os.replace(old / out.name, out)  # the previous gallery back where it was
+            old.rmdir()
+            raise
+        shutil.rmtree(old)
     except OSError as error:
         raise OutputError(out, os_reason(error)) from None
 

@@ -5,18 +5,19 @@ native library, memory exhausted, a time budget spent) is that spec's failure, n
 whole build's: its worker is replaced and the others go on. Workers are forked from a clean
 ``forkserver``, so their state never depends on what the caller did before (fonts loaded,
 caches filled); each has a memory cap (``RLIMIT_AS``), each task a time budget, and a worker
-dies with its parent (``PR_SET_PDEATHSIG``), so a killed build leaves no worker behind.
+dies with its caller (it watches a pipe that only the caller's death closes), so a killed
+build leaves no worker behind.
 """
 
 from __future__ import annotations
 
-import ctypes
+import contextlib
 import multiprocessing
 import multiprocessing.connection
 import os
 import resource
 import signal
-import sys
+import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
@@ -85,14 +86,19 @@ def run_isolated(
 class _Worker:
     process: Any
     pipe: Any
+    life: Any  # never written: the worker sees it close when the caller dies
 
     @classmethod
     def start(cls, context: Any, function: Callable[..., Any], memory: int) -> _Worker:
         mine, theirs = context.Pipe()
-        process = context.Process(target=_serve, args=(function, theirs, memory), daemon=True)
+        life_theirs, life = context.Pipe(duplex=False)
+        process = context.Process(
+            target=_serve, args=(function, theirs, life_theirs, memory), daemon=True
+        )
         process.start()
         theirs.close()
-        return cls(process, mine)
+        life_theirs.close()
+        return cls(process, mine, life)
 
     def receive(self) -> Any:
         """The result of the task sent, or why there is none (the worker then is dead)."""
@@ -109,6 +115,7 @@ class _Worker:
         self.process.kill()
         self.process.join()
         self.pipe.close()
+        self.life.close()
 
 
 def _death(code: int | None) -> str:
@@ -130,9 +137,9 @@ class _Escaped:
     text: str
 
 
-def _serve(function: Callable[..., Any], pipe: Any, memory: int) -> None:
-    """In the worker: die with the parent, cap memory, then run the tasks sent, one by one."""
-    _die_with_parent()
+def _serve(function: Callable[..., Any], pipe: Any, life: Any, memory: int) -> None:
+    """In the worker: die with the caller, cap memory, then run the tasks sent, one by one."""
+    threading.Thread(target=_exit_when_closed, args=(life,), daemon=True).start()
     resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop
     while True:
@@ -149,9 +156,9 @@ def _serve(function: Callable[..., Any], pipe: Any, memory: int) -> None:
         pipe.send(message)
 
 
-def _die_with_parent() -> None:
-    if sys.platform.startswith("linux"):
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, signal.SIGKILL)  # PR_SET_PDEATHSIG
-        if os.getppid() == 1:  # the parent is already gone
-            os._exit(1)
+def _exit_when_closed(life: Any) -> None:
+    """Wait for the caller's end of ``life`` to close (it never writes), then exit at once:
+    the caller is gone, killed outright perhaps, and nobody wants the result any more."""
+    with contextlib.suppress(EOFError, OSError):
+        life.recv()
+    os._exit(1)

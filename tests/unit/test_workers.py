@@ -45,3 +45,31 @@ def test_a_task_over_its_time_budget_is_stopped():
 def test_an_exception_that_escapes_the_task_is_reported_as_a_bug():
     got = results(["bug"])
     assert isinstance(got[0], Failure) and "ZeroDivisionError: a bug" in got[0].reason
+
+
+def test_workers_die_with_a_caller_killed_outright(tmp_path):
+    """SIGKILL of the caller leaves no worker (nor the server they are forked from)."""
+    import subprocess
+    import sys
+
+    script = (
+        "from lsyspipe.workers import run_isolated\n"
+        "from tests.unit.test_workers import crash\n"
+        "list(run_isolated(crash, [('sleep',), ('sleep',)], jobs=2))\n"
+    )
+    caller = subprocess.Popen([sys.executable, "-c", script], start_new_session=True)
+    group = caller.pid  # the caller leads its own process group; its workers are in it
+
+    def members():
+        found = subprocess.run(["pgrep", "-g", str(group)], capture_output=True, text=True)
+        return [int(p) for p in found.stdout.split()]
+
+    deadline = time.monotonic() + 30
+    while len(members()) < 4 and time.monotonic() < deadline:  # caller, server, 2 workers
+        time.sleep(0.1)
+    assert len(members()) >= 4
+    os.kill(caller.pid, signal.SIGKILL)
+    caller.wait()
+    while members() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert members() == []

@@ -34,7 +34,7 @@ from pathlib import Path
 
 from . import growth, measure, pen, turtle
 from .errors import LsysError
-from .files import read_input, write_atomic
+from .files import excerpt, read_input, write_atomic
 from .spec import Spec, loads
 
 __all__ = ["Entry", "Imported", "import_file", "parse", "spec_name", "translate"]
@@ -300,7 +300,7 @@ def _numbered_action(command: _Command, degree_turns: bool) -> object:
     digits = re.match(r"\d*(\.\d*)?", (command.number or "")[flags.end() :])
     text = digits.group() if digits else ""
     if len(text) > MAX_DIGITS:
-        raise LsysError(f"{command.text[:20]}...: a number of over {MAX_DIGITS} digits")
+        raise LsysError(f"{excerpt(command.text, 20)}: a number of over {MAX_DIGITS} digits")
     value = float(text) if text not in ("", ".") else 0.0
     number = _decimal(text) if value > 0 else "0"  # Fractint takes 0 for anything not above
     match command.char:

@@ -6,8 +6,9 @@ divider measurement (``NAME-plot.png``) and ``metrics.json`` with the geometry's
 ``DIR/gallery.json`` lists what the gallery holds; :mod:`lsyspipe.regress` compares two.
 
 The gallery is built in a temporary folder beside ``DIR`` and put in place only when done,
-so an interrupted run leaves the previous gallery as it was. Each spec is one task of a
-process pool; one that fails is reported and the others still render.
+so an interrupted or failed run leaves the previous gallery as it was. Each spec is one task
+of :mod:`lsyspipe.workers`: one that fails (an error, a crash, its time or memory spent) is
+reported and the others still render.
 """
 
 from __future__ import annotations

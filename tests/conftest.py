@@ -16,7 +16,7 @@ settings.register_profile("dev", max_examples=100, deadline=None)
 # on the next run.
 settings.register_profile(
     "fuzz",
-    max_examples=int(os.environ.get("LSYSPIPE_FUZZ_EXAMPLES", "5000")),
+    max_examples=int(os.environ.get("LSYSPIPE_FUZZ_EXAMPLES", "12000")),
     deadline=None,
     suppress_health_check=list(HealthCheck),
 )

@@ -136,6 +136,45 @@ def _quoted(text: str) -> str:
     return "'" + text.replace("'", "''") + "'"
 
 
+@st.composite
+def yaml_mutations(draw: st.DrawFn) -> str:
+    """A bundled spec with its YAML structure changed: lines repeated (duplicate keys),
+    dropped, moved, indented or dedented, values given anchors, aliases or tags, or nested."""
+    lines = draw(st.sampled_from(TEXTS)).splitlines()
+    for _ in range(draw(st.integers(1, 4))):
+        i = draw(st.integers(0, len(lines) - 1))
+        kind = draw(
+            st.sampled_from(["repeat", "drop", "move", "indent", "dedent", "decorate", "nest"])
+        )
+        if kind == "repeat":
+            lines.insert(i, lines[i])
+        elif kind == "drop":
+            del lines[i]
+        elif kind == "move":
+            lines.insert(draw(st.integers(0, len(lines) - 1)), lines.pop(i))
+        elif kind == "indent":
+            lines[i] = "  " + lines[i]
+        elif kind == "dedent":
+            lines[i] = lines[i][2:] if lines[i].startswith("  ") else lines[i]
+        elif (match := _FIELD.match(lines[i])) is not None:
+            value = match.group(3)
+            if kind == "decorate":
+                mark = draw(st.sampled_from(["&a ", "*a", "!!str ", "!!float ", "!!map ", "!x "]))
+                value = mark if mark == "*a" else mark + value
+            else:
+                depth = draw(st.integers(1, 40))
+                value = "[" * depth + value + "]" * depth
+            lines[i] = f"{match.group(1)}{match.group(2)}: {value}"
+        if not lines:
+            lines = ["{}"]
+    return "\n".join(lines) + "\n"
+
+
+@given(yaml_mutations())
+def test_a_spec_with_its_yaml_structure_mutated_gives_a_result_or_an_lsys_error(text):
+    run_text(text)
+
+
 @given(byte_mutations())
 def test_a_spec_mutated_byte_by_byte_gives_a_result_or_an_lsys_error(text):
     run_text(text)

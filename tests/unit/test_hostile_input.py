@@ -359,3 +359,53 @@ def test_a_turn_of_many_full_turns_draws_as_its_remainder_composed_or_interprete
     assert composed is not None
     for drawing in (composed, interpreted):
         assert np.allclose(drawing.vertices, expected.vertices, atol=1e-9)
+
+
+def test_counts_at_a_depth_past_the_iteration_limit_are_refused_at_once():
+    from lsyspipe import pipeline
+    from lsyspipe.errors import ExpansionLimitError
+
+    koch = load_spec("specs/koch-curve.yaml")
+    with pytest.raises(ExpansionLimitError, match="over the limit of 10,000 iterations"):
+        pipeline.counts(koch, 100_000_000)
+
+
+@pytest.mark.parametrize(
+    ("rules", "message"),
+    [
+        ("{A(x): +(x)F A(x*1e300)}", "gives inf"),  # a parameter that overflows
+        ("{B: +(1e308)+(1e308)F}", "range of floating-point numbers"),  # a heading that does
+    ],
+)
+def test_the_pen_refuses_numbers_that_leave_the_floats(rules, message):
+    from lsyspipe import pipeline
+    from lsyspipe.errors import LsysError
+
+    spec = spec_of(f"name: x\naxiom: A(1) B\nrules: {rules}\n")
+    with pytest.raises(LsysError, match=message):
+        pipeline.draw(spec, 3)
+
+
+def test_a_colour_index_too_large_for_an_array_is_refused():
+    from lsyspipe import pipeline
+    from lsyspipe.errors import InterpretError
+
+    spec = spec_of('name: x\naxiom: "\'(1e12)F"\nrules: {}\n')
+    with pytest.raises(InterpretError, match="a colour index beyond 2,147,483,647"):
+        pipeline.draw(spec, 0)
+
+
+def test_an_unclosed_fractint_entry_is_refused_briefly_and_the_file_read_once(tmp_path):
+    text = b"A {\nangle 6\naxiom F\n" + b"".join(b"B%d {\n" % i for i in range(500)) + b"}\n"
+    [result] = imported(tmp_path, text)
+    assert result.path is None and result.error.endswith("and 497 more")
+
+
+def test_a_baseline_picture_that_does_not_decode_names_the_file(tmp_path):
+    from lsyspipe import gallery, regress
+    from lsyspipe.errors import LsysError
+
+    gallery.build(["specs/koch-curve.yaml"], tmp_path, jobs=1)
+    (tmp_path / "koch-curve" / "koch-curve.png").write_bytes(b"\x89PNG but not really")
+    with pytest.raises(LsysError, match=r"koch-curve\.png: not a picture that decodes"):
+        regress.check(["specs/koch-curve.yaml"], tmp_path, jobs=1)

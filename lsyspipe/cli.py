@@ -334,7 +334,7 @@ def _render(arguments: argparse.Namespace) -> int:
 
 
 def _measure(arguments: argparse.Namespace) -> int:
-    from . import measure, pipeline
+    from . import measure, pipeline, predict
 
     spec = pipeline.load(arguments.spec)
     progress = _WordProgress(sys.stderr)
@@ -378,7 +378,8 @@ def _measure(arguments: argparse.Namespace) -> int:
         )
     if not rows[-1].segments:
         print(f"note: {spec.name} draws nothing", file=sys.stderr)
-    for reason in (measure.no_prediction(spec), measure.fixed_point_note(spec, arguments.max_n)):
+    notes = (predict.predictions(spec).reason, measure.fixed_point_note(spec, arguments.max_n))
+    for reason in notes:
         if reason:
             print(f"note: {reason}", file=sys.stderr)
     return 0

@@ -32,7 +32,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import growth, measure, pen, turtle
+from . import growth, pen, predict, turtle
 from .errors import LsysError
 from .files import excerpt, read_input, write_atomic
 from .spec import Spec, loads
@@ -341,7 +341,7 @@ def _iterations(spec: Spec) -> int:
     most = MOST_PEN_SEGMENTS if pen.needs_pen(spec, turtle.actions_for(spec)) else MOST_SEGMENTS
     best = 1
     for n in range(1, MOST_ITERATIONS + 1):
-        if measure.drawn_segments(spec, n) > most or growth.word_length(spec, n) > 50 * most:
+        if predict.drawn_segments(spec, n) > most or growth.word_length(spec, n) > 50 * most:
             break
         best = n
     return best

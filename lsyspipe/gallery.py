@@ -25,7 +25,7 @@ from html import escape
 from pathlib import Path
 from typing import Any
 
-from . import __version__, compose, measure, verify, workers
+from . import __version__, compose, measure, predict, verify, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, write_atomic
 from .geometry import Geometry
@@ -250,7 +250,7 @@ def _gallery_style(spec: Spec) -> Style:
 
 
 def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str, Any]:
-    similarity = measure.similarity_dimension(spec)
+    similarity = predict.similarity_dimension(spec)
     box = measure.box_dimension(drawing)
     divider = measure.divider_lengths(drawing)
     divider_fit = measure.divider_dimension(drawing)
@@ -266,7 +266,7 @@ def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str
             "rules": {p.key: " | ".join(p.successor_texts()) for p in spec.productions}
             if spec.general
             else {s: " | ".join(r.successors) for s, r in spec.rules.items()},
-            "prediction": measure.no_prediction(spec) or None,
+            "prediction": predict.predictions(spec).reason or None,
         },
         "fingerprint": drawing.fingerprint(),
         "segments": drawing.segment_count,

@@ -12,12 +12,11 @@ import dataclasses
 import math
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
-from fractions import Fraction
 from typing import Any
 
 import numpy as np
 
-from . import compose, growth, pen, rewrite, turtle
+from . import compose, growth, pen, predict, rewrite, turtle
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
 from .spec import Spec
@@ -28,20 +27,15 @@ __all__ = [
     "DimensionFit",
     "Drawing",
     "Row",
-    "SimilarityDimension",
     "area",
     "box_dimension",
     "divider_dimension",
     "divider_lengths",
-    "drawn_segments",
     "fixed_point_note",
     "follow",
     "is_closed",
     "measure",
     "measure_drawings",
-    "no_prediction",
-    "predicted_length_ratio",
-    "similarity_dimension",
 ]
 
 #: A curve is closed when its end is within this fraction of its size from its start.
@@ -63,15 +57,6 @@ class DimensionFit:
     smallest: float
     largest: float
     scales: int
-
-
-@dataclass(frozen=True)
-class SimilarityDimension:
-    """log N / log(1/scale) where it applies; otherwise ``value`` is None and ``reason`` says
-    why."""
-
-    value: float | None
-    reason: str = ""
 
 
 def _finite(value: Any) -> Any:
@@ -233,12 +218,13 @@ def measure_drawings(
 
 def _rows(spec: Spec, drawings: Sequence[Drawing], dimension: bool, last: int) -> list[Row]:
     rows: list[Row] = []
-    counts, lengths = predicts(spec)
+    predicted_figures = predict.predictions(spec)
+    counts, lengths = predicted_figures.counts, predicted_figures.lengths
     for n in range(last + 1):
         d = drawings[n]
         following = drawings[n + 1] if n + 1 < len(drawings) else None
-        predicted = predicted_length_ratio(spec, n) if lengths else None
-        segments = drawn_segments(spec, n) if counts else None
+        predicted = predict.predicted_length_ratio(spec, n) if lengths else None
+        segments = predict.drawn_segments(spec, n) if counts else None
         first = rows[0].area if rows else d.area
         geometry = d.geometry if dimension else None
         rows.append(
@@ -346,37 +332,6 @@ class _Totals:
         return Drawing(symbols, self.segments, self.length, bounds, closed, enclosed, streamed=True)
 
 
-def predicts(spec: Spec) -> tuple[bool, bool]:
-    """Whether the growth matrix predicts the segment counts of ``spec``, and its lengths:
-    deterministic context-free rules, no ``%`` cutting segments off, and for lengths no
-    ``scale_step`` changing the step on the way."""
-    actions = turtle.actions_for(spec)
-    counts = spec.predictable and not pen.uses(spec, actions, ("cut",))
-    return counts, counts and not pen.uses(spec, actions, ("scale_step",))
-
-
-def no_prediction(spec: Spec) -> str:
-    """Why the growth matrix predicts no figure of ``spec`` (empty when it does): it holds
-    for deterministic context-free rules only."""
-    kinds = [
-        ("parametric rules" if spec.parametric else ""),
-        ("context-sensitive rules" if any(p.has_context for p in spec.productions) else ""),
-        ("stochastic rules" if spec.stochastic else ""),
-    ]
-    found = [k for k in kinds if k]
-    counts, lengths = predicts(spec)
-    if not found and not counts:
-        return "no prediction applies: a % may cut drawn segments off"
-    if not found and not lengths:
-        return "no length is predicted: scale_step changes the step as the turtle goes"
-    if not found:
-        return ""
-    return (
-        f"no prediction applies: {' and '.join(found)} decide growth module by module; "
-        "every figure is measured from the drawing"
-    )
-
-
 def fixed_point_note(spec: Spec, max_n: int | None = None) -> str:
     """Why the rows of :func:`measure` stop early (empty if they do not): more were asked
     for than :data:`~lsyspipe.rewrite.MAX_ITERATIONS`, and the word stops changing."""
@@ -389,53 +344,6 @@ def fixed_point_note(spec: Spec, max_n: int | None = None) -> str:
         f"every later one up to n={last:,} has the same word, its step times {spec.scale.text} "
         "at each iteration"
     )
-
-
-def drawn_segments(spec: Spec, n: int) -> int:
-    """Segments drawn at iteration ``n`` of a deterministic spec, from the growth matrix."""
-    program = turtle.program_for(spec)
-    counts = growth.symbol_counts(spec, n)
-    return sum(count * program.draws(s) for s, count in counts.items())
-
-
-def predicted_length_ratio(spec: Spec, n: int) -> tuple[Fraction | float, str] | None:
-    """L(n+1)/L(n) = segments(n+1)/segments(n) * scale, from the growth matrix; its value and
-    its exact form (``"4/3"``, or ``"2 * (1/sqrt(2))"`` when the scale is irrational)."""
-    now, after = drawn_segments(spec, n), drawn_segments(spec, n + 1)
-    if now == 0:
-        return None
-    counts = Fraction(after, now)
-    if spec.scale.exact is not None:
-        exact = counts * spec.scale.exact
-        return exact, str(exact)
-    return float(counts) * spec.scale.value, f"{counts} * ({spec.scale.text})"
-
-
-def similarity_dimension(spec: Spec) -> SimilarityDimension:
-    """log N / log(1/scale) for an edge-rewriting system: every symbol with a rule draws one
-    segment and its successor draws the same number N of segments."""
-    if spec.stochastic:
-        return SimilarityDimension(None, "stochastic rules have no single generator")
-    if spec.general:
-        return SimilarityDimension(
-            None, "rules with context or parameters have no single generator"
-        )
-    if not 0 < spec.scale.value < 1:
-        return SimilarityDimension(None, f"scale {spec.scale.text} does not shrink")
-    program = turtle.program_for(spec)
-    silent = sorted(s for s in spec.rules if program.draws(s) != 1)
-    if silent:
-        return SimilarityDimension(
-            None, f"node rewriting: {', '.join(silent)} rewrite but do not draw one segment"
-        )
-    pieces = {s: sum(program.draws(c) for c in r.successors[0]) for s, r in spec.rules.items()}
-    if len(set(pieces.values())) != 1:
-        shown = ", ".join(f"{s}: {k}" for s, k in sorted(pieces.items()))
-        return SimilarityDimension(None, f"the generators draw different numbers ({shown})")
-    pieces_count = next(iter(pieces.values()))
-    if pieces_count < 1:
-        return SimilarityDimension(None, "the generator draws nothing")
-    return SimilarityDimension(math.log(pieces_count) / math.log(1 / spec.scale.value))
 
 
 def is_closed(geometry: Geometry) -> bool:

@@ -12,7 +12,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 
-from . import compose, measure, rewrite, turtle
+from . import compose, measure, predict, rewrite, turtle
 from .numbers import Number
 from .spec import Spec
 
@@ -76,7 +76,7 @@ def verify(
         shown = ", ".join(f"{count} at n={n}" for n, count in stated.items())
         add("segments", shown, "; ".join(wrong) or "equal", not wrong)
     if expect.similarity_dimension is not None:
-        found = measure.similarity_dimension(spec)
+        found = predict.similarity_dimension(spec)
         dimension = expect.similarity_dimension
         if found.value is None:
             add(
@@ -118,8 +118,8 @@ def _length_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, st
     if not ratios:
         return _number(stated), "nothing is drawn", False
     ok = all(math.isclose(r, stated.value, rel_tol=RELATIVE) for r in ratios)
-    if measure.predicts(spec)[1] and stated.exact is not None:
-        predicted = [measure.predicted_length_ratio(spec, row.n) for row in rows]
+    if predict.predictions(spec).lengths and stated.exact is not None:
+        predicted = [predict.predicted_length_ratio(spec, row.n) for row in rows]
         ok = ok and all(p is not None and p[0] == stated.exact for p in predicted)
     low, high = f"{min(ratios):.10g}", f"{max(ratios):.10g}"
     spread = low if low == high else f"{low} to {high}"

@@ -6,7 +6,7 @@ from itertools import pairwise
 from hypothesis import given
 from hypothesis import strategies as st
 
-from lsyspipe import measure
+from lsyspipe import measure, predict
 from lsyspipe.rewrite import expand
 from lsyspipe.spec import loads
 from lsyspipe.turtle import interpret
@@ -21,7 +21,7 @@ SNOWFLAKE = loads("name: s\naxiom: F--F--F\nrules: {F: F+F--F+F}\nangle: 60\nsca
 def test_length_ratio_is_segment_ratio_times_scale(spec, n):
     now = interpret(spec, expand(spec, n), n)
     after = interpret(spec, expand(spec, n + 1), n + 1)
-    predicted = measure.predicted_length_ratio(spec, n)
+    predicted = predict.predicted_length_ratio(spec, n)
     if now.segment_count == 0:
         assert predicted is None
         return
@@ -42,7 +42,7 @@ def test_rigid_motions_change_no_area_or_dimension(spec, n, turn, dx, dy):
     assert (a is None) == (b is None)
     if a is not None:
         assert math.isclose(a, b, rel_tol=1e-6, abs_tol=1e-9)
-    s, t = measure.similarity_dimension(spec).value, measure.similarity_dimension(spec).value
+    s, t = predict.similarity_dimension(spec).value, predict.similarity_dimension(spec).value
     assert s == t
     d1, d2 = measure.divider_dimension(base), measure.divider_dimension(moved)
     assert (d1 is None) == (d2 is None)

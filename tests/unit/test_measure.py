@@ -3,7 +3,7 @@ import math
 import numpy as np
 import pytest
 
-from lsyspipe import measure
+from lsyspipe import measure, predict
 from lsyspipe.geometry import Geometry
 from lsyspipe.spec import loads
 from lsyspipe.turtle import interpret
@@ -55,18 +55,18 @@ def test_divider_does_not_apply_to_branching_drawings():
 
 
 def test_similarity_dimension_applies_to_edge_rewriting_only():
-    assert measure.similarity_dimension(SNOWFLAKE).value == pytest.approx(math.log(4) / math.log(3))
-    dragon = measure.similarity_dimension(DRAGON)
+    assert predict.similarity_dimension(SNOWFLAKE).value == pytest.approx(math.log(4) / math.log(3))
+    dragon = predict.similarity_dimension(DRAGON)
     assert dragon.value is None and "node rewriting: X, Y" in dragon.reason
     mixed = loads("name: m\naxiom: F\nrules: {F: F-G+F, G: GG}\nscale: 1/2")
-    assert "different numbers (F: 3, G: 2)" in measure.similarity_dimension(mixed).reason
+    assert "different numbers (F: 3, G: 2)" in predict.similarity_dimension(mixed).reason
     flat = loads("name: f\naxiom: F\nrules: {F: FF}")
-    assert "does not shrink" in measure.similarity_dimension(flat).reason
+    assert "does not shrink" in predict.similarity_dimension(flat).reason
 
 
 def test_predicted_length_ratio_is_exact_or_a_closed_form():
-    assert measure.predicted_length_ratio(SNOWFLAKE, 3) == (pytest.approx(4 / 3), "4/3")
-    value, form = measure.predicted_length_ratio(DRAGON, 4)
+    assert predict.predicted_length_ratio(SNOWFLAKE, 3) == (pytest.approx(4 / 3), "4/3")
+    value, form = predict.predicted_length_ratio(DRAGON, 4)
     assert form == "2 * (1/sqrt(2))" and value == pytest.approx(math.sqrt(2))
 
 

@@ -427,7 +427,7 @@ class _Document:
         finite (``.nan`` passes a schema's ``minimum``, ``.inf`` wrecks a drawing)."""
         try:
             value = loader.construct_object(node)
-        except (yaml.YAMLError, ArithmeticError, KeyError, ValueError):
+        except Exception:  # PyYAML's constructors raise many types (!!float on "" an IndexError)
             tag = node.tag.replace("tag:yaml.org,2002:", "!!")
             message = f"{excerpt(str(node.value))!r} is not a valid {tag}"
             return self.refuse(node, path, message)

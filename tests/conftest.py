@@ -22,8 +22,11 @@ settings.register_profile(
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI") else "dev"))
 
+# The paths every test module shares (``from ..conftest import ROOT, SPECS``).
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
+BAD = ROOT / "tests" / "bad_specs"
+BUNDLED_FRACTINT = ROOT / "tests" / "fractint" / "fractint.l"  # shipped with Fractint 19.6
 
 
 @pytest.fixture

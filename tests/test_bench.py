@@ -4,9 +4,8 @@ someone measures with it. Nothing here is timed."""
 import importlib.util
 import json
 import sys
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parent.parent
+from .conftest import ROOT
 
 
 def load_bench():

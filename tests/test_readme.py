@@ -4,13 +4,13 @@ Commands that build galleries, time themselves or read files outside the reposit
 shown, not run here (``/usr/bin/time``, ``gallery``, ``import``)."""
 
 import shlex
-from pathlib import Path
 
 import pytest
 
 from lsyspipe import cli
 
-ROOT = Path(__file__).resolve().parent.parent
+from .conftest import ROOT
+
 README = (ROOT / "README.md").read_text("utf-8")
 NOT_RUN = ("gallery", "import")
 #: Where an example's files are, when not at the root.

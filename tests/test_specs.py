@@ -1,7 +1,5 @@
 """Every spec in specs/ is itself a test: it validates, renders, and meets its expect block."""
 
-from pathlib import Path
-
 import pytest
 
 from lsyspipe import pipeline
@@ -9,7 +7,9 @@ from lsyspipe.rewrite import expand
 from lsyspipe.turtle import interpret
 from lsyspipe.verify import verify
 
-SPECS = sorted((Path(__file__).resolve().parent.parent / "specs").glob("*.yaml"))
+from .conftest import SPECS
+
+SPEC_FILES = sorted(SPECS.glob("*.yaml"))
 
 # Published segment counts, written here independently of the specs' own expect blocks.
 PUBLISHED_SEGMENTS = {
@@ -48,12 +48,12 @@ REQUIRED = {
 
 
 def test_the_library_holds_every_fractal_of_the_notes():
-    names = {p.stem for p in SPECS}
+    names = {p.stem for p in SPEC_FILES}
     assert names >= REQUIRED
-    assert any(pipeline.load(p).stochastic for p in SPECS)
+    assert any(pipeline.load(p).stochastic for p in SPEC_FILES)
 
 
-@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", SPEC_FILES, ids=lambda p: p.stem)
 def test_spec_validates_with_title_and_description(path):
     spec = pipeline.load(path)
     assert spec.name == path.stem
@@ -61,7 +61,7 @@ def test_spec_validates_with_title_and_description(path):
     assert path.read_text().startswith("# yaml-language-server: $schema=../schemas/")
 
 
-@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", SPEC_FILES, ids=lambda p: p.stem)
 def test_spec_renders_at_its_default_depth(path, tmp_path):
     spec = pipeline.load(path)
     result = pipeline.render(spec, out_dir=tmp_path)
@@ -70,7 +70,7 @@ def test_spec_renders_at_its_default_depth(path, tmp_path):
     assert result.geometry.is_empty == (spec.name == "algae")
 
 
-@pytest.mark.parametrize("path", SPECS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("path", SPEC_FILES, ids=lambda p: p.stem)
 def test_spec_meets_its_expect_block(path):
     spec = pipeline.load(path)
     checks = verify(spec)
@@ -80,6 +80,6 @@ def test_spec_meets_its_expect_block(path):
 
 @pytest.mark.parametrize("name", sorted(PUBLISHED_SEGMENTS))
 def test_segment_counts_agree_with_the_published_systems(name):
-    spec = pipeline.load(next(p for p in SPECS if p.stem == name))
+    spec = pipeline.load(next(p for p in SPEC_FILES if p.stem == name))
     for n in range(6):
         assert interpret(spec, expand(spec, n), n).segment_count == PUBLISHED_SEGMENTS[name](n)

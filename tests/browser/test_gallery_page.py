@@ -12,9 +12,10 @@ import pytest
 
 from lsyspipe import gallery
 
+from ..conftest import SPECS
+
 playwright = pytest.importorskip("playwright.sync_api")
 CHROMIUM = os.environ.get("LSYSPIPE_CHROMIUM", "/usr/bin/chromium")
-SPECS = Path(__file__).resolve().parents[2] / "specs"
 FLAGS = [
     "--headless",
     "--no-sandbox",

@@ -14,7 +14,9 @@ from lsyspipe import fractint
 from lsyspipe.errors import LsysError
 from lsyspipe.spec import load_spec
 
-SOURCE = (Path(__file__).resolve().parents[1] / "fractint" / "fractint.l").read_bytes()
+from ..conftest import BUNDLED_FRACTINT
+
+SOURCE = BUNDLED_FRACTINT.read_bytes()
 # A few entries at a time keep an example to milliseconds.
 ENTRIES = SOURCE.decode("latin-1").split("}\n")
 NASTY = [b"\x0b", b"\x00", b"\x7f", b"\xc2\x85", b"9" * 400, b"{", b"}", b";", b"\xff\xfe"]

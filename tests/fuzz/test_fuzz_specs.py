@@ -5,15 +5,14 @@ an LsysError, never another exception. ``tox -e fuzz`` runs it long (the ``fuzz`
 from __future__ import annotations
 
 import re
-from pathlib import Path
 
 from hypothesis import given
 from hypothesis import strategies as st
 
+from ..conftest import SPECS
 from .stages import run_text
 
-SPECS = sorted((Path(__file__).resolve().parents[2] / "specs").glob("*.yaml"))
-TEXTS = [p.read_text("utf-8") for p in SPECS]
+TEXTS = [p.read_text("utf-8") for p in sorted(SPECS.glob("*.yaml"))]
 
 HOSTILE_SCALARS = [
     "1e309",

@@ -9,9 +9,7 @@ import pytest
 from lsyspipe import cli, rewrite
 from lsyspipe.spec import MAX_FILE_BYTES
 
-ROOT = Path(__file__).resolve().parents[2]
-SPECS = ROOT / "specs"
-BAD = ROOT / "tests" / "bad_specs"
+from ..conftest import BAD, ROOT, SPECS
 
 
 def run(capsys, *argv):

@@ -5,7 +5,6 @@ Fractint's screen, with its two headings), none of which uses the importer's cod
 import math
 import re
 from functools import cache
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,8 +14,9 @@ from lsyspipe.errors import LsysError
 from lsyspipe.render import svg_document
 from lsyspipe.spec import load_spec
 
-ROOT = Path(__file__).resolve().parents[2]
-BUNDLED = ROOT / "tests" / "fractint" / "fractint.l"  # the file shipped with Fractint 19.6
+from ..conftest import BUNDLED_FRACTINT
+
+BUNDLED = BUNDLED_FRACTINT
 
 
 # --- Fractint, from its documentation ----------------------------------------------------

@@ -1,13 +1,12 @@
 import json
 import shutil
-from pathlib import Path
 
 import pytest
 
 from lsyspipe import gallery
 from lsyspipe.errors import LsysError
 
-SPECS = Path(__file__).resolve().parents[2] / "specs"
+from ..conftest import SPECS
 
 
 @pytest.fixture

@@ -57,6 +57,7 @@ def test_exact_numbers_never_exceed_the_printable_size():
     [
         ("name: x\naxiom: !!bool 5\nrules: {}\n", "'5' is not a valid !!bool"),
         ("name: x\naxiom: !!int abc\nrules: {}\n", "'abc' is not a valid !!int"),
+        ("name: x\naxiom: F\nrules: {}\ntitle: !!float >-\n", "'' is not a valid !!float"),
         (HEAD + "expect: {segments: {abc: 3}}\n", "expect -> segments"),
         (
             "name: x\naxiom: F\nrules: {F: [{successor: F, weight: " + "9" * 400 + "},"

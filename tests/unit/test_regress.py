@@ -6,7 +6,7 @@ import pytest
 from lsyspipe import gallery, regress
 from lsyspipe.errors import LsysError
 
-SPECS = Path(__file__).resolve().parents[2] / "specs"
+from ..conftest import SPECS
 
 
 @pytest.fixture

@@ -1,13 +1,11 @@
 import json
-from pathlib import Path
 
 import pytest
 
 from lsyspipe.errors import SpecSyntaxError, SpecValidationError
 from lsyspipe.spec import MAX_FILE_BYTES, load_spec, loads, schema
 
-BAD = Path(__file__).resolve().parent.parent / "bad_specs"
-ROOT = BAD.parent.parent
+from ..conftest import BAD, ROOT
 
 KOCH = """\
 name: koch

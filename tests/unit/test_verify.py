@@ -1,9 +1,7 @@
-from pathlib import Path
-
 from lsyspipe.spec import load_spec, loads
 from lsyspipe.verify import verify
 
-SPECS = Path(__file__).resolve().parents[2] / "specs"
+from ..conftest import SPECS
 
 
 def changed(name: str, old: str, new: str):

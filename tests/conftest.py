@@ -1,6 +1,7 @@
 import os
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
@@ -27,6 +28,18 @@ ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"
 BAD = ROOT / "tests" / "bad_specs"
 BUNDLED_FRACTINT = ROOT / "tests" / "fractint" / "fractint.l"  # shipped with Fractint 19.6
+
+
+def assert_same_drawing(actual, expected, tolerance=1e-12, heading=True):
+    """Two geometries draw the same: segments, leaves and end within ``tolerance`` of the
+    drawing's size (at least 1), and, with ``heading``, the same end heading."""
+    size = max(expected.bounds().size, 1.0) if expected.bounds() else 1.0
+    assert actual.segment_count == expected.segment_count
+    np.testing.assert_allclose(actual.segments, expected.segments, atol=tolerance * size)
+    np.testing.assert_allclose(actual.leaves, expected.leaves, atol=tolerance * size)
+    np.testing.assert_allclose(actual.end, expected.end, atol=tolerance * size)
+    if heading:
+        assert actual.end_heading % 360 == pytest.approx(expected.end_heading % 360)
 
 
 @pytest.fixture

@@ -55,3 +55,60 @@ def specs(draw: st.DrawFn, stochastic: bool = False) -> Spec:
         heading=parse_number(draw(st.sampled_from([0, 90, 30]))),
         seed=draw(st.integers(0, 2**64 - 1)),
     )
+
+
+def spec_yaml(spec: Spec) -> str:
+    """The YAML text of a spec that :func:`specs` made: what a user would write for it."""
+    import yaml
+
+    rules: dict[str, object] = {}
+    for symbol, rule in spec.rules.items():
+        if rule.stochastic:
+            rules[symbol] = [
+                {"successor": s, "weight": w}
+                for s, w in zip(rule.successors, rule.weights, strict=True)
+            ]
+        else:
+            rules[symbol] = rule.successors[0]
+    data = {
+        "name": spec.name,
+        "axiom": spec.axiom,
+        "rules": rules,
+        "angle": spec.angle.text,
+        "scale": spec.scale.text,
+        "heading": spec.heading.text,
+        "seed": spec.seed,
+    }
+    return yaml.safe_dump(data, sort_keys=False)
+
+
+_SCALARS = st.one_of(
+    st.none(),
+    st.booleans(),
+    st.integers(),
+    st.floats(),
+    st.text(max_size=20),
+    st.sampled_from(["F", "F+F", "F[+F]F", "1/3", "#abc", "draw", "koch"]),
+)
+_VALUES = st.recursive(
+    _SCALARS,
+    lambda inner: (
+        st.lists(inner, max_size=3) | st.dictionaries(st.text(max_size=6), inner, max_size=3)
+    ),
+    max_leaves=10,
+)
+
+
+@st.composite
+def documents(draw: st.DrawFn) -> str:
+    """YAML text of any mapping over the spec format's fields (and others), with any values
+    of any type in them: what the loader must turn into a Spec or located problems."""
+    import yaml
+
+    from lsyspipe.spec import schema
+
+    fields = st.sampled_from(sorted(schema()["properties"])) | st.text(max_size=8)
+    data = draw(st.dictionaries(fields, _VALUES, max_size=10))
+    if draw(st.booleans()):  # often a spec that is nearly right
+        data = {"name": "doc", "axiom": "F", "rules": {"F": "F+F"}, **data}
+    return yaml.safe_dump(data, allow_unicode=draw(st.booleans()))

@@ -8,6 +8,7 @@ from hypothesis import strategies as st
 from lsyspipe.rewrite import expand
 from lsyspipe.turtle import State, interpret, program_for, run, trace
 
+from ..conftest import assert_same_drawing
 from ..reference import turtle_naive
 from ..strategies import specs
 
@@ -97,10 +98,7 @@ def test_composing_equals_interpreting_the_word(spec, n):
     if composed is None:
         return
     drawn = interpret(spec, expand(spec, n), n)
-    assert composed.segment_count == drawn.segment_count
-    size = max(drawn.bounds().size, 1.0) if drawn.bounds() else 1.0
-    np.testing.assert_allclose(composed.segments, drawn.segments, atol=1e-9 * size)
-    np.testing.assert_allclose(composed.leaves, drawn.leaves, atol=1e-9 * size)
+    assert_same_drawing(composed, drawn, tolerance=1e-9, heading=False)
 
 
 @given(specs(stochastic=True), st.integers(0, 4), st.integers(1, 40))

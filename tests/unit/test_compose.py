@@ -1,19 +1,10 @@
-import numpy as np
 import pytest
 
 from lsyspipe import compose, pipeline, turtle
 from lsyspipe.spec import loads
 
 from ..conftest import SPECS
-
-
-def same_drawing(composed, drawn):
-    size = drawn.bounds().size if drawn.bounds() else 1.0
-    assert composed.segment_count == drawn.segment_count
-    np.testing.assert_allclose(composed.segments, drawn.segments, atol=1e-12 * size)
-    np.testing.assert_allclose(composed.leaves, drawn.leaves, atol=1e-12 * size)
-    np.testing.assert_allclose(composed.end, drawn.end, atol=1e-12 * size)
-    assert composed.end_heading % 360 == pytest.approx(drawn.end_heading % 360)
+from ..conftest import assert_same_drawing as same_drawing
 
 
 @pytest.mark.parametrize("path", sorted(SPECS.glob("*.yaml")), ids=lambda p: p.stem)

@@ -14,6 +14,8 @@ from lsyspipe.errors import SpecError
 from lsyspipe.numbers import parse_expression
 from lsyspipe.spec import load_spec, loads
 
+from ..conftest import assert_same_drawing
+
 HEAD = "name: x\naxiom: F\nrules: {}\n"
 
 
@@ -359,7 +361,7 @@ def test_a_turn_of_many_full_turns_draws_as_its_remainder_composed_or_interprete
     expected = pipeline.draw(reduced, 3)
     assert composed is not None
     for drawing in (composed, interpreted):
-        assert np.allclose(drawing.vertices, expected.vertices, atol=1e-9)
+        assert_same_drawing(drawing, expected, tolerance=1e-9)
 
 
 def test_counts_at_a_depth_past_the_iteration_limit_are_refused_at_once():

@@ -1,0 +1,6 @@
+name: segments-key
+axiom: F
+rules:
+  F: F+F
+expect:
+  segments: {abc: 3}

@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from lsyspipe import compose, pipeline, regress, render, rewrite, turtle
+from lsyspipe.actions import actions_for
 from lsyspipe.spec import Spec, Style
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -424,7 +425,7 @@ def run_case(
     if len(word) <= BASELINE_TURTLE_SYMBOLS:
         actions = {
             symbol: [(a.kind, a.degrees.value if a.degrees else 0.0) for a in symbol_actions]
-            for symbol, symbol_actions in {**turtle.DEFAULT_ACTIONS, **spec.actions}.items()
+            for symbol, symbol_actions in actions_for(spec).items()
         }
         text = word.decode("ascii")
 

@@ -24,10 +24,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import growth, pen, rewrite, turtle
+from . import growth, rewrite, turtle
+from .actions import Action, actions_for, needs_pen
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import MAX_COORDINATE, Geometry
-from .spec import Action, Spec
+from .spec import Spec
 
 __all__ = [
     "BYTES_PER_SYMBOL",
@@ -185,9 +186,9 @@ def _plan(spec: Spec) -> tuple[_Steps, int, int] | None:
     start heading in units; None where it does not apply."""
     if not spec.predictable:
         return None
-    actions = turtle.actions_for(spec)
-    if pen.needs_pen(spec, actions):
+    if needs_pen(spec):
         return None
+    actions = actions_for(spec)
     unit = turtle.program_for(spec).unit
     if unit is None:
         return None

@@ -32,7 +32,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import growth, pen, predict, turtle
+from . import growth, predict
+from .actions import DEFAULT_ACTIONS, needs_pen
 from .errors import LsysError
 from .files import excerpt, read_input, write_atomic
 from .spec import Spec, loads
@@ -291,7 +292,7 @@ def _plain_action(char: str, angle: int, whole_turns: bool) -> object:
         case "!":
             return "swap_turns"
     # "none" where the symbol means something by default, else nothing needs saying
-    return "none" if _symbol(char) in turtle.DEFAULT_ACTIONS else None
+    return "none" if _symbol(char) in DEFAULT_ACTIONS else None
 
 
 def _numbered_action(command: _Command, degree_turns: bool) -> object:
@@ -338,7 +339,7 @@ def _decimal(text: str) -> str:
 
 def _iterations(spec: Spec) -> int:
     """The deepest iteration up to :data:`MOST_ITERATIONS` whose drawing stays small."""
-    most = MOST_PEN_SEGMENTS if pen.needs_pen(spec, turtle.actions_for(spec)) else MOST_SEGMENTS
+    most = MOST_PEN_SEGMENTS if needs_pen(spec) else MOST_SEGMENTS
     best = 1
     for n in range(1, MOST_ITERATIONS + 1):
         if predict.drawn_segments(spec, n) > most or growth.word_length(spec, n) > 50 * most:

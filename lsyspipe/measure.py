@@ -16,7 +16,8 @@ from typing import Any
 
 import numpy as np
 
-from . import compose, growth, pen, predict, rewrite, turtle
+from . import compose, growth, predict, rewrite, turtle
+from .actions import needs_pen
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
 from .spec import Spec
@@ -185,7 +186,7 @@ def measure(
         depths = last + 2
     except ExpansionLimitError:
         depths = last + 1
-    streamable = spec.predictable and not pen.needs_pen(spec, turtle.actions_for(spec))
+    streamable = spec.predictable and not needs_pen(spec)
     program = turtle.program_for(spec)
     # With context or parameters each word comes from the one before (nothing is streamed).
     rewritten = compose.drawings(spec, depths - 1, max_symbols) if spec.general else None

@@ -16,49 +16,21 @@ widths, colours and polygons where the drawing has them.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .actions import Action
 from .errors import InterpretError
 from .geometry import Geometry, Polygon
 from .modules import ModuleWord
-from .spec import Action, Spec
+from .spec import Spec
 
-__all__ = ["STYLE_ACTIONS", "draw", "needs_pen", "uses"]
+__all__ = ["draw"]
 
 #: The largest colour index (an index into the palette, counted round it).
 MAX_COLOR = 2**31 - 1
-
-#: Actions only the pen performs.
-STYLE_ACTIONS = frozenset(
-    {
-        "swap_turns",
-        "width",
-        "scale_width",
-        "next_color",
-        "color",
-        "color_shift",
-        "begin_polygon",
-        "vertex",
-        "end_polygon",
-        "cut",
-        "scale_step",
-    }
-)
-
-
-def needs_pen(spec: Spec, actions: Mapping[str, tuple[Action, ...]]) -> bool:
-    """Whether words of ``spec`` must be drawn here: parameters, or a symbol it uses that
-    stands for a style action."""
-    return spec.parametric or uses(spec, actions, STYLE_ACTIONS)
-
-
-def uses(spec: Spec, actions: Mapping[str, tuple[Action, ...]], kinds: Iterable[str]) -> bool:
-    """Whether a symbol that ``spec`` can produce stands for an action of ``kinds``."""
-    wanted = set(kinds)
-    return any(a.kind in wanted for s in spec.symbols() for a in actions.get(s, ()))
 
 
 @dataclass(frozen=True)

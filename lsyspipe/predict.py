@@ -15,7 +15,8 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
-from . import growth, pen, turtle
+from . import growth, turtle
+from .actions import uses
 from .spec import Spec
 
 __all__ = [
@@ -51,9 +52,8 @@ def predictions(spec: Spec) -> Predictions:
     """What the growth matrix predicts of ``spec``: counts for deterministic context-free
     rules with no ``%`` cutting segments off, lengths too where no ``scale_step`` changes
     the step on the way."""
-    actions = turtle.actions_for(spec)
-    counts = spec.predictable and not pen.uses(spec, actions, ("cut",))
-    lengths = counts and not pen.uses(spec, actions, ("scale_step",))
+    counts = spec.predictable and not uses(spec, ("cut",))
+    lengths = counts and not uses(spec, ("scale_step",))
     kinds = [
         ("parametric rules" if spec.parametric else ""),
         ("context-sensitive rules" if any(p.has_context for p in spec.productions) else ""),

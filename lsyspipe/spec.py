@@ -28,6 +28,7 @@ from typing import Any
 import jsonschema
 import yaml
 
+from .actions import Action
 from .errors import ExpressionError, InputError, Problem, SpecSyntaxError, SpecValidationError
 from .files import EXCERPT, excerpt, read_input
 from .modules import (
@@ -61,29 +62,6 @@ MAX_FILE_BYTES = 1 << 20
 #: How deep YAML collections may nest (a spec needs four or five levels).
 MAX_NESTING = 32
 
-#: Primitives written as a name; ``width`` sets the width to a module's argument, or
-#: multiplies it by ``render.width_factor`` without one.
-NAMED_ACTIONS = (
-    "draw",
-    "move",
-    "left",
-    "right",
-    "reverse",
-    "push",
-    "pop",
-    "leaf",
-    "width",
-    "next_color",
-    "begin_polygon",
-    "vertex",
-    "end_polygon",
-    "cut",
-    "swap_turns",
-)
-#: Primitives written as ``{kind: number}``.
-VALUED_ACTIONS = ("turn", "scale_step", "width", "scale_width", "color", "color_shift")
-PRIMITIVE_ACTIONS = tuple(dict.fromkeys((*NAMED_ACTIONS, *VALUED_ACTIONS)))
-
 # Tags a plain YAML document resolves to; anything else (``!!python/object``, ``!custom``,
 # ``!!binary``) is refused rather than constructed.
 _TIMESTAMP = "tag:yaml.org,2002:timestamp"
@@ -96,19 +74,6 @@ Path_ = tuple[str | int, ...]
 
 def _frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
     return types.MappingProxyType(dict(items or {}))
-
-
-@dataclass(frozen=True)
-class Action:
-    """One turtle primitive: a ``kind`` of :data:`PRIMITIVE_ACTIONS`, and the number of the
-    ``{kind: number}`` forms (degrees for ``turn``)."""
-
-    kind: str
-    value: Number | None = None
-
-    @property
-    def degrees(self) -> Number | None:
-        return self.value
 
 
 @dataclass(frozen=True)

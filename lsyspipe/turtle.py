@@ -39,7 +39,7 @@ from __future__ import annotations
 
 import functools
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cached_property
@@ -48,16 +48,15 @@ from typing import Any
 import numpy as np
 
 from . import pen
+from .actions import STYLE_ACTIONS, Action, actions_for, needs_pen, uses
 from .errors import InterpretError
 from .geometry import Geometry
 from .modules import ModuleWord
-from .spec import Action, Spec
+from .spec import Spec
 
 __all__ = [
-    "DEFAULT_ACTIONS",
     "Program",
     "State",
-    "actions_for",
     "interpret",
     "primitive",
     "program_for",
@@ -71,23 +70,6 @@ DRAW, MOVE, TURN, PUSH, POP, LEAF, JUMP = range(1, 8)
 STEPS = (DRAW, MOVE)
 PLACES = (DRAW, MOVE, POP, LEAF, JUMP)  # operations after which the turtle may stand elsewhere
 
-DEFAULT_ACTIONS: Mapping[str, tuple[Action, ...]] = {
-    "F": (Action("draw"),),
-    "G": (Action("draw"),),
-    "f": (Action("move"),),
-    "g": (Action("move"),),
-    "+": (Action("left"),),
-    "-": (Action("right"),),
-    "|": (Action("reverse"),),
-    "[": (Action("push"),),
-    "]": (Action("pop"),),
-    "!": (Action("width"),),
-    "'": (Action("next_color"),),
-    "{": (Action("begin_polygon"),),
-    ".": (Action("vertex"),),
-    "}": (Action("end_polygon"),),
-    "%": (Action("cut"),),
-}
 
 #: Whole-number headings are used up to this many directions in a full turn.
 MAX_DIRECTIONS = 1 << 16
@@ -236,18 +218,13 @@ def _table(values: np.ndarray) -> bytes:
     return table.tobytes()
 
 
-def actions_for(spec: Spec) -> dict[str, tuple[Action, ...]]:
-    """What each symbol of ``spec`` does: the default actions with its ``actions`` applied."""
-    return {**DEFAULT_ACTIONS, **spec.actions}
-
-
 def program_for(spec: Spec) -> Program:
     """The turtle program of ``spec``: the default actions with its ``actions`` applied.
     Symbols standing for a style action are left out: words that use them go to the pen."""
     actions = {
         symbol: program
         for symbol, program in actions_for(spec).items()
-        if not any(a.kind in pen.STYLE_ACTIONS for a in program)
+        if not any(a.kind in STYLE_ACTIONS for a in program)
     }
     ids: dict[tuple[int, float], int] = {}
     exact: list[Fraction | None] = [Fraction(180), spec.heading.exact]
@@ -341,9 +318,8 @@ def interpret(
     ``heading`` and ``origin`` override where the turtle starts (the spec's heading, (0, 0)).
     """
     start_heading = spec.heading.value if heading is None else heading
-    actions = actions_for(spec)
-    if isinstance(word, ModuleWord) or pen.needs_pen(spec, actions):
-        return pen.draw(spec, actions, word, spec.step_at(n), start_heading, origin)
+    if isinstance(word, ModuleWord) or needs_pen(spec):
+        return pen.draw(spec, actions_for(spec), word, spec.step_at(n), start_heading, origin)
     return run(program_for(spec), word, spec.step_at(n), start_heading, origin)
 
 
@@ -351,7 +327,7 @@ def segments_in(spec: Spec, word: bytes | ModuleWord) -> int:
     """How many segments ``word`` draws: counted without drawing it, unless a ``%`` may cut
     some of them off."""
     actions = actions_for(spec)
-    if pen.uses(spec, actions, ("cut",)):
+    if uses(spec, ("cut",)):
         return interpret(spec, word, 0).segment_count
     per_symbol = {s: sum(a.kind == "draw" for a in program) for s, program in actions.items()}
     symbols = word.symbols.encode("ascii") if isinstance(word, ModuleWord) else word

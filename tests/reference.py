@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
+from lsyspipe.actions import DEFAULT_ACTIONS
 from lsyspipe.spec import Spec
-from lsyspipe.turtle import DEFAULT_ACTIONS
 
 
 def expand_naive(word: str, rules: dict[str, str], n: int) -> str:

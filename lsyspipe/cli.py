@@ -1,8 +1,11 @@
 """``lsyspipe ...``: the command line, a thin face of :mod:`lsyspipe.pipeline`.
 
-Each command parses its arguments, calls one pipeline function and prints what it returned.
-Errors that lsyspipe raises on purpose are printed without a traceback (exit 1); bad usage
-exits 2, as argparse does.
+Each command is a pair of functions side by side: one that declares its options (the shared
+ones, a spec, paths, the depth, the budgets, are declared once below and added by name), and
+its handler, which calls one pipeline function and prints what it returned. Errors that
+lsyspipe raises on purpose are printed without a traceback (exit 1); bad usage exits 2, as
+argparse does; a bug is one line (exit 3). Heavy modules are imported inside the handlers,
+so ``--help`` is instant.
 """
 
 from __future__ import annotations
@@ -12,7 +15,7 @@ import json
 import os
 import sys
 import traceback
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -20,6 +23,8 @@ from . import __version__
 
 DEFAULT_MAX_SYMBOLS = 200_000_000  # mirrors rewrite.DEFAULT_MAX_SYMBOLS; --help stays instant
 DEFAULT_MAX_MEMORY = 2 << 30  # mirrors compose.DEFAULT_MAX_MEMORY
+
+Commands = Any  # argparse's subparsers action, which it does not name publicly
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -30,47 +35,151 @@ def _parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"lsyspipe {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for declare in (
+        _validate_command,
+        _expand_command,
+        _render_command,
+        _measure_command,
+        _verify_command,
+        _import_command,
+        _gallery_command,
+    ):
+        declare(commands)
+    return parser
 
+
+# --- options several commands share ---------------------------------------------------------
+
+
+def _spec_argument(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("spec", metavar="SPEC", help="a spec file")
+
+
+def _paths_argument(parser: argparse.ArgumentParser, metavar: str = "PATH") -> None:
+    parser.add_argument(
+        "paths",
+        nargs="*",
+        default=["specs"],
+        metavar=metavar,
+        help="spec files or folders of them (default: specs/)",
+    )
+
+
+def _depth_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "-n", type=_natural, default=None, help="iterations (default: the spec's iterations)"
+    )
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    arguments = _parser().parse_args(argv)
+    from .errors import LsysError  # after parsing: --help never loads numpy
+
+    try:
+        run: Callable[[argparse.Namespace], int] = arguments.run
+        code = run(arguments)
+    except LsysError as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 1
+    except BrokenPipeError:  # `lsyspipe expand ... | head`
+        _quiet_stdout()
+        return 0
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+    except Exception as error:  # a bug: one line, reported as one, never hidden
+        if os.environ.get("LSYSPIPE_DEBUG") == "1":
+            traceback.print_exc()
+        message = " ".join(str(error).split())[:300]
+        print(
+            f"internal error: {type(error).__name__}: {message} (lsyspipe {__version__}, please "
+            "report; rerun with LSYSPIPE_DEBUG=1 for the traceback)",
+            file=sys.stderr,
+        )
+        return 3
+    return code
+
+
+def _quiet_stdout() -> None:
+    """After a closed pipe: send what is left of stdout nowhere, so that Python's flush at
+    exit does not fail a second time."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())
+    os.close(devnull)
+
+
+# --- the commands, each declared beside its handler ------------------------------------------
+
+
+def _validate_command(commands: Commands) -> None:
     validate = commands.add_parser(
         "validate",
         help="check spec files against the schema",
         description="Check spec files; print one line per error (file:line:column: field: "
         "message), or 'ok: N specs'. Exit 1 if any spec is wrong.",
     )
-    validate.add_argument(
-        "paths",
-        nargs="*",
-        default=["specs"],
-        metavar="PATH",
-        help="spec files or folders of them (default: specs/)",
-    )
+    _paths_argument(validate)
+    validate.set_defaults(run=_validate)
 
+
+def _validate(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    result = pipeline.validate(arguments.paths)
+    for problem in result.problems:
+        print(problem)
+    if result.files == 0:
+        print(f"no spec files in {', '.join(arguments.paths)}", file=sys.stderr)
+        return 1
+    if not result.ok:
+        print(
+            f"{len(result.problems)} error(s) in {len(result.failed_files)} of {result.files} specs"
+        )
+        return 1
+    print(f"ok: {len(result.specs)} specs")
+    return 0
+
+
+def _expand_command(commands: Commands) -> None:
     expand = commands.add_parser(
         "expand",
         help="print the word after n iterations",
         description="Print the word of a spec after N iterations, or its symbol counts.",
     )
-    expand.add_argument("spec", metavar="SPEC", help="a spec file")
-    expand.add_argument(
-        "-n", type=_natural, default=None, help="iterations (default: the spec's iterations)"
-    )
+    _spec_argument(expand)
+    _depth_option(expand)
     expand.add_argument(
         "--counts",
         action="store_true",
         help="print the count of each symbol as JSON instead of the word",
     )
     _add_budget(expand)
+    expand.set_defaults(run=_expand)
 
+
+def _expand(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    spec = pipeline.load(arguments.spec)
+    n = spec.iterations if arguments.n is None else arguments.n
+    if arguments.counts:
+        print(json.dumps(pipeline.counts(spec, n, arguments.max_symbols)))
+    else:
+        word = pipeline.expand(spec, n, arguments.max_symbols)
+        text = word.decode("ascii") if isinstance(word, bytes) else word.text()
+        sys.stdout.write(text + "\n")
+    return 0
+
+
+def _render_command(commands: Commands) -> None:
     render = commands.add_parser(
         "render",
         help="draw a spec as SVG and PNG",
         description="Draw iteration N of a spec into DIR/NAME/NAME-nN.svg and .png and print "
         "the paths written.",
     )
-    render.add_argument("spec", metavar="SPEC", help="a spec file")
-    render.add_argument(
-        "-n", type=_natural, default=None, help="iterations (default: the spec's iterations)"
-    )
+    _spec_argument(render)
+    _depth_option(render)
     render.add_argument(
         "-o", "--out", default="outputs", metavar="DIR", help="output folder (default: outputs/)"
     )
@@ -82,7 +191,29 @@ def _parser() -> argparse.ArgumentParser:
     )
     _add_budget(render)
     _add_memory(render)
+    render.set_defaults(run=_render)
 
+
+def _render(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    spec = pipeline.load(arguments.spec)
+    result = pipeline.render(
+        spec,
+        arguments.n,
+        Path(arguments.out),
+        arguments.format,
+        arguments.max_symbols,
+        arguments.max_memory,
+    )
+    for path in result.paths:
+        print(path)
+    if result.note:
+        print(f"note: {result.note}", file=sys.stderr)
+    return 0
+
+
+def _measure_command(commands: Commands) -> None:
     measure = commands.add_parser(
         "measure",
         help="measure length growth, dimensions, closure and area",
@@ -91,7 +222,7 @@ def _parser() -> argparse.ArgumentParser:
         "measured and predicted, the bounds, and the area of closed curves. Words over "
         "16,777,216 symbols are followed in pieces in bounded memory (rows marked *).",
     )
-    measure.add_argument("spec", metavar="SPEC", help="a spec file")
+    _spec_argument(measure)
     measure.add_argument(
         "--max-n",
         type=_natural,
@@ -104,23 +235,58 @@ def _parser() -> argparse.ArgumentParser:
     )
     measure.add_argument("--json", action="store_true", help="print the rows as JSON")
     _add_budget(measure)
+    measure.set_defaults(run=_measure)
 
+
+def _measure(arguments: argparse.Namespace) -> int:
+    from . import measure, pipeline
+
+    spec = pipeline.load(arguments.spec)
+    progress = _WordProgress(sys.stderr)
+    rows = pipeline.measure_spec(
+        spec, arguments.max_n, arguments.dimension, arguments.max_symbols, progress
+    )
+    progress.close()
+    if arguments.json:
+        print(json.dumps([row.as_json() for row in rows], indent=2, allow_nan=False))
+        return 0
+    table, right = measure.table(rows, arguments.dimension)
+    _print_table(table, right=right)
+    for note in pipeline.measure_notes(spec, rows, arguments.max_n):
+        print(note, file=sys.stderr)
+    return 0
+
+
+def _verify_command(commands: Commands) -> None:
     verify = commands.add_parser(
         "verify",
         help="check that specs meet their expect blocks",
         description="Measure every stated expectation of each spec and print one line per "
         "check: spec, check, expected, measured, ok or FAIL. Exit 1 if any check fails.",
     )
-    verify.add_argument(
-        "paths",
-        nargs="*",
-        default=["specs"],
-        metavar="PATH",
-        help="spec files or folders of them (default: specs/)",
-    )
+    _paths_argument(verify)
     _add_budget(verify)
     _add_memory(verify)
+    verify.set_defaults(run=_verify)
 
+
+def _verify(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    checks, validation = pipeline.verify_paths(
+        arguments.paths, arguments.max_symbols, arguments.max_memory
+    )
+    for problem in validation.problems:
+        print(problem)
+    table = [["spec", "check", "expected", "measured", ""]]
+    table += [[c.spec, c.check, c.expected, c.measured, "ok" if c.ok else "FAIL"] for c in checks]
+    _print_table(table, right=())
+    failed = sum(not c.ok for c in checks)
+    print(f"{len(checks) - failed} passed, {failed} failed")
+    return 1 if failed or not validation.ok else 0
+
+
+def _import_command(commands: Commands) -> None:
     importer = commands.add_parser(
         "import",
         help="turn another program's L-system files into specs",
@@ -148,7 +314,22 @@ def _parser() -> argparse.ArgumentParser:
         metavar="NAME",
         help="import only these entries (names in any case)",
     )
+    importer.set_defaults(run=_import)
 
+
+def _import(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    results = pipeline.import_fractint(arguments.file, arguments.out, arguments.only)
+    written = [r for r in results if r.path is not None]
+    for result in results:
+        if result.error:
+            print(f"{arguments.file}:{result.line}: {result.entry}: {result.error}")
+    print(f"wrote {len(written)} of {len(results)} entries to {arguments.out}/")
+    return 0 if len(written) == len(results) else 1
+
+
+def _gallery_command(commands: Commands) -> None:
     gallery = commands.add_parser(
         "gallery",
         help="render every spec into a gallery (the regression baseline)",
@@ -157,13 +338,7 @@ def _parser() -> argparse.ArgumentParser:
         "an index.html. DIR is replaced as a whole when the new gallery is complete. With "
         "--check, render afresh into a temporary folder and compare with DIR instead.",
     )
-    gallery.add_argument(
-        "paths",
-        nargs="*",
-        default=["specs"],
-        metavar="SPECS",
-        help="spec files or folders of them (default: specs/)",
-    )
+    _paths_argument(gallery, "SPECS")
     gallery.add_argument(
         "-o",
         "--out",
@@ -191,7 +366,53 @@ def _parser() -> argparse.ArgumentParser:
         help="accept a fresh rendering as the new baseline even where specs failed "
         "(without it, a build with failures keeps the previous gallery)",
     )
-    return parser
+    gallery.set_defaults(run=_gallery)
+
+
+def _gallery(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    progress = _Progress(sys.stderr)
+    if arguments.check:
+        report = pipeline.check_gallery(
+            arguments.paths, arguments.out, arguments.jobs, progress, arguments.max_memory
+        )
+        progress.close()
+        for change in report.changes:
+            print(f"{change.kind}: {change.name}: {change.detail}")
+        if report.ok:
+            print(f"ok: {report.compared} specs match {arguments.out}")
+            return 0
+        print(
+            f"{len(report.changes)} spec(s) differ from {arguments.out}; before | after | "
+            f"difference in {report.diff_dir}/; accept with 'lsyspipe gallery --update'"
+        )
+        return 1
+    result = pipeline.build_gallery(
+        arguments.paths,
+        arguments.out,
+        arguments.jobs,
+        progress,
+        replace_failed=arguments.update,
+        max_memory=arguments.max_memory,
+    )
+    progress.close()
+    for entry in result.failed:
+        print(f"failed: {entry.name}: {entry.error}")
+    if not result.replaced:
+        print(
+            f"{len(result.failed)} of {len(result.entries)} specs failed: the gallery in "
+            f"{result.out_dir} is kept as it was; accept one with failures with --update"
+        )
+        return 1
+    print(
+        f"{len(result.entries) - len(result.failed)} of {len(result.entries)} specs in "
+        f"{result.out_dir / 'index.html'}"
+    )
+    return 1 if result.failed else 0
+
+
+# --- the shared options' types and the budgets ----------------------------------------------
 
 
 def _add_memory(parser: argparse.ArgumentParser) -> None:
@@ -246,227 +467,6 @@ def _formats(text: str) -> list[str]:
     return formats
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    arguments = _parser().parse_args(argv)
-    from .errors import LsysError  # after parsing: --help never loads numpy
-
-    try:
-        code: int = globals()[f"_{arguments.command}"](arguments)
-    except LsysError as error:
-        print(f"error: {error}", file=sys.stderr)
-        return 1
-    except BrokenPipeError:  # `lsyspipe expand ... | head`
-        _quiet_stdout()
-        return 0
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
-    except Exception as error:  # a bug: one line, reported as one, never hidden
-        if os.environ.get("LSYSPIPE_DEBUG") == "1":
-            traceback.print_exc()
-        message = " ".join(str(error).split())[:300]
-        print(
-            f"internal error: {type(error).__name__}: {message} (lsyspipe {__version__}, please "
-            "report; rerun with LSYSPIPE_DEBUG=1 for the traceback)",
-            file=sys.stderr,
-        )
-        return 3
-    return code
-
-
-def _quiet_stdout() -> None:
-    """After a closed pipe: send what is left of stdout nowhere, so that Python's flush at
-    exit does not fail a second time."""
-    devnull = os.open(os.devnull, os.O_WRONLY)
-    os.dup2(devnull, sys.stdout.fileno())
-    os.close(devnull)
-
-
-def _validate(arguments: argparse.Namespace) -> int:
-    from . import pipeline
-
-    result = pipeline.validate(arguments.paths)
-    for problem in result.problems:
-        print(problem)
-    if result.files == 0:
-        print(f"no spec files in {', '.join(arguments.paths)}", file=sys.stderr)
-        return 1
-    if not result.ok:
-        print(
-            f"{len(result.problems)} error(s) in {len(result.failed_files)} of {result.files} specs"
-        )
-        return 1
-    print(f"ok: {len(result.specs)} specs")
-    return 0
-
-
-def _expand(arguments: argparse.Namespace) -> int:
-    from . import pipeline
-
-    spec = pipeline.load(arguments.spec)
-    n = spec.iterations if arguments.n is None else arguments.n
-    if arguments.counts:
-        print(json.dumps(pipeline.counts(spec, n, arguments.max_symbols)))
-    else:
-        word = pipeline.expand(spec, n, arguments.max_symbols)
-        text = word.decode("ascii") if isinstance(word, bytes) else word.text()
-        sys.stdout.write(text + "\n")
-    return 0
-
-
-def _render(arguments: argparse.Namespace) -> int:
-    from . import pipeline
-
-    spec = pipeline.load(arguments.spec)
-    result = pipeline.render(
-        spec,
-        arguments.n,
-        Path(arguments.out),
-        arguments.format,
-        arguments.max_symbols,
-        arguments.max_memory,
-    )
-    for path in result.paths:
-        print(path)
-    if result.note:
-        print(f"note: {result.note}", file=sys.stderr)
-    return 0
-
-
-def _measure(arguments: argparse.Namespace) -> int:
-    from . import measure, pipeline, predict
-
-    spec = pipeline.load(arguments.spec)
-    progress = _WordProgress(sys.stderr)
-    rows = pipeline.measure_spec(
-        spec, arguments.max_n, arguments.dimension, arguments.max_symbols, progress
-    )
-    progress.close()
-    if arguments.json:
-        print(json.dumps([row.as_json() for row in rows], indent=2, allow_nan=False))
-        return 0
-    header = ["n", "symbols", "segments", "predicted", "length", "predicted"]
-    header += ["L(n+1)/L(n)", "predicted", "bounds"]
-    if any(row.area is not None for row in rows):
-        header += ["area", "area/area(0)"]
-    if arguments.dimension:
-        header += ["box dim", "divider dim"]
-    table = [header]
-    for row in rows:
-        cells = [
-            f"{row.n}{'*' if row.streamed else ''}",
-            f"{row.symbols:,}",
-            f"{row.segments:,}",
-            "-" if row.predicted_segments is None else f"{row.predicted_segments:,}",
-            f"{row.length:.10g}",
-            _maybe(row.predicted_length, ".10g"),
-            _maybe(row.length_ratio, ".10g"),
-            row.predicted_length_ratio_exact or "-",
-            _bounds(row.bounds),
-        ]
-        if "area" in header:
-            cells += [_maybe(row.area, ".6g"), _maybe(row.area_ratio, ".6f")]
-        if arguments.dimension:
-            for fit in (row.box_dimension, row.divider_dimension):
-                cells.append("-" if fit is None else f"{fit.value:.4f}")
-        table.append(cells)
-    _print_table(table, right=[i for i in range(len(header)) if header[i] != "bounds"])
-    if any(row.streamed for row in rows):
-        print(
-            "* followed in pieces, never held whole (no dimensions at that depth)",
-            file=sys.stderr,
-        )
-    if not rows[-1].segments:
-        print(f"note: {spec.name} draws nothing", file=sys.stderr)
-    notes = (predict.predictions(spec).reason, measure.fixed_point_note(spec, arguments.max_n))
-    for reason in notes:
-        if reason:
-            print(f"note: {reason}", file=sys.stderr)
-    return 0
-
-
-def _import(arguments: argparse.Namespace) -> int:
-    from . import pipeline
-
-    results = pipeline.import_fractint(arguments.file, arguments.out, arguments.only)
-    written = [r for r in results if r.path is not None]
-    for result in results:
-        if result.error:
-            print(f"{arguments.file}:{result.line}: {result.entry}: {result.error}")
-    print(f"wrote {len(written)} of {len(results)} entries to {arguments.out}/")
-    return 0 if len(written) == len(results) else 1
-
-
-def _bounds(bounds: Any) -> str:
-    """``[xmin, xmax] x [ymin, ymax]``, float noise far below the drawing's size shown as 0."""
-    if bounds is None:
-        return "-"
-    values = [bounds.xmin, bounds.xmax, bounds.ymin, bounds.ymax]
-    noise = 1e-12 * max(abs(v) for v in values)
-    a, b, c, d = (0.0 if abs(v) <= noise else v for v in values)
-    return f"[{a:.4g}, {b:.4g}] x [{c:.4g}, {d:.4g}]"
-
-
-def _verify(arguments: argparse.Namespace) -> int:
-    from . import pipeline
-
-    checks, validation = pipeline.verify_paths(
-        arguments.paths, arguments.max_symbols, arguments.max_memory
-    )
-    for problem in validation.problems:
-        print(problem)
-    table = [["spec", "check", "expected", "measured", ""]]
-    table += [[c.spec, c.check, c.expected, c.measured, "ok" if c.ok else "FAIL"] for c in checks]
-    _print_table(table, right=())
-    failed = sum(not c.ok for c in checks)
-    print(f"{len(checks) - failed} passed, {failed} failed")
-    return 1 if failed or not validation.ok else 0
-
-
-def _gallery(arguments: argparse.Namespace) -> int:
-    from . import gallery, regress
-
-    progress = _Progress(sys.stderr)
-    if arguments.check:
-        report = regress.check(
-            arguments.paths, arguments.out, arguments.jobs, progress, arguments.max_memory
-        )
-        progress.close()
-        for change in report.changes:
-            print(f"{change.kind}: {change.name}: {change.detail}")
-        if report.ok:
-            print(f"ok: {report.compared} specs match {arguments.out}")
-            return 0
-        print(
-            f"{len(report.changes)} spec(s) differ from {arguments.out}; before | after | "
-            f"difference in {Path(arguments.out) / regress.DIFF_FOLDER}/; accept with "
-            "'lsyspipe gallery --update'"
-        )
-        return 1
-    result = gallery.build(
-        arguments.paths,
-        arguments.out,
-        arguments.jobs,
-        progress,
-        replace_failed=arguments.update,
-        max_memory=arguments.max_memory,
-    )
-    progress.close()
-    for entry in result.failed:
-        print(f"failed: {entry.name}: {entry.error}")
-    if not result.replaced:
-        print(
-            f"{len(result.failed)} of {len(result.entries)} specs failed: the gallery in "
-            f"{result.out_dir} is kept as it was; accept one with failures with --update"
-        )
-        return 1
-    print(
-        f"{len(result.entries) - len(result.failed)} of {len(result.entries)} specs in "
-        f"{result.out_dir / 'index.html'}"
-    )
-    return 1 if result.failed else 0
-
-
 class _Bar:
     """A progress bar redrawn in place on a terminal line; ``close`` ends the line."""
 
@@ -506,10 +506,6 @@ class _WordProgress(_Bar):
     def __call__(self, n: int, done: int, total: int) -> None:
         if self.tty:
             self.show(f"n = {n}: {{bar}} {done:,} of {total:,} symbols", done, total)
-
-
-def _maybe(value: float | None, form: str) -> str:
-    return "-" if value is None else format(value, form)
 
 
 def _print_table(rows: list[list[str]], right: Sequence[int] | None = None) -> None:

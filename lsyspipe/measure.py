@@ -37,6 +37,7 @@ __all__ = [
     "is_closed",
     "measure",
     "measure_drawings",
+    "table",
 ]
 
 #: A curve is closed when its end is within this fraction of its size from its start.
@@ -513,3 +514,50 @@ def _divider_walk(path: np.ndarray, ruler: float) -> float:
         here = a + t * d
         i = found - 1
         steps += 1
+
+
+def table(rows: Sequence[Row], dimension: bool = False) -> tuple[list[list[str]], list[int]]:
+    """The rows as a text table: a header and a line of cells per row (with the areas
+    where any row has one, the dimensions with ``dimension``), and which columns hold
+    numbers (to be right-aligned)."""
+    header = ["n", "symbols", "segments", "predicted", "length", "predicted"]
+    header += ["L(n+1)/L(n)", "predicted", "bounds"]
+    areas = any(row.area is not None for row in rows)
+    if areas:
+        header += ["area", "area/area(0)"]
+    if dimension:
+        header += ["box dim", "divider dim"]
+    lines = [header]
+    for row in rows:
+        cells = [
+            f"{row.n}{'*' if row.streamed else ''}",
+            f"{row.symbols:,}",
+            f"{row.segments:,}",
+            "-" if row.predicted_segments is None else f"{row.predicted_segments:,}",
+            f"{row.length:.10g}",
+            _maybe(row.predicted_length, ".10g"),
+            _maybe(row.length_ratio, ".10g"),
+            row.predicted_length_ratio_exact or "-",
+            _shown_bounds(row.bounds),
+        ]
+        if areas:
+            cells += [_maybe(row.area, ".6g"), _maybe(row.area_ratio, ".6f")]
+        if dimension:
+            for fit in (row.box_dimension, row.divider_dimension):
+                cells.append("-" if fit is None else f"{fit.value:.4f}")
+        lines.append(cells)
+    return lines, [i for i, name in enumerate(header) if name != "bounds"]
+
+
+def _maybe(value: float | None, form: str) -> str:
+    return "-" if value is None else format(value, form)
+
+
+def _shown_bounds(bounds: Bounds | None) -> str:
+    """``[xmin, xmax] x [ymin, ymax]``, float noise far below the drawing's size shown as 0."""
+    if bounds is None:
+        return "-"
+    values = [bounds.xmin, bounds.xmax, bounds.ymin, bounds.ymax]
+    noise = 1e-12 * max(abs(v) for v in values)
+    a, b, c, d = (0.0 if abs(v) <= noise else v for v in values)
+    return f"[{a:.4g}, {b:.4g}] x [{c:.4g}, {d:.4g}]"

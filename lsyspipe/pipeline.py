@@ -12,7 +12,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import compose, fractint, growth, measure, rewrite, verify
+from . import compose, fractint, gallery, growth, measure, predict, regress, rewrite, verify
 from .errors import ExpansionLimitError, LsysError, Problem, SpecError
 from .geometry import Geometry
 from .render import svg_document, write_png, write_svg
@@ -23,11 +23,14 @@ __all__ = [
     "FORMATS",
     "Rendered",
     "Validation",
+    "build_gallery",
+    "check_gallery",
     "counts",
     "draw",
     "expand",
     "import_fractint",
     "load",
+    "measure_notes",
     "measure_spec",
     "render",
     "validate",
@@ -164,6 +167,47 @@ def measure_spec(
 ) -> list[measure.Row]:
     """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
     return measure.measure(spec, max_n, dimension, max_symbols, progress)
+
+
+def measure_notes(spec: Spec, rows: Sequence[measure.Row], max_n: int | None = None) -> list[str]:
+    """What a reader of :func:`measure_spec`'s rows should know, one line each: rows
+    followed in pieces, a drawing of nothing, why a figure is not predicted, a fixed point."""
+    notes = []
+    if any(row.streamed for row in rows):
+        notes.append("* followed in pieces, never held whole (no dimensions at that depth)")
+    if not rows[-1].segments:
+        notes.append(f"note: {spec.name} draws nothing")
+    for reason in (predict.predictions(spec).reason, measure.fixed_point_note(spec, max_n)):
+        if reason:
+            notes.append(f"note: {reason}")
+    return notes
+
+
+def build_gallery(
+    paths: Iterable[str | Path] = (DEFAULT_SPECS,),
+    out_dir: str | Path = "outputs",
+    jobs: int | None = None,
+    progress: gallery.Progress | None = None,
+    replace_failed: bool = False,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+) -> gallery.GalleryResult:
+    """Render every spec found in ``paths`` into the gallery ``out_dir`` (see
+    :func:`lsyspipe.gallery.build`)."""
+    return gallery.build(
+        paths, out_dir, jobs, progress, replace_failed=replace_failed, max_memory=max_memory
+    )
+
+
+def check_gallery(
+    paths: Iterable[str | Path] = (DEFAULT_SPECS,),
+    baseline: str | Path = "outputs",
+    jobs: int | None = None,
+    progress: gallery.Progress | None = None,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+) -> regress.CheckReport:
+    """Render afresh and compare with the gallery ``baseline`` (see
+    :func:`lsyspipe.regress.check`)."""
+    return regress.check(paths, baseline, jobs, progress, max_memory)
 
 
 def import_fractint(

@@ -52,6 +52,11 @@ class CheckReport:
     def ok(self) -> bool:
         return not self.changes
 
+    @property
+    def diff_dir(self) -> Path:
+        """Where the pictures of the changes (before | after | difference) are."""
+        return self.baseline / DIFF_FOLDER
+
 
 def check(
     paths: Iterable[str | Path] = ("specs",),

@@ -75,98 +75,123 @@ def _follow(
     heading: float,
     origin: tuple[float, float],
 ) -> Geometry:
-    angle = spec.angle.value
-    factor = spec.style.width_factor
-    state = _State(origin[0], origin[1], heading, step)
-    stack: list[_State] = []
-    vertices = [origin]
-    draws: list[int] = []
-    widths: list[float] = []
-    colors: list[int] = []
-    leaves: list[tuple[float, float]] = []
-    polygons: list[Polygon] = []
-    open_polygons: list[tuple[int, list[tuple[float, float]]]] = []
+    pen = _Pen(spec, step, heading, origin)
     i = 0
     while i < len(symbols):
         arg = args[i][0] if args[i] else None
         for action in actions.get(symbols[i], ()):
-            kind = action.kind
-            value = action.value.value if action.value is not None else None
-            given = value if arg is None else arg  # a module's argument overrides
-            if kind in ("draw", "move"):
-                length = state.step * (1.0 if arg is None else arg)
-                rad = math.radians(state.heading)
-                x = state.x + length * math.cos(rad)
-                y = state.y + length * math.sin(rad)
-                if kind == "draw":
-                    if vertices[-1] != (state.x, state.y):
-                        vertices.append((state.x, state.y))
-                    vertices.append((x, y))
-                    draws.append(len(vertices) - 1)
-                    widths.append(state.width)
-                    colors.append(state.color)
-                state = replace(state, x=x, y=y)
-            elif kind in ("left", "right", "turn", "reverse"):
-                default = {"left": angle, "right": angle, "reverse": 180.0}.get(kind, value)
-                degrees = default if arg is None else arg
-                sign = -1.0 if kind == "right" else 1.0
-                if state.swapped and kind != "reverse":
-                    sign = -sign
-                state = replace(state, heading=state.heading + sign * (degrees or 0.0))
-            elif kind == "push":
-                stack.append(state)
-            elif kind == "pop":
-                if not stack:
-                    raise InterpretError(
-                        f"{symbols[i]!r} at position {i + 1} of the word pops an empty stack"
-                    )
-                state = stack.pop()
-            elif kind == "leaf":
-                leaves.append((state.x, state.y))
-            elif kind == "swap_turns":
-                state = replace(state, swapped=not state.swapped)
-            elif kind == "width":
-                state = replace(state, width=state.width * factor if given is None else given)
-            elif kind == "next_color":
-                state = replace(state, color=state.color + 1 if arg is None else int(arg))
-            elif kind == "begin_polygon":
-                open_polygons.append((state.color, []))
-            elif kind == "vertex" and open_polygons:
-                open_polygons[-1][1].append((state.x, state.y))
-            elif kind == "end_polygon" and open_polygons:
-                color, points = open_polygons.pop()
-                if len(points) >= 3:
-                    polygons.append(Polygon(np.asarray(points, dtype=np.float64), color))
-            elif kind == "cut":
+            if action.kind == "cut":
                 i = _end_of_branch(symbols, actions, i)
                 break
-            elif given is None:  # the schema gives every other action its number
-                continue
-            elif kind == "scale_width":
-                state = replace(state, width=state.width * given)
-            elif kind == "scale_step":
-                state = replace(state, step=state.step * given)
-            elif kind == "color":
-                state = replace(state, color=int(given))
-            elif kind == "color_shift":
-                state = replace(state, color=state.color + int(given))
+            if action.kind == "pop" and not pen.stack:
+                raise InterpretError(
+                    f"{symbols[i]!r} at position {i + 1} of the word pops an empty stack"
+                )
+            pen.act(action.kind, action.value.value if action.value is not None else None, arg)
         i += 1
-    if stack:
-        raise InterpretError(f"{len(stack)} '[' of the word are never closed")
-    if any(abs(c) > MAX_COLOR for c in colors):
+    if pen.stack:
+        raise InterpretError(f"{len(pen.stack)} '[' of the word are never closed")
+    if any(abs(c) > MAX_COLOR for c in pen.colors):
         raise InterpretError(f"{spec.name}: a colour index beyond {MAX_COLOR:,}")
-    return Geometry(
-        np.asarray(vertices, dtype=np.float64).reshape(-1, 2),
-        np.asarray(draws, dtype=np.int64),
-        np.asarray(leaves, dtype=np.float64).reshape(-1, 2),
-        origin,
-        (state.x, state.y),
-        heading,
-        state.heading,
-        None if all(w == 1.0 for w in widths) else np.asarray(widths),
-        None if not any(colors) else np.asarray(colors, dtype=np.int64),
-        tuple(polygons),
-    )
+    return pen.geometry(origin, heading)
+
+
+class _Pen:
+    """The pen as it follows a word: where it stands, its stack, and what it has drawn."""
+
+    def __init__(self, spec: Spec, step: float, heading: float, origin: tuple[float, float]):
+        self.angle = spec.angle.value
+        self.factor = spec.style.width_factor
+        self.state = _State(origin[0], origin[1], heading, step)
+        self.stack: list[_State] = []
+        self.vertices = [origin]
+        self.draws: list[int] = []
+        self.widths: list[float] = []
+        self.colors: list[int] = []
+        self.leaves: list[tuple[float, float]] = []
+        self.polygons: list[Polygon] = []
+        self.open_polygons: list[tuple[int, list[tuple[float, float]]]] = []
+
+    def act(self, kind: str, value: float | None, arg: float | None) -> None:
+        """Do one primitive; a module's argument ``arg`` overrides its ``value``."""
+        state = self.state
+        if kind in ("draw", "move"):
+            self.move(kind == "draw", arg)
+        elif kind in ("left", "right", "turn", "reverse"):
+            default = {"left": self.angle, "right": self.angle, "reverse": 180.0}.get(kind, value)
+            degrees = default if arg is None else arg
+            sign = -1.0 if kind == "right" else 1.0
+            if state.swapped and kind != "reverse":
+                sign = -sign
+            self.state = replace(state, heading=state.heading + sign * (degrees or 0.0))
+        elif kind == "push":
+            self.stack.append(state)
+        elif kind == "pop":
+            self.state = self.stack.pop()
+        elif kind == "leaf":
+            self.leaves.append((state.x, state.y))
+        else:
+            self.style(kind, value if arg is None else arg, arg)
+
+    def move(self, draws: bool, arg: float | None) -> None:
+        """A step forward (times the module's argument), drawn or not."""
+        state = self.state
+        length = state.step * (1.0 if arg is None else arg)
+        rad = math.radians(state.heading)
+        x = state.x + length * math.cos(rad)
+        y = state.y + length * math.sin(rad)
+        if draws:
+            if self.vertices[-1] != (state.x, state.y):
+                self.vertices.append((state.x, state.y))
+            self.vertices.append((x, y))
+            self.draws.append(len(self.vertices) - 1)
+            self.widths.append(state.width)
+            self.colors.append(state.color)
+        self.state = replace(state, x=x, y=y)
+
+    def style(self, kind: str, given: float | None, arg: float | None) -> None:
+        """A style action: width, colour, polygons, the step, swapped turns."""
+        state = self.state
+        if kind == "swap_turns":
+            self.state = replace(state, swapped=not state.swapped)
+        elif kind == "width":
+            width = state.width * self.factor if given is None else given
+            self.state = replace(state, width=width)
+        elif kind == "next_color":
+            self.state = replace(state, color=state.color + 1 if arg is None else int(arg))
+        elif kind == "begin_polygon":
+            self.open_polygons.append((state.color, []))
+        elif kind == "vertex" and self.open_polygons:
+            self.open_polygons[-1][1].append((state.x, state.y))
+        elif kind == "end_polygon" and self.open_polygons:
+            color, points = self.open_polygons.pop()
+            if len(points) >= 3:
+                self.polygons.append(Polygon(np.asarray(points, dtype=np.float64), color))
+        elif given is None:  # the schema gives every other action its number
+            return
+        elif kind == "scale_width":
+            self.state = replace(state, width=state.width * given)
+        elif kind == "scale_step":
+            self.state = replace(state, step=state.step * given)
+        elif kind == "color":
+            self.state = replace(state, color=int(given))
+        elif kind == "color_shift":
+            self.state = replace(state, color=state.color + int(given))
+
+    def geometry(self, origin: tuple[float, float], heading: float) -> Geometry:
+        """What the pen drew, as a :class:`~lsyspipe.geometry.Geometry`."""
+        return Geometry(
+            np.asarray(self.vertices, dtype=np.float64).reshape(-1, 2),
+            np.asarray(self.draws, dtype=np.int64),
+            np.asarray(self.leaves, dtype=np.float64).reshape(-1, 2),
+            origin,
+            (self.state.x, self.state.y),
+            heading,
+            self.state.heading,
+            None if all(w == 1.0 for w in self.widths) else np.asarray(self.widths),
+            None if not any(self.colors) else np.asarray(self.colors, dtype=np.int64),
+            tuple(self.polygons),
+        )
 
 
 def _end_of_branch(symbols: str, actions: Mapping[str, tuple[Action, ...]], i: int) -> int:

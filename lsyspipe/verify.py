@@ -8,13 +8,13 @@ geometry), the spec's own tolerance for box counting, an extrapolated limit for 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
 from . import compose, measure, predict, rewrite, turtle
-from .numbers import Number
-from .spec import Spec
+from .numbers import Expression, Number
+from .spec import BoxDimension, Spec
 
 __all__ = ["SEGMENT_DEPTHS", "Check", "verify", "verify_all"]
 
@@ -49,66 +49,80 @@ def verify(
 ) -> list[Check]:
     """One :class:`Check` per stated expectation of ``spec``, in the order of the format."""
     expect = spec.expect
-    checks: list[Check] = []
-
-    def add(name: str, expected: str, measured: str, ok: bool) -> None:
-        checks.append(Check(spec.name, name, expected, measured, ok))
-
+    found: list[tuple[str, tuple[str, str, bool]]] = []
     if expect.length_ratio is not None:
-        add("length_ratio", *_length_ratio(spec, expect.length_ratio, max_symbols))
+        found.append(("length_ratio", _length_ratio(spec, expect.length_ratio, max_symbols)))
     if expect.segments is not None:
-        wrong = []
-        for n in SEGMENT_DEPTHS:
-            count = expect.segments.evaluate(n=n)
-            drawn = turtle.segments_in(spec, rewrite.expand(spec, n, max_symbols))
-            if count != drawn:
-                wrong.append(f"n={n}: {drawn} (stated {_show(count)})")
-        depths = f"n={SEGMENT_DEPTHS.start}..{SEGMENT_DEPTHS.stop - 1}"
-        add("segments", expect.segments.text, "; ".join(wrong) or f"equal at {depths}", not wrong)
+        found.append(("segments", _segments(spec, expect.segments, max_symbols)))
     if expect.segments_at:
-        stated = dict(sorted(expect.segments_at.items()))
-        words = list(rewrite.iterate(spec, max(stated), max_symbols))
-        wrong = [
-            f"n={n}: {drawn} (stated {count})"
-            for n, count in stated.items()
-            if (drawn := turtle.segments_in(spec, words[n])) != count
-        ]
-        shown = ", ".join(f"{count} at n={n}" for n, count in stated.items())
-        add("segments", shown, "; ".join(wrong) or "equal", not wrong)
+        found.append(("segments", _segments_at(spec, expect.segments_at, max_symbols)))
     if expect.similarity_dimension is not None:
-        found = predict.similarity_dimension(spec)
-        dimension = expect.similarity_dimension
-        if found.value is None:
-            add(
-                "similarity_dimension", _number(dimension), f"does not apply: {found.reason}", False
-            )
-        else:
-            ok = math.isclose(found.value, dimension.value, rel_tol=RELATIVE)
-            add("similarity_dimension", _number(dimension), f"{found.value:.10g}", ok)
+        found.append(("similarity_dimension", _similarity(spec, expect.similarity_dimension)))
     if expect.box_dimension is not None:
-        box = expect.box_dimension
-        depth = spec.iterations if box.iterations is None else box.iterations
-        geometry = compose.drawing(spec, depth, max_symbols, max_memory)[1]
-        fit = measure.box_dimension(geometry, largest=box.largest_box)
-        expected = f"{_number(box.value)} ± {box.tolerance:g}"
-        if fit is None:
-            add("box_dimension", expected, f"too few box sizes at n={depth}", False)
-        else:
-            ok = abs(fit.value - box.value.value) <= box.tolerance
-            shown = f"{fit.value:.4f} at n={depth} (r²={fit.r_squared:.4f}, {fit.scales} sizes)"
-            add("box_dimension", expected, shown, ok)
+        box = _box(spec, expect.box_dimension, max_symbols, max_memory)
+        found.append(("box_dimension", box))
     if expect.closed is not None:
-        geometry = compose.drawing(spec, spec.iterations, max_symbols, max_memory)[1]
-        closed = measure.is_closed(geometry)
-        add(
-            "closed",
-            str(expect.closed).lower(),
-            f"{str(closed).lower()} at n={spec.iterations}",
-            closed == expect.closed,
-        )
+        found.append(("closed", _closed(spec, expect.closed, max_symbols, max_memory)))
     if expect.area_ratio is not None:
-        add("area_ratio", *_area_ratio(spec, expect.area_ratio, max_symbols, max_memory))
-    return checks
+        area = _area_ratio(spec, expect.area_ratio, max_symbols, max_memory)
+        found.append(("area_ratio", area))
+    return [Check(spec.name, name, *result) for name, result in found]
+
+
+def _segments(spec: Spec, stated: Expression, max_symbols: int) -> tuple[str, str, bool]:
+    """The stated count against the drawn one, exactly, at n = 0..6."""
+    wrong = []
+    for n in SEGMENT_DEPTHS:
+        count = stated.evaluate(n=n)
+        drawn = turtle.segments_in(spec, rewrite.expand(spec, n, max_symbols))
+        if count != drawn:
+            wrong.append(f"n={n}: {drawn} (stated {_show(count)})")
+    depths = f"n={SEGMENT_DEPTHS.start}..{SEGMENT_DEPTHS.stop - 1}"
+    return stated.text, "; ".join(wrong) or f"equal at {depths}", not wrong
+
+
+def _segments_at(
+    spec: Spec, stated_at: Mapping[int, int], max_symbols: int
+) -> tuple[str, str, bool]:
+    """The counts stated at given depths against the drawn ones."""
+    stated = dict(sorted(stated_at.items()))
+    words = list(rewrite.iterate(spec, max(stated), max_symbols))
+    wrong = [
+        f"n={n}: {drawn} (stated {count})"
+        for n, count in stated.items()
+        if (drawn := turtle.segments_in(spec, words[n])) != count
+    ]
+    shown = ", ".join(f"{count} at n={n}" for n, count in stated.items())
+    return shown, "; ".join(wrong) or "equal", not wrong
+
+
+def _similarity(spec: Spec, stated: Number) -> tuple[str, str, bool]:
+    """The stated similarity dimension against log N / log(1/scale), where that applies."""
+    found = predict.similarity_dimension(spec)
+    if found.value is None:
+        return _number(stated), f"does not apply: {found.reason}", False
+    ok = math.isclose(found.value, stated.value, rel_tol=RELATIVE)
+    return _number(stated), f"{found.value:.10g}", ok
+
+
+def _box(spec: Spec, box: BoxDimension, max_symbols: int, max_memory: int) -> tuple[str, str, bool]:
+    """The stated box-counting dimension against the fit, within the stated tolerance."""
+    depth = spec.iterations if box.iterations is None else box.iterations
+    geometry = compose.drawing(spec, depth, max_symbols, max_memory)[1]
+    fit = measure.box_dimension(geometry, largest=box.largest_box)
+    expected = f"{_number(box.value)} ± {box.tolerance:g}"
+    if fit is None:
+        return expected, f"too few box sizes at n={depth}", False
+    ok = abs(fit.value - box.value.value) <= box.tolerance
+    shown = f"{fit.value:.4f} at n={depth} (r²={fit.r_squared:.4f}, {fit.scales} sizes)"
+    return expected, shown, ok
+
+
+def _closed(spec: Spec, stated: bool, max_symbols: int, max_memory: int) -> tuple[str, str, bool]:
+    """Whether the drawing at the spec's iterations ends where it began, as stated."""
+    geometry = compose.drawing(spec, spec.iterations, max_symbols, max_memory)[1]
+    closed = measure.is_closed(geometry)
+    return str(stated).lower(), f"{str(closed).lower()} at n={spec.iterations}", closed == stated
 
 
 def _length_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, str, bool]:

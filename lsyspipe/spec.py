@@ -458,7 +458,7 @@ def _schema_problems(document: _Document) -> list[Problem]:
         elif error.validator == "exclusiveMinimum":
             message = f"{error.instance} must be greater than {error.validator_value}"
             problems.append(document.problem(path, message))
-        elif error.validator == "pattern":
+        elif error.validator == "pattern" and _is_colour(path):
             problems.append(
                 document.problem(
                     path, f"{error.instance!r} is not a colour: write it as #rgb or #rrggbb"
@@ -467,6 +467,13 @@ def _schema_problems(document: _Document) -> list[Problem]:
         else:
             problems.append(document.problem(path, _shorten(error.message, error.instance)))
     return problems
+
+
+def _is_colour(path: Path_) -> bool:
+    """Whether the value at ``path`` is one of the style's colours."""
+    return path[:1] == ("render",) and (
+        path[-1:] in (("stroke",), ("background",), ("leaf_color",)) or "palette" in path
+    )
 
 
 def _shorten(message: str, instance: Any) -> str:
@@ -481,74 +488,56 @@ def _shorten(message: str, instance: Any) -> str:
 # --- pass 3: meaning, and the typed objects ------------------------------------------------
 
 
-class _Builder:
-    """Checks what the schema cannot and builds the :class:`Spec`, collecting every problem."""
+class _Checks:
+    """What every section of pass 3 shares: the document, whether the schema passed (so that
+    values have the types it promises and typed objects may be built), and the problems
+    found so far, one list for all sections."""
 
-    def __init__(self, document: _Document, stem: str | None, typed: bool) -> None:
-        # ``typed``: the data passed the schema, so values have the types it promises and the
-        # typed objects may be built; otherwise only the checks run.
-        self.typed = typed
+    def __init__(self, document: _Document, typed: bool, problems: list[Problem]) -> None:
         self.document = document
-        self.data: dict[str, Any] = document.data
-        self.stem = stem
-        self.problems: list[Problem] = []
+        self.typed = typed
+        self.problems = problems
 
     def fail(self, path: Path_, message: str, key: bool = False) -> None:
+        """Report ``message`` at the value (or, with ``key``, the key) at ``path``."""
         self.problems.append(self.document.problem(path, message, key))
 
-    def build(self) -> Spec | None:
-        data = self.data
-        name = data.get("name")
-        if isinstance(name, str) and self.stem is not None and name != self.stem:
-            self.fail(
-                ("name",), f"{name!r} differs from the file name {self.stem!r}: they must be equal"
-            )
-        parametric = _written_with_parameters(data)
-        axiom, axiom_word = self.axiom(data.get("axiom"), parametric)
-        ignore = self.ignore(data.get("ignore", ""))
-        found = self.rules(data.get("rules"), parametric)
-        numbers = {
-            key: self.number(data.get(key, default), (key,))
-            for key, default in (("angle", 90), ("heading", 0), ("step", 1), ("scale", 1))
-        }
-        for key in ("step", "scale"):
-            value = numbers[key]
-            if value is not None and value.value <= 0:
-                self.fail((key,), f"{value.text} must be greater than 0")
-        actions = self.actions(data.get("actions"))
-        style = self.style(data.get("render"))
-        expect = self.expectations(data.get("expect"))
-        if not self.typed or self.problems or not isinstance(name, str) or axiom is None:
+    def number(self, raw: Any, path: Path_) -> Number | None:
+        """A number or numeric expression, or None (the schema has reported a wrong type;
+        an expression that does not parse is reported here)."""
+        if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
+            return None  # the schema has said so
+        try:
+            return parse_number(raw)
+        except ExpressionError as error:
+            self.fail(path, str(error))
             return None
-        if found is None or ignore is None:
+
+    def word(self, raw: Any, path: Path_) -> str | None:
+        """The symbols of ``raw`` with white space removed, or None after a problem."""
+        if not isinstance(raw, str):
             return None
-        rules, productions = found
-        if (productions or parametric) and axiom_word is None:
-            axiom_word = ModuleWord(axiom, ((),) * len(axiom))
-        if actions is None or style is None or expect is None or None in numbers.values():
+        word = "".join(raw.split())
+        bad = sorted({c for c in word if not ("!" <= c <= "~")})
+        if bad:
+            shown = ", ".join(f"{c!r} ({unicodedata.name(c, f'U+{ord(c):04X}')})" for c in bad)
+            self.fail(path, f"symbols must be printable ASCII characters; found {shown}")
             return None
-        return Spec(
-            name=name,
-            title=data.get("title", ""),
-            description=data.get("description", ""),
-            axiom=axiom,
-            rules=_frozen_map(rules),
-            angle=numbers["angle"],  # type: ignore[arg-type]
-            heading=numbers["heading"],  # type: ignore[arg-type]
-            step=numbers["step"],  # type: ignore[arg-type]
-            scale=numbers["scale"],  # type: ignore[arg-type]
-            # JSON Schema's integers include 2.0: the values are made ints here.
-            iterations=int(data.get("iterations", 4)),
-            seed=int(data.get("seed", 0)),
-            actions=_frozen_map(actions),
-            style=style,
-            expect=expect,
-            source=self.document.file,
-            productions=tuple(productions),
-            ignore=ignore,
-            parametric=parametric,
-            axiom_word=axiom_word,
-        )
+        return word
+
+    def symbol(self, key: str, path: Path_, what: str) -> str | None:
+        """The one symbol a key names (white space aside), or None after a problem."""
+        symbol = "".join(key.split())
+        if len(symbol) == 1 and self.word(symbol, path) is not None:
+            return symbol
+        if len(symbol) != 1:
+            self.fail(path, f"{what} key must be a single symbol, not {key!r}", key=True)
+        return None
+
+
+class _RuleChecks(_Checks):
+    """The axiom, the rules and ``ignore``: symbols, successors, contexts and parameters,
+    and rules that would conflict."""
 
     def axiom(self, raw: Any, parametric: bool) -> tuple[str | None, ModuleWord | None]:
         """The axiom's symbols, and its modules with their values in a parametric spec."""
@@ -573,6 +562,7 @@ class _Builder:
         return symbols, ModuleWord(symbols, args)
 
     def ignore(self, raw: Any) -> str | None:
+        """The symbols context matching skips: printable, no brackets or parentheses."""
         if not isinstance(raw, str):
             return None
         symbols = self.word(raw, ("ignore",))
@@ -585,34 +575,6 @@ class _Builder:
             )
             return None
         return "".join(dict.fromkeys(symbols))
-
-    def word(self, raw: Any, path: Path_) -> str | None:
-        """The symbols of ``raw`` with white space removed, or None after a problem."""
-        if not isinstance(raw, str):
-            return None
-        word = "".join(raw.split())
-        bad = sorted({c for c in word if not ("!" <= c <= "~")})
-        if bad:
-            shown = ", ".join(f"{c!r} ({unicodedata.name(c, f'U+{ord(c):04X}')})" for c in bad)
-            self.fail(path, f"symbols must be printable ASCII characters; found {shown}")
-            return None
-        return word
-
-    def symbol(self, key: str, path: Path_, what: str) -> str | None:
-        symbol = "".join(key.split())
-        if len(symbol) == 1 and self.word(symbol, path) is not None:
-            return symbol
-        if len(symbol) != 1:
-            if "<" in symbol or ">" in symbol:
-                self.fail(
-                    path,
-                    f"context-sensitive rules ({symbol!r}) are not supported yet: "
-                    f"{what} key must be a single symbol",
-                    key=True,
-                )
-            else:
-                self.fail(path, f"{what} key must be a single symbol, not {key!r}", key=True)
-        return None
 
     def rules(self, raw: Any, parametric: bool) -> tuple[dict[str, Rule], list[Production]] | None:
         """The context-free rules and, where any rule has a context or the spec parameters,
@@ -668,6 +630,8 @@ class _Builder:
         return (rules, productions) if self.conflicts(productions) else None
 
     def predecessor(self, key: str, path: Path_, parametric: bool) -> Production | None:
+        """A rule's key as a production without successors: its symbol, its contexts,
+        parameters and condition."""
         compact = "".join(key.split())
         if not parametric and len(compact) > 1 and not set(compact) & set("<>"):
             self.fail(path, f"a rule's key must be a single symbol, not {key!r}", key=True)
@@ -737,16 +701,13 @@ class _Builder:
                     break
         return ok
 
-    def number(self, raw: Any, path: Path_) -> Number | None:
-        if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
-            return None  # the schema has said so
-        try:
-            return parse_number(raw)
-        except ExpressionError as error:
-            self.fail(path, str(error))
-            return None
+
+class _DrawingChecks(_Checks):
+    """``actions``, ``render`` and ``expect``: the actions' kinds and numbers, the style,
+    the expectations."""
 
     def actions(self, raw: Any) -> dict[str, tuple[Action, ...]] | None:
+        """The ``actions`` block: each symbol's program of actions."""
         if raw is None:
             return {}
         if not isinstance(raw, dict):
@@ -768,6 +729,7 @@ class _Builder:
         return actions if ok else None
 
     def action(self, raw: Any, path: Path_) -> Action | None:
+        """One action: a name, or ``{kind: number}`` (colours by whole numbers)."""
         if isinstance(raw, str):
             return Action(raw)
         if isinstance(raw, dict) and len(raw) == 1:
@@ -784,6 +746,7 @@ class _Builder:
         return None
 
     def style(self, raw: Any) -> Style | None:
+        """The ``render`` block as a :class:`Style` (built only where the schema passed)."""
         if raw is None:
             return Style()
         if not isinstance(raw, dict) or not self.typed:
@@ -800,6 +763,7 @@ class _Builder:
         )
 
     def positive(self, raw: dict[str, Any], key: str, default: float) -> float:
+        """A number of ``render`` that must be above 0, or its default."""
         if key not in raw:
             return default
         value = self.number(raw[key], ("render", key))
@@ -808,6 +772,8 @@ class _Builder:
         return default if value is None else value.value
 
     def expectations(self, raw: Any) -> Expectations | None:
+        """The ``expect`` block: its numbers and expressions checked, its box dimension's
+        largest box within (0, 1]."""
         if raw is None:
             return Expectations()
         if not isinstance(raw, dict):
@@ -856,6 +822,72 @@ class _Builder:
             box_dimension=box,
             closed=raw.get("closed"),
             area_ratio=numbers.get("area_ratio"),
+        )
+
+
+class _Builder(_RuleChecks, _DrawingChecks):
+    """Checks what the schema cannot and builds the :class:`Spec`, collecting every problem:
+    each section checks its part of the document."""
+
+    def __init__(self, document: _Document, stem: str | None, typed: bool) -> None:
+        super().__init__(document, typed, [])
+        self.data: dict[str, Any] = document.data
+        self.stem = stem
+
+    def build(self) -> Spec | None:
+        """Run every section and build the :class:`Spec`, or None when a problem was found
+        (the problems say what)."""
+        data = self.data
+        name = data.get("name")
+        if isinstance(name, str) and self.stem is not None and name != self.stem:
+            self.fail(
+                ("name",), f"{name!r} differs from the file name {self.stem!r}: they must be equal"
+            )
+        parametric = _written_with_parameters(data)
+        axiom, axiom_word = self.axiom(data.get("axiom"), parametric)
+        ignore = self.ignore(data.get("ignore", ""))
+        found = self.rules(data.get("rules"), parametric)
+        numbers = {
+            key: self.number(data.get(key, default), (key,))
+            for key, default in (("angle", 90), ("heading", 0), ("step", 1), ("scale", 1))
+        }
+        for key in ("step", "scale"):
+            value = numbers[key]
+            if value is not None and value.value <= 0:
+                self.fail((key,), f"{value.text} must be greater than 0")
+        actions = self.actions(data.get("actions"))
+        style = self.style(data.get("render"))
+        expect = self.expectations(data.get("expect"))
+        if not self.typed or self.problems or not isinstance(name, str) or axiom is None:
+            return None
+        if found is None or ignore is None:
+            return None
+        rules, productions = found
+        if (productions or parametric) and axiom_word is None:
+            axiom_word = ModuleWord(axiom, ((),) * len(axiom))
+        if actions is None or style is None or expect is None or None in numbers.values():
+            return None
+        return Spec(
+            name=name,
+            title=data.get("title", ""),
+            description=data.get("description", ""),
+            axiom=axiom,
+            rules=_frozen_map(rules),
+            angle=numbers["angle"],  # type: ignore[arg-type]
+            heading=numbers["heading"],  # type: ignore[arg-type]
+            step=numbers["step"],  # type: ignore[arg-type]
+            scale=numbers["scale"],  # type: ignore[arg-type]
+            # JSON Schema's integers include 2.0: the values are made ints here.
+            iterations=int(data.get("iterations", 4)),
+            seed=int(data.get("seed", 0)),
+            actions=_frozen_map(actions),
+            style=style,
+            expect=expect,
+            source=self.document.file,
+            productions=tuple(productions),
+            ignore=ignore,
+            parametric=parametric,
+            axiom_word=axiom_word,
         )
 
 

@@ -1,13 +1,37 @@
 """The turtle: a word -> :class:`~lsyspipe.geometry.Geometry`, vectorised with numpy.
 
-Each symbol stands for zero or more primitive operations (draw, move, turn, push, pop,
-leaf). Every distinct operation of a :class:`Program` has a one-byte id, so a word becomes
-its operations by one ``bytes.translate`` (when no symbol stands for more than one; else by
-``np.repeat``), symbols that do nothing dropped on the way.
+Words:
 
-Without brackets the heading is a running sum of the turns and the position a running sum of
-the steps, so each is one ``cumsum``. Positions are complex numbers x + iy: one ``cumsum``
-gives both coordinates, and its memory is already the ``(N, 2)`` array of vertices (with
+- *operation*: one primitive step of the turtle (draw, move, turn, push, pop, leaf); every
+  distinct operation of a :class:`Program` (a kind and, for a turn, its angle) has a
+  one-byte id, and a symbol stands for zero or more of them;
+- *kind*: what an operation does (DRAW, MOVE, TURN, PUSH, POP, LEAF; JUMP only starts a
+  piece at a carried state);
+- *unit*: the angle that every turn is a whole multiple of, where there is one (90 for the
+  dragon, 5 for a plant turning 25 degrees from a heading of 65): headings are then counted
+  in whole units, and directions come from a table;
+- *quantum*: the tiny fixed step in which positions inside branches are summed as whole
+  numbers, so that a ``]`` takes back exactly what its branch added;
+- *piece*: a stretch of a long word followed at once (:data:`PIECE` symbols), the state and
+  stack carried to the next;
+- *branch*: what stands between a ``[`` and its ``]``.
+
+Which drawer draws what (:func:`interpret` chooses, from :func:`lsyspipe.actions.needs_pen`):
+
+====================================  ==============================================
+words                                 drawn by
+====================================  ==============================================
+deterministic, context-free, on a     :mod:`lsyspipe.compose`, from the drawings of
+unit grid, balanced rules             the iteration before, without the word
+any other word of plain operations    this module, a few numpy passes per piece
+parameters, ABOP's drawing state      :mod:`lsyspipe.pen`, one module at a time
+====================================  ==============================================
+
+A word becomes its operations by one ``bytes.translate`` (when no symbol stands for more
+than one; else by ``np.repeat``), symbols that do nothing dropped on the way. Without
+brackets the heading is a running sum of the turns and the position a running sum of the
+steps, so each is one ``cumsum``. Positions are complex numbers x + iy: one ``cumsum`` gives
+both coordinates, and its memory is already the ``(N, 2)`` array of vertices (with
 brackets, x and y go side by side as rows of whole numbers, see below).
 
 With brackets, a ``]`` must bring the turtle back to the state of its ``[``. Both the heading
@@ -15,24 +39,15 @@ and the position are sums, so the ``]`` is given a correction: minus what was ad
 its branch at the branch's own depth (what deeper branches added they have already taken
 back). Sorting the brackets stably by depth lines up each branch's own stretches of the
 word, where that sum is a difference of one more ``cumsum`` (:class:`_Branches`). Those sums
-are taken in whole numbers (heading units, and positions in tiny fixed quanta), so a ``]``
-takes back exactly what its branch added. No Python loop runs per symbol.
-
-When every turn is a whole multiple of one angle that divides 360 degrees (90 for the
-dragon, 5 for a plant turning 25 degrees from a heading of 65), headings are counted in
-integers of that angle and directions come from a table: exact, and no cos or sin per step.
-When a full turn is a number of units that divides 256 (4 for the dragon), headings are
-bytes, which wrap around by themselves.
+are taken in whole numbers (heading units, and positions in quanta). No Python loop runs per
+symbol. When a full turn is a number of units that divides 256 (4 for the dragon), headings
+are bytes, which wrap around by themselves.
 
 :func:`trace` follows a word from any :class:`State`, stack included, and returns the state
 it ends in, so a word too long to hold can be followed in pieces (as
-:func:`lsyspipe.measure.follow` does). :func:`run` follows a long branched word in pieces
-too, of :data:`PIECE` symbols: the dozen passes over each piece's arrays then stay in the
-processor's cache, and fractal-plant n=10 takes four fifths of the time.
-
-Words with parameters, or whose symbols stand for ABOP's drawing state (width, colour,
-polygons, step scaling), are drawn by :mod:`lsyspipe.pen` instead; :func:`interpret`
-chooses.
+:func:`lsyspipe.measure.follow` does); :func:`run` follows a long branched word in pieces
+too, so that each piece's passes stay in the processor's cache (the README's Performance
+section has the figures).
 """
 
 from __future__ import annotations
@@ -43,7 +58,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import cached_property
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -73,6 +88,17 @@ PLACES = (DRAW, MOVE, POP, LEAF, JUMP)  # operations after which the turtle may 
 
 #: Whole-number headings are used up to this many directions in a full turn.
 MAX_DIRECTIONS = 1 << 16
+#: Symbols of a word followed at once by :func:`run`.
+PIECE = 1 << 18
+
+
+class _Ids(NamedTuple):
+    """The operations of some kinds in a program: their ids, a ``bytes.translate`` table
+    that marks them (1) and the rest (0), and the ids of all the other operations."""
+
+    ids: bytes
+    marks: bytes
+    others: bytes
 
 
 @dataclass(frozen=True)
@@ -119,7 +145,7 @@ class Program:
 
     def branches(self, word: bytes) -> bool:
         """Whether ``word`` holds a symbol that pushes or pops."""
-        brackets = set(self._of((PUSH, POP))[0])
+        brackets = set(self._of((PUSH, POP)).ids)
         return any(
             bytes([b]) in word for b, ids in enumerate(self.symbols) if brackets.intersection(ids)
         )
@@ -150,21 +176,21 @@ class Program:
 
     def has(self, operations: bytes, kinds: tuple[int, ...]) -> bool:
         """Whether ``operations`` holds one of ``kinds``."""
-        return any(bytes((i,)) in operations for i in self._of(kinds)[0])
+        return any(bytes((i,)) in operations for i in self._of(kinds).ids)
 
     def mask(self, operations: bytes, kinds: tuple[int, ...]) -> np.ndarray:
         """Whether each operation is of one of ``kinds``."""
-        return np.frombuffer(operations.translate(self._of(kinds)[1]), dtype=bool)
+        return np.frombuffer(operations.translate(self._of(kinds).marks), dtype=bool)
 
     def only(self, operations: bytes, kinds: tuple[int, ...]) -> bytes:
         """The operations of ``kinds``, in order."""
-        return operations.translate(None, self._of(kinds)[2])
+        return operations.translate(None, self._of(kinds).others)
 
     def ids_of(self, *kinds: int) -> list[int]:
         """The operation ids of ``kinds``."""
-        return list(self._of(kinds)[0])
+        return list(self._of(kinds).ids)
 
-    def _of(self, kinds: tuple[int, ...]) -> tuple[bytes, bytes, bytes]:
+    def _of(self, kinds: tuple[int, ...]) -> _Ids:
         """The ids of ``kinds``, a translate table marking them, and the other ids: made once
         for each ``kinds`` (these are asked for a dozen times for each piece of a word)."""
         found = self._kinds_of.get(kinds)
@@ -172,11 +198,11 @@ class Program:
             ids = bytes(i for i, kind in enumerate(self.kinds.tolist()) if kind in kinds)
             table = bytes(int(i in ids) for i in range(256))
             others = bytes(i for i in range(len(self.kinds)) if i not in ids)
-            found = self._kinds_of[kinds] = (ids, table, others)
+            found = self._kinds_of[kinds] = _Ids(ids, table, others)
         return found
 
     @cached_property
-    def _kinds_of(self) -> dict[tuple[int, ...], tuple[bytes, bytes, bytes]]:
+    def _kinds_of(self) -> dict[tuple[int, ...], _Ids]:
         return {}
 
     @cached_property
@@ -186,7 +212,7 @@ class Program:
 
     def id_of(self, kind: int) -> int:
         """The operation id of ``kind`` (PUSH, JUMP: every program has one)."""
-        return self._of((kind,))[0][0]
+        return self._of((kind,)).ids[0]
 
     @cached_property
     def codes(self) -> bytes:
@@ -364,10 +390,6 @@ def run(
     if state.stack:  # said with the position of the first [ never closed
         trace(program, word, step, start, closed=True)
     return _joined(pieces)
-
-
-#: Symbols of a word followed at once by :func:`run`.
-PIECE = 1 << 18
 
 
 def _joined(pieces: list[Geometry]) -> Geometry:

@@ -115,7 +115,8 @@ def drawing(
     check_step(spec, n)
     composed = draw(spec, n)
     if composed is not None:
-        return growth.word_length(spec, n), in_range(spec, n, composed)
+        length = growth.word_length(spec, rewrite.effective_depth(spec, n))  # the same word
+        return length, in_range(spec, n, composed)
     word = rewrite.expand(spec, n, max_symbols)
     return len(word), in_range(spec, n, turtle.interpret(spec, word, n))
 

@@ -88,10 +88,15 @@ def growth_matrix(spec: Spec, bound: str = "upper") -> tuple[tuple[str, ...], Ma
 def symbol_counts(spec: Spec, n: int, bound: str = "upper") -> dict[str, int]:
     """Exact count of each symbol after ``n`` iterations (a bound if stochastic)."""
     symbols, matrix = growth_matrix(spec, bound)
-    vector = _axiom_vector(spec, symbols)
-    power = _matrix_power(matrix, n)
-    counts = _vector_times(vector, power)
-    return dict(zip(symbols, counts, strict=True))
+    # Only the symbols the axiom reaches: a rule it never uses (B: BBB) would grow its
+    # entries of the matrix's powers to 3^n, and count nothing.
+    reached = set(alphabet(spec, reachable=True))
+    keep = [i for i, s in enumerate(symbols) if s in reached]
+    vector = [_axiom_vector(spec, symbols)[i] for i in keep]
+    power = _matrix_power([[matrix[i][j] for j in keep] for i in keep], n)
+    counts = dict.fromkeys(symbols, 0)
+    counts.update(zip((symbols[i] for i in keep), _vector_times(vector, power), strict=True))
+    return counts
 
 
 def word_length(spec: Spec, n: int) -> int:

@@ -193,10 +193,14 @@ def test_a_word_that_changes_is_refused_past_the_iteration_limit():
 
 
 def test_rules_the_axiom_never_reaches_are_never_expanded():
-    from lsyspipe import pipeline
+    from lsyspipe import growth, pipeline
 
     spec = spec_of("name: x\naxiom: F\nrules: {F: F, B: BB}\niterations: 40\n")
     assert pipeline.expand(spec, 40) == b"F"  # B's word would be 2^40 symbols
+    # Nor counted: the matrix power's entry for B would have 3^(10^9) in it.
+    tripling = spec_of("name: x\naxiom: F+\nrules: {F: F, B: BBB}\n")
+    assert growth.symbol_counts(tripling, 10**9) == {"+": 1, "B": 0, "F": 1}
+    assert pipeline.draw(tripling, 10**9).segment_count == 1
 
 
 def test_exact_counts_too_long_to_print_are_refused_not_crashed():

@@ -125,9 +125,9 @@ def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Word:
     """The word of ``spec`` after ``n`` iterations."""
     if n < 0:
         raise ValueError("n must be at least 0")
+    check_budget(spec, n, max_symbols)
     if spec.general:
         return _general(spec, _expand_modules(spec, n, max_symbols))
-    check_budget(spec, n, max_symbols)
     n = effective_depth(spec, n)
     axiom = spec.axiom.encode("ascii")
     if spec.stochastic:
@@ -137,6 +137,7 @@ def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Word:
 
 def iterate(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Iterator[Word]:
     """The words of iterations ``0..n`` in order (stochastic words as :func:`expand` gives)."""
+    check_budget(spec, n, max_symbols)
     if spec.general:  # each word from the one before
         assert spec.axiom_word is not None
         word = spec.axiom_word
@@ -145,7 +146,6 @@ def iterate(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Itera
             word = _rewrite_modules(spec, word, k, max_symbols)
             yield _general(spec, word)
         return
-    check_budget(spec, n, max_symbols)
     for k in range(n + 1):
         yield expand(spec, k, max_symbols)
 

@@ -14,6 +14,7 @@ from lsyspipe.spec import Spec, loads
 #: Small budgets: a fuzz example must take milliseconds, not seconds.
 MAX_SYMBOLS = 20_000
 MAX_N = 12
+DEEP = 10**9
 SIZE = 64
 
 
@@ -38,6 +39,8 @@ def run_stages(spec: Spec, out: Path) -> list[str]:
         "render": lambda: pipeline.render(small, n, out, max_symbols=MAX_SYMBOLS),
         "measure": lambda: measure.measure(small, n, True, MAX_SYMBOLS),
         "verify": lambda: verify.verify(small, MAX_SYMBOLS),
+        # Far past the iteration limit: refused at once, or a fixed point drawn at once.
+        "deep": lambda: (pipeline.counts(small, DEEP), pipeline.draw(small, DEEP, MAX_SYMBOLS)),
     }
     for name, stage in stages.items():
         try:

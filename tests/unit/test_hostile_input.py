@@ -416,3 +416,14 @@ def test_a_baseline_picture_that_does_not_decode_names_the_file(tmp_path):
     (tmp_path / "koch-curve" / "koch-curve.png").write_bytes(b"\x89PNG but not really")
     with pytest.raises(LsysError, match=r"koch-curve\.png: not a picture that decodes"):
         regress.check(["specs/koch-curve.yaml"], tmp_path, jobs=1)
+
+
+def test_rules_with_context_are_refused_past_the_iteration_limit_too():
+    # Found by the fuzz's deep stage: a 2L-system whose word stays short iterated 10^9 times.
+    from lsyspipe import pipeline
+    from lsyspipe.errors import ExpansionLimitError
+
+    plant = load_spec("specs/hogeweg-hesper-b.yaml")
+    for stage in (pipeline.counts, pipeline.draw):
+        with pytest.raises(ExpansionLimitError, match="over the limit of 10,000 iterations"):
+            stage(plant, 10**9)

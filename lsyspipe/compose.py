@@ -45,8 +45,8 @@ __all__ = [
 #: What a drawing may take by default: a laptop's share.
 DEFAULT_MAX_MEMORY = 2 << 30
 #: Peak bytes of drawing and rendering per symbol of the longest word on the way, measured
-#: with ``/usr/bin/time -v lsyspipe render``: the Koch curve at n = 12 (50 million
-#: symbols) peaks at 1.0 GB, the Heighway dragon at n = 22 (12.6 million) at 0.5 GB.
+#: with ``/usr/bin/time lsyspipe render``: the Koch curve at n = 12 (39.1 million
+#: symbols) peaks at 1.0 GB, the Heighway dragon at n = 22 (16.8 million) at 0.5 GB.
 BYTES_PER_SYMBOL = 32
 
 

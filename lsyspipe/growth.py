@@ -143,25 +143,14 @@ def growth_rate(spec: Spec) -> Fraction | float:
     Fraction(4, 1)
     """
     symbols, matrix = growth_matrix(spec)
-    reachable = _reachable(spec, symbols, matrix)
+    reached = set(alphabet(spec, reachable=True))
+    reachable = [i for i, s in enumerate(symbols) if s in reached]
     sub = [[matrix[i][j] for j in reachable] for i in reachable]
     value = float(max(abs(np.linalg.eigvals(np.asarray(sub, dtype=np.float64)))))
     guess = round(value)
     if guess and abs(value - guess) < 1e-9 and _is_eigenvalue(sub, guess):
         return Fraction(guess)
     return value
-
-
-def _reachable(spec: Spec, symbols: Sequence[str], matrix: Matrix) -> list[int]:
-    seen = {i for i, c in enumerate(_axiom_vector(spec, symbols)) if c}
-    frontier = list(seen)
-    while frontier:
-        i = frontier.pop()
-        for j, count in enumerate(matrix[i]):
-            if count and j not in seen:
-                seen.add(j)
-                frontier.append(j)
-    return sorted(seen)
 
 
 def _is_eigenvalue(matrix: Matrix, value: int) -> bool:

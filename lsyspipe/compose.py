@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import growth, rewrite, turtle
-from .actions import Action, actions_for, needs_pen
+from .actions import Action, actions_for, turn
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import MAX_COORDINATE, Geometry
 from .spec import Spec
@@ -187,7 +187,7 @@ def _plan(spec: Spec) -> tuple[_Steps, int, int] | None:
     start heading in units; None where it does not apply."""
     if not spec.predictable:
         return None
-    if needs_pen(spec):
+    if not turtle.vectorised(spec):
         return None
     actions = actions_for(spec)
     unit = turtle.program_for(spec).unit
@@ -208,13 +208,12 @@ def _plan(spec: Spec) -> tuple[_Steps, int, int] | None:
     for symbol, program in actions.items():
         done = []
         for action in program:
-            kind = action.kind
-            if kind in ("left", "right", "reverse", "turn"):
-                # The turtle's own turn, exact: the program has a unit, so every turn has.
-                exact = turtle.primitive(action, spec)[2]
-                done.append(("turn", round((exact or 0) / unit) % directions))
+            if action.does == "turn":
+                # Exact: the program has a unit, so every turn has an exact value.
+                exact = turn(action, spec.angle)[1] or 0
+                done.append(("turn", round(exact / unit) % directions))
             else:
-                done.append((kind, 0))
+                done.append((action.does, 0))
         steps[symbol] = done
     return steps, directions, round(start) % directions
 
@@ -224,7 +223,7 @@ def _balanced(word: str, actions: Mapping[str, tuple[Action, ...]]) -> bool:
     depth = 0
     for symbol in word:
         for action in actions.get(symbol, ()):
-            depth += {"push": 1, "pop": -1}.get(action.kind, 0)
+            depth += {"push": 1, "pop": -1}.get(action.does, 0)
             if depth < 0:
                 return False
     return depth == 0

@@ -32,8 +32,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from . import growth, predict
-from .actions import DEFAULT_ACTIONS, needs_pen
+from . import growth, predict, turtle
+from .actions import DEFAULT_ACTIONS
 from .errors import LsysError
 from .files import excerpt, read_input, write_atomic
 from .spec import Spec, loads
@@ -339,7 +339,7 @@ def _decimal(text: str) -> str:
 
 def _iterations(spec: Spec) -> int:
     """The deepest iteration up to :data:`MOST_ITERATIONS` whose drawing stays small."""
-    most = MOST_PEN_SEGMENTS if needs_pen(spec) else MOST_SEGMENTS
+    most = MOST_SEGMENTS if turtle.vectorised(spec) else MOST_PEN_SEGMENTS
     best = 1
     for n in range(1, MOST_ITERATIONS + 1):
         if predict.drawn_segments(spec, n) > most or growth.word_length(spec, n) > 50 * most:

@@ -17,7 +17,6 @@ from typing import Any
 import numpy as np
 
 from . import compose, growth, predict, rewrite, turtle
-from .actions import needs_pen
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
 from .spec import Spec
@@ -187,7 +186,7 @@ def measure(
         depths = last + 2
     except ExpansionLimitError:
         depths = last + 1
-    streamable = spec.predictable and not needs_pen(spec)
+    streamable = spec.predictable and turtle.vectorised(spec)
     program = turtle.program_for(spec)
     # With context or parameters each word comes from the one before (nothing is streamed).
     rewritten = compose.drawings(spec, depths - 1, max_symbols) if spec.general else None

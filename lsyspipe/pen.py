@@ -21,7 +21,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .actions import Action
+from .actions import KINDS, Action, turn
 from .errors import InterpretError
 from .geometry import Geometry, Polygon
 from .modules import ModuleWord
@@ -83,11 +83,11 @@ def _follow(
             if action.kind == "cut":
                 i = _end_of_branch(symbols, actions, i)
                 break
-            if action.kind == "pop" and not pen.stack:
+            if action.does == "pop" and not pen.stack:
                 raise InterpretError(
                     f"{symbols[i]!r} at position {i + 1} of the word pops an empty stack"
                 )
-            pen.act(action.kind, action.value.value if action.value is not None else None, arg)
+            pen.act(action, arg)
         i += 1
     if pen.stack:
         raise InterpretError(f"{len(pen.stack)} '[' of the word are never closed")
@@ -100,7 +100,8 @@ class _Pen:
     """The pen as it follows a word: where it stands, its stack, and what it has drawn."""
 
     def __init__(self, spec: Spec, step: float, heading: float, origin: tuple[float, float]):
-        self.angle = spec.angle.value
+        self.angle = spec.angle
+        self.turns: dict[Action, float] = {}  # the degrees of each turn without an argument
         self.factor = spec.style.width_factor
         self.state = _State(origin[0], origin[1], heading, step)
         self.stack: list[_State] = []
@@ -112,26 +113,38 @@ class _Pen:
         self.polygons: list[Polygon] = []
         self.open_polygons: list[tuple[int, list[tuple[float, float]]]] = []
 
-    def act(self, kind: str, value: float | None, arg: float | None) -> None:
-        """Do one primitive; a module's argument ``arg`` overrides its ``value``."""
-        state = self.state
-        if kind in ("draw", "move"):
-            self.move(kind == "draw", arg)
-        elif kind in ("left", "right", "turn", "reverse"):
-            default = {"left": self.angle, "right": self.angle, "reverse": 180.0}.get(kind, value)
-            degrees = default if arg is None else arg
-            sign = -1.0 if kind == "right" else 1.0
-            if state.swapped and kind != "reverse":
-                sign = -sign
-            self.state = replace(state, heading=state.heading + sign * (degrees or 0.0))
-        elif kind == "push":
-            self.stack.append(state)
-        elif kind == "pop":
+    def act(self, action: Action, arg: float | None) -> None:
+        """Do one primitive, as :data:`lsyspipe.actions.KINDS` says; a module's argument
+        ``arg`` overrides its number."""
+        does = action.does
+        if does in ("draw", "move"):
+            self.move(does == "draw", arg)
+        elif does == "turn":
+            self.turn(action, arg)
+        elif does == "push":
+            self.stack.append(self.state)
+        elif does == "pop":
             self.state = self.stack.pop()
-        elif kind == "leaf":
-            self.leaves.append((state.x, state.y))
+        elif does == "leaf":
+            self.leaves.append((self.state.x, self.state.y))
         else:
-            self.style(kind, value if arg is None else arg, arg)
+            value = action.value.value if action.value is not None else None
+            self.style(action.kind, value if arg is None else arg, arg)
+
+    def turn(self, action: Action, arg: float | None) -> None:
+        """A turn: by its degrees, or by the module's argument (against the angle for a turn
+        that goes against it); swapped turns change the sign of those that can swap."""
+        kind = KINDS[action.kind]
+        if arg is None:
+            degrees = self.turns.get(action)
+            if degrees is None:
+                degrees = self.turns.setdefault(action, turn(action, self.angle)[0])
+        else:
+            degrees = -arg if kind.angles < 0 else arg
+        state = self.state
+        if state.swapped and kind.swaps:
+            degrees = -degrees
+        self.state = replace(state, heading=state.heading + degrees)
 
     def move(self, draws: bool, arg: float | None) -> None:
         """A step forward (times the module's argument), drawn or not."""
@@ -200,9 +213,9 @@ def _end_of_branch(symbols: str, actions: Mapping[str, tuple[Action, ...]], i: i
     depth = 0
     for j in range(i + 1, len(symbols)):
         for action in actions.get(symbols[j], ()):
-            if action.kind == "push":
+            if action.does == "push":
                 depth += 1
-            elif action.kind == "pop":
+            elif action.does == "pop":
                 if depth == 0:
                     return j - 1
                 depth -= 1

@@ -16,7 +16,7 @@ Words:
   stack carried to the next;
 - *branch*: what stands between a ``[`` and its ``]``.
 
-Which drawer draws what (:func:`interpret` chooses, from :func:`lsyspipe.actions.needs_pen`):
+Which drawer draws what (:func:`vectorised` says, from :func:`lsyspipe.actions.needs_pen`):
 
 ====================================  ==============================================
 words                                 drawn by
@@ -63,7 +63,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from . import pen
-from .actions import STYLE_ACTIONS, Action, actions_for, needs_pen, uses
+from .actions import Action, actions_for, needs_pen, turn, uses
 from .errors import InterpretError
 from .geometry import Geometry
 from .modules import ModuleWord
@@ -78,12 +78,15 @@ __all__ = [
     "run",
     "segments_in",
     "trace",
+    "vectorised",
 ]
 
 # Operation kinds. JUMP only starts a piece of a word at a carried state (see _carried).
 DRAW, MOVE, TURN, PUSH, POP, LEAF, JUMP = range(1, 8)
 STEPS = (DRAW, MOVE)
 PLACES = (DRAW, MOVE, POP, LEAF, JUMP)  # operations after which the turtle may stand elsewhere
+#: The operation kind of what an action does (:data:`lsyspipe.actions.KINDS`).
+_OPERATIONS = {"draw": DRAW, "move": MOVE, "turn": TURN, "push": PUSH, "pop": POP, "leaf": LEAF}
 
 
 #: Whole-number headings are used up to this many directions in a full turn.
@@ -250,7 +253,7 @@ def program_for(spec: Spec) -> Program:
     actions = {
         symbol: program
         for symbol, program in actions_for(spec).items()
-        if not any(a.kind in STYLE_ACTIONS for a in program)
+        if not any(a.does == "pen" for a in program)
     }
     ids: dict[tuple[int, float], int] = {}
     exact: list[Fraction | None] = [Fraction(180), spec.heading.exact]
@@ -275,39 +278,12 @@ def program_for(spec: Spec) -> Program:
 def primitive(action: Action, spec: Spec) -> tuple[int, float, Fraction | None]:
     """What ``action`` is to the turtle: its operation kind, and for a turn its degrees (a
     full turn or more reduced to less) as a float and exactly where rational."""
-    angle = spec.angle
-    match action.kind:
-        case "draw":
-            return DRAW, 0.0, None
-        case "move":
-            return MOVE, 0.0, None
-        case "left":
-            return TURN, *_whole_turns_off(angle.value, angle.exact)
-        case "right":
-            return TURN, *_whole_turns_off(
-                -angle.value, None if angle.exact is None else -angle.exact
-            )
-        case "reverse":
-            return TURN, 180.0, Fraction(180)
-        case "turn" if action.degrees is not None:
-            return TURN, *_whole_turns_off(action.degrees.value, action.degrees.exact)
-        case "push":
-            return PUSH, 0.0, None
-        case "pop":
-            return POP, 0.0, None
-        case "leaf":
-            return LEAF, 0.0, None
-    raise ValueError(f"unknown action {action.kind!r}")
-
-
-def _whole_turns_off(degrees: float, exact: Fraction | None) -> tuple[float, Fraction | None]:
-    """A turn of more than a full turn less its whole turns (``1e300`` degrees is 160):
-    the same heading, and a number that a direction table can hold. fmod is exact."""
-    if abs(degrees) <= 360:
-        return degrees, exact
-    if exact is None:
-        return math.fmod(degrees, 360.0), None
-    return float(exact % 360), exact % 360
+    kind = _OPERATIONS.get(action.does)
+    if kind is None:
+        raise ValueError(f"the vectorised turtle does not do {action.kind!r}")
+    if kind == TURN:
+        return TURN, *turn(action, spec.angle)
+    return kind, 0.0, None
 
 
 @functools.cache
@@ -331,6 +307,12 @@ def _unit(angles: Iterable[Fraction | None]) -> Fraction | None:
     return unit
 
 
+def vectorised(spec: Spec) -> bool:
+    """Whether this module draws the words of ``spec``; the others (parameters, ABOP's
+    drawing state) go to :mod:`lsyspipe.pen`. The one place the drawer is chosen."""
+    return not needs_pen(spec)
+
+
 def interpret(
     spec: Spec,
     word: bytes | ModuleWord,
@@ -344,7 +326,7 @@ def interpret(
     ``heading`` and ``origin`` override where the turtle starts (the spec's heading, (0, 0)).
     """
     start_heading = spec.heading.value if heading is None else heading
-    if isinstance(word, ModuleWord) or needs_pen(spec):
+    if isinstance(word, ModuleWord) or not vectorised(spec):
         return pen.draw(spec, actions_for(spec), word, spec.step_at(n), start_heading, origin)
     return run(program_for(spec), word, spec.step_at(n), start_heading, origin)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from lsyspipe.actions import DEFAULT_ACTIONS
+from lsyspipe.actions import DEFAULT_ACTIONS, turn
 from lsyspipe.spec import Spec
 
 
@@ -56,26 +56,20 @@ def turtle_naive(spec: Spec, word: str, step: float) -> tuple[list, list]:
     stack, segments, leaves = [], [], []
     for symbol in word:
         for action in actions.get(symbol, ()):
-            kind = action.kind
-            if kind in ("draw", "move"):
+            does = action.does  # what the vocabulary's table says it does
+            if does in ("draw", "move"):
                 nx = x + step * math.cos(math.radians(heading))
                 ny = y + step * math.sin(math.radians(heading))
-                if kind == "draw":
+                if does == "draw":
                     segments.append(((x, y), (nx, ny)))
                 x, y = nx, ny
-            elif kind == "left":
-                heading += spec.angle.value
-            elif kind == "right":
-                heading -= spec.angle.value
-            elif kind == "reverse":
-                heading += 180
-            elif kind == "turn":
-                heading += action.degrees.value
-            elif kind == "push":
+            elif does == "turn":
+                heading += turn(action, spec.angle)[0]
+            elif does == "push":
                 stack.append((x, y, heading))
-            elif kind == "pop":
+            elif does == "pop":
                 x, y, heading = stack.pop()
-            elif kind == "leaf":
+            elif does == "leaf":
                 leaves.append((x, y))
     return segments, leaves
 

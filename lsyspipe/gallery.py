@@ -15,20 +15,22 @@ from __future__ import annotations
 
 import contextlib
 import fcntl
+import functools
 import json
 import os
 import shutil
 import tempfile
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
-from html import escape
 from pathlib import Path
 from typing import Any
+
+import jinja2
 
 from . import __version__, compose, measure, predict, verify, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, write_atomic
-from .geometry import Geometry
+from .geometry import Geometry, fingerprint
 from .render import png_bytes, png_drawing, svg_document, svg_strip
 from .spec import Spec, Style, find_spec_files, load_spec
 
@@ -55,6 +57,7 @@ class Entry:
 
     @property
     def ok(self) -> bool:
+        """Whether the spec rendered."""
         return self.metrics is not None
 
 
@@ -66,6 +69,7 @@ class GalleryResult:
 
     @property
     def failed(self) -> tuple[Entry, ...]:
+        """The entries of the specs that failed."""
         return tuple(e for e in self.entries if not e.ok)
 
 
@@ -268,7 +272,7 @@ def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str
             else {s: " | ".join(r.successors) for s, r in spec.rules.items()},
             "prediction": predict.predictions(spec).reason or None,
         },
-        "fingerprint": drawing.fingerprint(),
+        "fingerprint": fingerprint(drawing),
         "segments": drawing.segment_count,
         "leaves": int(drawing.leaves.shape[0]),
         "bounds": None if bounds is None else [bounds.xmin, bounds.ymin, bounds.xmax, bounds.ymax],
@@ -392,125 +396,35 @@ def _write_index(folder: Path, entries: Sequence[Entry]) -> None:
 
 
 def index_html(entries: Sequence[Entry]) -> str:
-    """The gallery page: a summary table, then one card per spec."""
-    ok = [e for e in entries if e.metrics]
-    rows = "\n".join(_summary_row(e.metrics) for e in ok if e.metrics)
-    cards = "\n".join(_card(e.metrics) for e in ok if e.metrics)
-    failures = "".join(
-        f"<li><b>{escape(e.name)}</b>: <pre>{escape(e.error)}</pre></li>"
-        for e in entries
-        if not e.ok
-    )
-    failed = (
-        f'<section class="failed"><h2>Failed</h2><ul>{failures}</ul></section>' if failures else ""
-    )
-    return _PAGE.format(
-        count=len(ok), rows=rows, cards=cards, failed=failed, version=escape(__version__)
+    """The gallery page, from ``templates/index.html``: a summary table, then one card per
+    spec, then the specs that failed."""
+    return _page_template().render(
+        specs=[e.metrics for e in entries if e.metrics],
+        failed=[e for e in entries if not e.ok],
+        version=__version__,
     )
 
 
-def _summary_row(m: dict[str, Any]) -> str:
-    last = m["rows"][-1]
-    expected = m["expected"]
-    passed = sum(c["ok"] for c in m["checks"])
-    status = "ok" if passed == len(m["checks"]) else "FAIL"
-    name = escape(m["name"])
-    return (
-        f'<tr data-spec="{name}"><td><a href="#spec-{name}">{escape(m["title"])}</a></td>'
-        f"<td>{m['iterations']}</td><td>{m['segments']:,}</td>"
-        f"<td>{_num(last['length_ratio'])}</td><td>{_text(expected['length_ratio'])}</td>"
-        f"<td>{_num(m['box_dimension'], 3)}</td><td>{_num(m['divider_dimension'], 3)}</td>"
-        f"<td>{_num(m['similarity_dimension'], 4)}</td>"
-        f"<td>{_text(expected['box_dimension'] or expected['similarity_dimension'])}</td>"
-        f"<td>{'yes' if last['closed'] else 'no'}</td>"
-        f'<td class="{status.lower()}">{passed}/{len(m["checks"])} {status}</td></tr>'
+@functools.cache
+def _page_template() -> jinja2.Template:
+    """The page's template, escaping every value it is given (jinja2's autoescape)."""
+    environment = jinja2.Environment(
+        loader=jinja2.PackageLoader("lsyspipe", "templates"),
+        autoescape=True,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+        undefined=jinja2.StrictUndefined,
     )
-
-
-def _card(m: dict[str, Any]) -> str:
-    name = escape(m["name"])
-    about = _about(m["summary"])
-    rows = "".join(
-        f"<tr><td>{r['n']}</td><td>{r['symbols']:,}</td><td>{r['segments']:,}</td>"
-        f"<td>{_num(r['length'], 6)}</td><td>{_num(r['length_ratio'], 6)}</td>"
-        f"<td>{escape(r['predicted_length_ratio_exact'] or '-')}</td>"
-        f"<td>{_num(r.get('area_ratio'), 6)}</td></tr>"
-        for r in m["rows"]
-    )
-    checks = "".join(
-        f'<li class="{"ok" if c["ok"] else "fail"}">{escape(c["check"])}: expected '
-        f"{escape(c['expected'])}, measured {escape(c['measured'])}</li>"
-        for c in m["checks"]
-    )
-    return f"""<article class="card" id="spec-{name}">
-<h2>{escape(m["title"])} <small>{name}</small></h2>
-<a href="{name}/{name}.svg"><img class="main" src="{name}/{name}.png"
-  alt="{escape(m["title"])}, n = {m["iterations"]}"></a>
-{about}
-<img class="strip" src="{name}/{name}-strip.png" alt="construction of {escape(m["title"])}">
-<img class="plot" src="{name}/{name}-plot.png" alt="length growth and divider measurement">
-<table><tr><th>n</th><th>symbols</th><th>segments</th><th>length</th><th>L(n+1)/L(n)</th>
-<th>predicted</th><th>area / area(0)</th></tr>{rows}</table>
-<ul class="checks">{checks}</ul>
-</article>"""
-
-
-def _about(summary: dict[str, Any]) -> str:
-    """A card's description, axiom and rules."""
-    rules = "".join(
-        f"<br><code>{escape(k)} → {escape(v)}</code>" for k, v in summary["rules"].items()
-    )
-    prediction = summary.get("prediction")
-    note = f'<p class="note">{escape(prediction)}</p>' if prediction else ""
-    return (
-        f"<p>{escape(summary['description'])}</p>"
-        f'<p class="rules">axiom <code>{escape(summary["axiom"])}</code>{rules}</p>' + note
-    )
+    environment.filters.update(num=_num, stated=_stated_text, thousands="{:,}".format)
+    return environment.get_template("index.html")
 
 
 def _num(value: float | None, digits: int = 4) -> str:
+    """A measured number to ``digits`` significant digits, or ``-``."""
     return "-" if value is None else f"{value:.{digits}g}"
 
 
-def _text(stated: dict[str, Any] | None) -> str:
-    return "-" if stated is None else escape(str(stated["text"]))
-
-
-_PAGE = """<!doctype html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<title>lsyspipe gallery</title>
-<style>
-body {{ font-family: system-ui, sans-serif; margin: 2rem; color: #1d3557; background: #fafafa; }}
-table {{ border-collapse: collapse; font-size: 0.85rem; }}
-td, th {{ border-bottom: 1px solid #ddd; padding: 0.2rem 0.5rem; text-align: right; }}
-td:first-child, th:first-child {{ text-align: left; }}
-.grid {{ display: grid; gap: 1.5rem;
-  grid-template-columns: repeat(auto-fill, minmax(520px, 1fr)); }}
-.card {{ background: white; border: 1px solid #ddd; border-radius: 8px; padding: 1rem; }}
-.card h2 small {{ color: #888; font-weight: normal; font-size: 0.8rem; }}
-.card img {{ max-width: 100%; display: block; margin: 0.5rem auto; }}
-.card img.main {{ max-height: 480px; }}
-code {{ background: #f1f1f1; padding: 0 0.2rem; }}
-.ok {{ color: #2d6a4f; }} .fail {{ color: #c1121f; font-weight: bold; }}
-ul.checks {{ font-size: 0.8rem; padding-left: 1rem; }}
-</style>
-</head>
-<body>
-<h1>lsyspipe gallery</h1>
-<p>{count} specs, rendered by lsyspipe {version}. Each row: measured against stated.</p>
-<table id="metrics">
-<tr><th>spec</th><th>n</th><th>segments</th><th>L(n+1)/L(n)</th><th>stated</th>
-<th>box dim</th><th>divider dim</th><th>similarity dim</th><th>stated dim</th><th>closed</th>
-<th>checks</th></tr>
-{rows}
-</table>
-{failed}
-<div class="grid">
-{cards}
-</div>
-</body>
-</html>
-"""
+def _stated_text(stated: dict[str, Any] | None) -> str:
+    """A stated number as the spec wrote it, or ``-``."""
+    return "-" if stated is None else str(stated["text"])

@@ -72,6 +72,7 @@ def _depth_option(parser: argparse.ArgumentParser) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command ``argv`` names (default: the process's arguments); its exit status."""
     arguments = _parser().parse_args(argv)
     from .errors import LsysError  # after parsing: --help never loads numpy
 
@@ -467,45 +468,60 @@ def _formats(text: str) -> list[str]:
     return formats
 
 
-class _Bar:
-    """A progress bar redrawn in place on a terminal line; ``close`` ends the line."""
+class _Progress:
+    """Specs done: a tqdm bar (rate, time left) on a terminal; one plain line per spec
+    otherwise (logs, CI), saying whether it failed."""
 
     def __init__(self, stream: TextIO) -> None:
         self.stream = stream
-        self.tty = stream.isatty()
-        self.shown = False
-
-    def show(self, text: str, done: int, total: int) -> None:
-        width = 30
-        filled = width * done // max(total, 1)
-        bar = "#" * filled + "-" * (width - filled)
-        self.stream.write(f"\r{text.format(bar=f'[{bar}]')}")
-        self.stream.flush()
-        self.shown = True
-
-    def close(self) -> None:
-        if self.shown:
-            self.stream.write("\n")
-            self.shown = False
-
-
-class _Progress(_Bar):
-    """Specs done: a bar on a terminal; one plain line per spec otherwise (logs, CI)."""
+        self.bar: Any = None
 
     def __call__(self, entry: Any, done: int, total: int) -> None:
-        if self.tty:
-            self.show(f"{{bar}} {done}/{total} {entry.name:<28.28}", done, total)
-        else:
+        if not self.stream.isatty():
             status = "ok" if entry.ok else "FAILED"
             print(f"[{done}/{total}] {entry.name} {status}", file=self.stream)
+            return
+        if self.bar is None:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, file=self.stream, unit="spec", leave=True)
+        self.bar.set_postfix_str(entry.name, refresh=False)
+        self.bar.update(done - self.bar.n)
+
+    def close(self) -> None:
+        """End the bar's line."""
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
-class _WordProgress(_Bar):
-    """How much of a long word has been followed: a bar on a terminal, else nothing."""
+class _WordProgress:
+    """How much of a long word has been followed: a tqdm bar a depth on a terminal, else
+    nothing."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self.stream = stream
+        self.bar: Any = None
+        self.n: int | None = None
 
     def __call__(self, n: int, done: int, total: int) -> None:
-        if self.tty:
-            self.show(f"n = {n}: {{bar}} {done:,} of {total:,} symbols", done, total)
+        if not self.stream.isatty():
+            return
+        if self.bar is None or n != self.n:
+            from tqdm import tqdm
+
+            self.close()
+            self.n = n
+            self.bar = tqdm(
+                total=total, file=self.stream, desc=f"n = {n}", unit="symbol", unit_scale=True
+            )
+        self.bar.update(done - self.bar.n)
+
+    def close(self) -> None:
+        """End the bar's line."""
+        if self.bar is not None:
+            self.bar.close()
+            self.bar = None
 
 
 def _print_table(rows: list[list[str]], right: Sequence[int] | None = None) -> None:

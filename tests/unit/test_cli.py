@@ -1,3 +1,4 @@
+import io
 import json
 import shutil
 import subprocess
@@ -230,3 +231,36 @@ def test_a_division_by_zero_in_a_rule_names_the_rule_and_the_module(capsys, tmp_
     assert code == 1
     assert "the rule 'A(x)', applied to A(0) (module 1 of the word at n=1)" in err
     assert "division by zero in '1 / x'" in err
+
+
+class _Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_progress_is_a_bar_with_a_rate_on_a_terminal_and_a_line_a_spec_in_a_log():
+    class Entry:
+        name, ok = "koch-curve", True
+
+    terminal, log = _Terminal(), io.StringIO()
+    for stream in (terminal, log):
+        progress = cli._Progress(stream)
+        for done in (1, 2):
+            progress(Entry(), done, 2)
+        progress.close()
+    assert "2/2" in terminal.getvalue() and "spec/s" in terminal.getvalue()
+    assert terminal.getvalue().endswith("\n")
+    assert log.getvalue() == "[1/2] koch-curve ok\n[2/2] koch-curve ok\n"
+
+
+def test_a_long_word_shows_a_bar_for_each_depth_on_a_terminal_only():
+    terminal, log = _Terminal(), io.StringIO()
+    for stream in (terminal, log):
+        progress = cli._WordProgress(stream)
+        progress(13, 500_000, 1_000_000)
+        progress(13, 1_000_000, 1_000_000)
+        progress(14, 1_000_000, 4_000_000)
+        progress.close()
+    assert "n = 13" in terminal.getvalue() and "n = 14" in terminal.getvalue()
+    assert "1.00M/1.00M" in terminal.getvalue()
+    assert log.getvalue() == ""

@@ -1,0 +1,46 @@
+"""The package's shape, as the README's table of modules states it."""
+
+import ast
+import re
+
+from ..conftest import ROOT
+
+PACKAGE = ROOT / "lsyspipe"
+
+
+def _table_order():
+    """The modules of the README's table under "The code", top to bottom."""
+    text = (ROOT / "README.md").read_text()
+    table = text[text.index("| module | what it does |") :].split("\n\n", 1)[0]
+    return [
+        m for row in table.splitlines()[2:] for m in re.findall(r"`(\w+)\.py`", row.split("|")[1])
+    ]
+
+
+def _imports(module):
+    """The package's modules that ``module`` imports (at run time, not for types alone)."""
+    tree = ast.parse((PACKAGE / f"{module}.py").read_text())
+    found = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
+            node.body = []  # imports for annotations only: never run
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level == 1:
+            found |= {node.module} if node.module else {a.name for a in node.names}
+    return found - {None}
+
+
+def test_every_module_of_the_package_is_in_the_readme_table():
+    modules = {p.stem for p in PACKAGE.glob("*.py")} - {"__init__", "__main__", "cli"}
+    assert set(_table_order()) == modules
+
+
+def test_no_module_imports_one_that_stands_after_it_in_the_readme_table():
+    order = _table_order()
+    late = {
+        (module, imported)
+        for module in order
+        for imported in _imports(module)
+        if imported in order and order.index(imported) > order.index(module)
+    }
+    assert late == set()

@@ -19,7 +19,7 @@ successors); the word is then drawn by :func:`lsyspipe.turtle.interpret`.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -238,84 +238,106 @@ def _layout(
 ) -> _Part:
     """The drawing of ``word`` from the origin: each symbol with a part is that part turned
     and moved into place; any other symbol is done by its actions."""
-    directions = table.size
-    position, start = 0j, heading
-    stack: list[tuple[complex, int]] = []
-    vertices: list[np.ndarray] = []
-    draws: list[np.ndarray] = []
-    leaves: list[np.ndarray] = []
-    count = 1  # vertices so far, the origin first
-    last = 0j  # the last vertex
-    single: list[complex] = []  # vertices made here, not yet in an array
-    single_draws: list[int] = []
-    single_leaves: list[complex] = []
-    vertices.append(np.zeros(1, dtype=np.complex128))
-
-    def flush() -> None:
-        if single:
-            vertices.append(np.asarray(single, dtype=np.complex128))
-            single.clear()
-        if single_draws:
-            draws.append(np.asarray(single_draws, dtype=np.int64))
-            single_draws.clear()
-        if single_leaves:
-            leaves.append(np.asarray(single_leaves, dtype=np.complex128))
-            single_leaves.clear()
-
+    layout = _Layout(table, heading)
     for symbol in word:
         part = parts.get(symbol)
-        if part is not None and not part.draws.size:  # nothing drawn: only the turtle moves
-            rotation = table[heading % directions]
-            if part.leaves.size:
-                flush()
-                leaves.append(part.leaves * rotation + position)
-            position += part.end * rotation
-            heading += part.turn
-            continue
-        if part is not None:
-            flush()
-            rotation = table[heading % directions]
-            placed = part.vertices * rotation + position
-            joined = last == position  # the part's origin is the last vertex: share it
-            shift = count - 1 if joined else count
-            vertices.append(placed[1:] if joined else placed)
-            draws.append(part.draws + shift)
-            if part.leaves.size:
-                leaves.append(part.leaves * rotation + position)
-            count += placed.size - (1 if joined else 0)
-            if placed.size > 1 or not joined:
-                last = complex(placed[-1])
-            if part.end == part.vertices[-1]:  # the very number, so the next part joins on
-                position = complex(placed[-1])
-            else:
-                position += part.end * rotation
-            heading += part.turn
-            continue
-        for kind, units in steps.get(symbol, ()):
-            if kind in ("draw", "move"):
-                target = position + table[heading % directions]
-                if kind == "draw":
-                    if last != position:
-                        single.append(position)
-                        count += 1
-                    single.append(target)
-                    single_draws.append(count)
-                    count += 1
-                    last = target
-                position = target
-            elif kind == "turn":
-                heading += units
-            elif kind == "push":
-                stack.append((position, heading))
-            elif kind == "pop":
-                position, heading = stack.pop()
-            elif kind == "leaf":
-                single_leaves.append(position)
-    flush()
-    return _Part(
-        np.concatenate(vertices),
-        np.concatenate(draws) if draws else np.zeros(0, dtype=np.int64),
-        np.concatenate(leaves) if leaves else np.zeros(0, dtype=np.complex128),
-        position,
-        heading - start,
-    )
+        if part is None:
+            layout.act(steps.get(symbol, ()))
+        elif part.draws.size:
+            layout.place(part)
+        else:  # nothing drawn: only the turtle moves
+            layout.move(part)
+    return layout.part()
+
+
+class _Layout:
+    """A drawing being laid out: where the turtle stands (in units of the table's
+    directions), the parts placed so far as arrays, and single steps not yet in one."""
+
+    def __init__(self, table: np.ndarray, heading: int) -> None:
+        self.table, self.directions = table, table.size
+        self.position, self.heading, self.start = 0j, heading, heading
+        self.stack: list[tuple[complex, int]] = []
+        self.vertices: list[np.ndarray] = [np.zeros(1, dtype=np.complex128)]
+        self.draws: list[np.ndarray] = []
+        self.leaves: list[np.ndarray] = []
+        self.count = 1  # vertices so far, the origin first
+        self.last = 0j  # the last vertex
+        self.single: list[complex] = []  # vertices made here, not yet in an array
+        self.single_draws: list[int] = []
+        self.single_leaves: list[complex] = []
+
+    def move(self, part: _Part) -> None:
+        """A part that draws nothing: its leaves, and where it leaves the turtle."""
+        rotation = self.table[self.heading % self.directions]
+        if part.leaves.size:
+            self.flush()
+            self.leaves.append(part.leaves * rotation + self.position)
+        self.position += part.end * rotation
+        self.heading += part.turn
+
+    def place(self, part: _Part) -> None:
+        """A part that draws, turned and moved to where the turtle stands."""
+        self.flush()
+        rotation = self.table[self.heading % self.directions]
+        placed = part.vertices * rotation + self.position
+        joined = self.last == self.position  # the part's origin is the last vertex: share it
+        shift = self.count - 1 if joined else self.count
+        self.vertices.append(placed[1:] if joined else placed)
+        self.draws.append(part.draws + shift)
+        if part.leaves.size:
+            self.leaves.append(part.leaves * rotation + self.position)
+        self.count += placed.size - (1 if joined else 0)
+        if placed.size > 1 or not joined:
+            self.last = complex(placed[-1])
+        if part.end == part.vertices[-1]:  # the very number, so the next part joins on
+            self.position = complex(placed[-1])
+        else:
+            self.position += part.end * rotation
+        self.heading += part.turn
+
+    def act(self, steps: Iterable[tuple[str, int]]) -> None:
+        """A symbol without a part: its actions one by one."""
+        for does, units in steps:
+            if does in ("draw", "move"):
+                target = self.position + self.table[self.heading % self.directions]
+                if does == "draw":
+                    if self.last != self.position:
+                        self.single.append(self.position)
+                        self.count += 1
+                    self.single.append(target)
+                    self.single_draws.append(self.count)
+                    self.count += 1
+                    self.last = target
+                self.position = target
+            elif does == "turn":
+                self.heading += units
+            elif does == "push":
+                self.stack.append((self.position, self.heading))
+            elif does == "pop":
+                self.position, self.heading = self.stack.pop()
+            elif does == "leaf":
+                self.single_leaves.append(self.position)
+
+    def flush(self) -> None:
+        """The single steps so far into arrays, before a part's arrays follow them."""
+        if self.single:
+            self.vertices.append(np.asarray(self.single, dtype=np.complex128))
+            self.single.clear()
+        if self.single_draws:
+            self.draws.append(np.asarray(self.single_draws, dtype=np.int64))
+            self.single_draws.clear()
+        if self.single_leaves:
+            self.leaves.append(np.asarray(self.single_leaves, dtype=np.complex128))
+            self.single_leaves.clear()
+
+    def part(self) -> _Part:
+        """What was laid out, as a part of the next iteration."""
+        self.flush()
+        return _Part(
+            np.concatenate(self.vertices),
+            np.concatenate(self.draws) if self.draws else np.zeros(0, dtype=np.int64),
+            np.concatenate(self.leaves) if self.leaves else np.zeros(0, dtype=np.complex128),
+            self.position,
+            self.heading - self.start,
+        )

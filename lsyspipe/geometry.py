@@ -18,7 +18,7 @@ from functools import cached_property
 
 import numpy as np
 
-__all__ = ["GRID_OFFSET", "MAX_COORDINATE", "Bounds", "Geometry", "Polygon"]
+__all__ = ["GRID_OFFSET", "MAX_COORDINATE", "Bounds", "Geometry", "Polygon", "fingerprint"]
 
 #: The largest coordinate a drawing may reach: far beyond any picture, and far enough below
 #: the floats' limit (1.8e308) that lengths, areas and squared distances stay finite.
@@ -40,10 +40,12 @@ class Bounds:
 
     @property
     def width(self) -> float:
+        """The extent along x."""
         return self.xmax - self.xmin
 
     @property
     def height(self) -> float:
+        """The extent along y."""
         return self.ymax - self.ymin
 
     @property
@@ -95,6 +97,7 @@ class Geometry:
 
     @classmethod
     def empty(cls) -> Geometry:
+        """A geometry that draws nothing, standing at the origin."""
         return cls(np.zeros((1, 2)), np.zeros(0, dtype=np.int64), np.zeros((0, 2)))
 
     def within_range(self) -> bool:
@@ -106,10 +109,12 @@ class Geometry:
 
     @property
     def segment_count(self) -> int:
+        """How many segments are drawn."""
         return int(self.draws.shape[0])
 
     @property
     def is_empty(self) -> bool:
+        """Whether nothing is drawn: no segment, leaf or polygon."""
         return self.segment_count == 0 and self.leaves.shape[0] == 0 and not self.polygons
 
     @cached_property
@@ -230,27 +235,6 @@ class Geometry:
         points, firsts = self.paths()
         return np.split(points, firsts[1:]) if firsts.size else []
 
-    def fingerprint(self, digits: int = 6) -> str:
-        """A hash of the drawing: every segment and leaf, in coordinates relative to the
-        drawing's bounds, rounded to ``digits`` decimals of its size. Equal drawings at any
-        scale or position give equal fingerprints; float noise far below the rounding does
-        not change it."""
-        digest = hashlib.sha256(f"{self.segment_count} {self.leaves.shape[0]};".encode())
-        bounds = self.bounds()
-        if bounds is not None:
-            origin = np.asarray([bounds.xmin, bounds.ymin])
-            unit = bounds.size or 1.0
-            for points in (self.segments.reshape(-1, 2), self.leaves, *self._polygon_points()):
-                grid = np.floor((points - origin) / unit * 10**digits + GRID_OFFSET)
-                digest.update(grid.astype("<i8").tobytes())
-        if self.widths is not None:
-            digest.update(b"widths" + np.round(self.widths, digits).astype("<f8").tobytes())
-        if self.colors is not None:
-            digest.update(b"colors" + self.colors.astype("<i8").tobytes())
-        for polygon in self.polygons:
-            digest.update(f"polygon {len(polygon.points)} {polygon.color};".encode())
-        return digest.hexdigest()
-
     def transformed(self, degrees: float, offset: tuple[float, float] = (0.0, 0.0)) -> Geometry:
         """This geometry rotated by ``degrees`` about the origin, then translated."""
         theta = np.deg2rad(degrees)
@@ -274,3 +258,29 @@ class Geometry:
             self.colors,
             tuple(Polygon(move(p.points), p.color) for p in self.polygons),
         )
+
+
+def fingerprint(geometry: Geometry, digits: int = 6) -> str:
+    """A hash of the drawing ``geometry``: every segment and leaf, in coordinates relative
+    to the drawing's bounds, rounded to ``digits`` decimals of its size. Equal drawings at
+    any scale or position give equal fingerprints; float noise far below the rounding
+    does not change it."""
+    digest = hashlib.sha256(f"{geometry.segment_count} {geometry.leaves.shape[0]};".encode())
+    bounds = geometry.bounds()
+    if bounds is not None:
+        origin = np.asarray([bounds.xmin, bounds.ymin])
+        unit = bounds.size or 1.0
+        for points in (
+            geometry.segments.reshape(-1, 2),
+            geometry.leaves,
+            *geometry._polygon_points(),
+        ):
+            grid = np.floor((points - origin) / unit * 10**digits + GRID_OFFSET)
+            digest.update(grid.astype("<i8").tobytes())
+    if geometry.widths is not None:
+        digest.update(b"widths" + np.round(geometry.widths, digits).astype("<f8").tobytes())
+    if geometry.colors is not None:
+        digest.update(b"colors" + geometry.colors.astype("<i8").tobytes())
+    for polygon in geometry.polygons:
+        digest.update(f"polygon {len(polygon.points)} {polygon.color};".encode())
+    return digest.hexdigest()

@@ -152,6 +152,7 @@ class Drawing:
 
     @classmethod
     def of(cls, symbols: int, geometry: Geometry) -> Drawing:
+        """The measures of one iteration's drawing, of a word of ``symbols`` symbols."""
         closed = is_closed(geometry)
         return cls(
             symbols,

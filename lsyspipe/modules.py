@@ -93,6 +93,7 @@ class Template:
     texts: tuple[str, ...] = ()
 
     def text(self) -> str:
+        """The module as written: ``F(x, 2)``."""
         return self.symbol + (f"({', '.join(self.texts)})" if self.texts else "")
 
 
@@ -112,6 +113,7 @@ class Production:
 
     @property
     def has_context(self) -> bool:
+        """Whether the production asks for a left or right context."""
         return bool(self.left or self.right)
 
     @property
@@ -121,6 +123,7 @@ class Production:
 
     @property
     def stochastic(self) -> bool:
+        """Whether the production chooses among successors."""
         return len(self.successors) > 1
 
     def successor_texts(self) -> list[str]:
@@ -243,6 +246,7 @@ class Neighbours:
 
     @classmethod
     def of(cls, symbols: str, ignore: str) -> Neighbours:
+        """The neighbours of every module of ``symbols``, skipping the symbols of ``ignore``."""
         partner = partners(symbols)
         size = len(symbols)
         before = [-1] * size

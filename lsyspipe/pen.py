@@ -18,10 +18,11 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from typing import NamedTuple
 
 import numpy as np
 
-from .actions import KINDS, Action, turn
+from .actions import KINDS, Action, Kind, turn
 from .errors import InterpretError
 from .geometry import Geometry, Polygon
 from .modules import ModuleWord
@@ -76,18 +77,19 @@ def _follow(
     origin: tuple[float, float],
 ) -> Geometry:
     pen = _Pen(spec, step, heading, origin)
+    programs = {s: tuple(_Step.of(a, spec) for a in program) for s, program in actions.items()}
     i = 0
     while i < len(symbols):
         arg = args[i][0] if args[i] else None
-        for action in actions.get(symbols[i], ()):
-            if action.kind == "cut":
+        for primitive in programs.get(symbols[i], ()):
+            if primitive.action.kind == "cut":
                 i = _end_of_branch(symbols, actions, i)
                 break
-            if action.does == "pop" and not pen.stack:
+            if primitive.does == "pop" and not pen.stack:
                 raise InterpretError(
                     f"{symbols[i]!r} at position {i + 1} of the word pops an empty stack"
                 )
-            pen.act(action, arg)
+            pen.act(primitive, arg)
         i += 1
     if pen.stack:
         raise InterpretError(f"{len(pen.stack)} '[' of the word are never closed")
@@ -96,12 +98,27 @@ def _follow(
     return pen.geometry(origin, heading)
 
 
+class _Step(NamedTuple):
+    """An action as the pen does it: what it does (its entry in
+    :data:`lsyspipe.actions.KINDS`) and, for a turn, its degrees without an argument."""
+
+    action: Action
+    kind: Kind
+    does: str
+    degrees: float
+
+    @classmethod
+    def of(cls, action: Action, spec: Spec) -> _Step:
+        """``action`` of ``spec`` (whose angle its turns take)."""
+        kind = KINDS[action.kind]
+        degrees = turn(action, spec.angle)[0] if kind.does == "turn" else 0.0
+        return cls(action, kind, kind.does, degrees)
+
+
 class _Pen:
     """The pen as it follows a word: where it stands, its stack, and what it has drawn."""
 
     def __init__(self, spec: Spec, step: float, heading: float, origin: tuple[float, float]):
-        self.angle = spec.angle
-        self.turns: dict[Action, float] = {}  # the degrees of each turn without an argument
         self.factor = spec.style.width_factor
         self.state = _State(origin[0], origin[1], heading, step)
         self.stack: list[_State] = []
@@ -113,14 +130,14 @@ class _Pen:
         self.polygons: list[Polygon] = []
         self.open_polygons: list[tuple[int, list[tuple[float, float]]]] = []
 
-    def act(self, action: Action, arg: float | None) -> None:
+    def act(self, step: _Step, arg: float | None) -> None:
         """Do one primitive, as :data:`lsyspipe.actions.KINDS` says; a module's argument
         ``arg`` overrides its number."""
-        does = action.does
+        does = step.does
         if does in ("draw", "move"):
             self.move(does == "draw", arg)
         elif does == "turn":
-            self.turn(action, arg)
+            self.turn(step, arg)
         elif does == "push":
             self.stack.append(self.state)
         elif does == "pop":
@@ -128,21 +145,20 @@ class _Pen:
         elif does == "leaf":
             self.leaves.append((self.state.x, self.state.y))
         else:
-            value = action.value.value if action.value is not None else None
-            self.style(action.kind, value if arg is None else arg, arg)
+            value = step.action.value.value if step.action.value is not None else None
+            self.style(step.action.kind, value if arg is None else arg, arg)
 
-    def turn(self, action: Action, arg: float | None) -> None:
+    def turn(self, step: _Step, arg: float | None) -> None:
         """A turn: by its degrees, or by the module's argument (against the angle for a turn
         that goes against it); swapped turns change the sign of those that can swap."""
-        kind = KINDS[action.kind]
         if arg is None:
-            degrees = self.turns.get(action)
-            if degrees is None:
-                degrees = self.turns.setdefault(action, turn(action, self.angle)[0])
+            degrees = step.degrees
+        elif step.kind.angles < 0:
+            degrees = -arg
         else:
-            degrees = -arg if kind.angles < 0 else arg
+            degrees = arg
         state = self.state
-        if state.swapped and kind.swaps:
+        if state.swapped and step.kind.swaps:
             degrees = -degrees
         self.state = replace(state, heading=state.heading + degrees)
 

@@ -55,10 +55,12 @@ class Validation:
 
     @property
     def ok(self) -> bool:
+        """Whether no spec had a problem."""
         return not self.problems
 
 
 def load(path: str | Path) -> Spec:
+    """The spec at ``path``, checked (a :class:`~lsyspipe.errors.SpecError` otherwise)."""
     return load_spec(path)
 
 

@@ -50,6 +50,7 @@ class CheckReport:
 
     @property
     def ok(self) -> bool:
+        """Whether nothing changed."""
         return not self.changes
 
     @property

@@ -328,8 +328,10 @@ def _rgb(color: str) -> tuple[float, float, float]:
 
 
 def write_svg(path: str | Path, svg: str) -> Path:
+    """Write the SVG text ``svg`` to ``path`` atomically."""
     return write_atomic(path, svg)
 
 
 def write_png(path: str | Path, geometry: Geometry, style: Style, empty_note: str = "") -> Path:
+    """Draw ``geometry`` in ``style`` as a PNG at ``path``, atomically."""
     return write_atomic(path, png_drawing(geometry, style, empty_note))

@@ -86,6 +86,7 @@ class Rule:
 
     @property
     def stochastic(self) -> bool:
+        """Whether the rule chooses among successors."""
         return len(self.successors) > 1
 
 
@@ -155,10 +156,12 @@ class Spec:
 
     @property
     def display_title(self) -> str:
+        """The title, or the name where there is none."""
         return self.title or self.name
 
     @property
     def stochastic(self) -> bool:
+        """Whether any rule or production chooses among successors."""
         return any(rule.stochastic for rule in self.rules.values()) or any(
             p.stochastic for p in self.productions
         )
@@ -494,6 +497,8 @@ class _Checks:
     found so far, one list for all sections."""
 
     def __init__(self, document: _Document, typed: bool, problems: list[Problem]) -> None:
+        """Checks on ``document``'s data, adding to ``problems``; ``typed``: whether the
+        schema passed."""
         self.document = document
         self.typed = typed
         self.problems = problems
@@ -830,6 +835,8 @@ class _Builder(_RuleChecks, _DrawingChecks):
     each section checks its part of the document."""
 
     def __init__(self, document: _Document, stem: str | None, typed: bool) -> None:
+        """A builder of the spec in ``document`` (``stem``: its file's name); ``typed``:
+        whether the schema passed."""
         super().__init__(document, typed, [])
         self.data: dict[str, Any] = document.data
         self.stem = stem

@@ -459,27 +459,7 @@ def _trace(
     if unit is not None and not all(_whole(h, unit) for h in _stack_headings(start)):
         unit = None  # a start heading off the unit's grid: count in degrees
     directions = 0 if unit is None else _grid(unit)[0]
-    branches = reentry = None
-    if program.has(operations, (PUSH, POP)):
-        bracket_at = np.flatnonzero(program.mask(operations, (PUSH, POP)))
-        pops = program.mask(program.only(operations, (PUSH, POP)), (POP,))
-        depth = _running_total(1 - 2 * pops.view(np.int8), np.int32)  # after each bracket
-        lowest = int(depth.min())
-        if lowest < -len(start.stack):
-            first = int(bracket_at[np.argmax(depth < -len(start.stack))])
-            where = program.symbol_at(word, first)
-            raise InterpretError(
-                f"{chr(word[where])!r} at position {offset + where + 1} of the word "
-                f"pops an empty stack{_near(word, where)}"
-            )
-        if lowest < 0:  # pops reach into states saved before this word
-            reentry = _Reentry(program, start, -lowest, unit)
-            operations = reentry.operations + operations
-            bracket_at = np.concatenate([reentry.pushes, bracket_at + len(reentry.operations)])
-            pops = np.concatenate([np.zeros(reentry.needed, dtype=bool), pops])
-            depth = np.concatenate([np.arange(1, reentry.needed + 1, dtype=np.int32), depth])
-            depth[reentry.needed :] += reentry.needed
-        branches = _Branches(bracket_at, pops, depth)
+    operations, branches, reentry = _brackets(program, word, operations, start, offset, unit)
     skipped = 0 if reentry is None else len(reentry.operations)
 
     turns = program.turns(operations, unit)
@@ -500,7 +480,6 @@ def _trace(
 
     stack = start.stack
     if branches is not None:
-        kept = start.stack[: len(start.stack) - (reentry.needed if reentry else 0)]
         pushes = branches.open()  # indices among the brackets
         if closed and pushes.size:
             at = program.symbol_at(word, int(branches.at[pushes[0]]) - skipped)
@@ -509,13 +488,7 @@ def _trace(
                 f"never closed{_near(word, at)}"
             )
         where = vertices[ends[pushes]]
-        states = [
-            (x, y, _degrees(h, unit, start.heading))
-            for (x, y), h in zip(
-                where.tolist(), headings[branches.at[pushes]].tolist(), strict=True
-            )
-        ]
-        stack = kept + tuple(states)
+        stack = _stack_after(where, headings[branches.at[pushes]], reentry, start, unit)
     if reentry is not None:  # the turtle's jumps to the saved states and back are no vertices
         jumped = reentry.jumps.size  # the last jump is back at the start
         vertices = vertices[jumped:]
@@ -525,6 +498,57 @@ def _trace(
         vertices, draws, leaves, (start.x, start.y), end, start.heading, end_heading
     )
     return geometry, State(end[0], end[1], end_heading, stack)
+
+
+def _brackets(
+    program: Program,
+    word: bytes,
+    operations: bytes,
+    start: State,
+    offset: int,
+    unit: Fraction | None,
+) -> tuple[bytes, _Branches | None, _Reentry | None]:
+    """The branches of ``operations``, if it has brackets; where its pops reach into states
+    saved before it (``start``'s stack), the operations that re-enter them go first."""
+    if not program.has(operations, (PUSH, POP)):
+        return operations, None, None
+    bracket_at = np.flatnonzero(program.mask(operations, (PUSH, POP)))
+    pops = program.mask(program.only(operations, (PUSH, POP)), (POP,))
+    depth = _running_total(1 - 2 * pops.view(np.int8), np.int32)  # after each bracket
+    lowest = int(depth.min())
+    if lowest < -len(start.stack):
+        first = int(bracket_at[np.argmax(depth < -len(start.stack))])
+        where = program.symbol_at(word, first)
+        raise InterpretError(
+            f"{chr(word[where])!r} at position {offset + where + 1} of the word "
+            f"pops an empty stack{_near(word, where)}"
+        )
+    reentry = None
+    if lowest < 0:  # pops reach into states saved before this word
+        reentry = _Reentry(program, start, -lowest, unit)
+        operations = reentry.operations + operations
+        bracket_at = np.concatenate([reentry.pushes, bracket_at + len(reentry.operations)])
+        pops = np.concatenate([np.zeros(reentry.needed, dtype=bool), pops])
+        depth = np.concatenate([np.arange(1, reentry.needed + 1, dtype=np.int32), depth])
+        depth[reentry.needed :] += reentry.needed
+    return operations, _Branches(bracket_at, pops, depth), reentry
+
+
+def _stack_after(
+    where: np.ndarray,
+    headings: np.ndarray,
+    reentry: _Reentry | None,
+    start: State,
+    unit: Fraction | None,
+) -> tuple[tuple[float, float, float], ...]:
+    """The stack the turtle ends with: what ``start``'s stack keeps, then the state at each
+    ``[`` left open (``where`` it stood, its ``headings`` from the start)."""
+    kept = start.stack[: len(start.stack) - (reentry.needed if reentry else 0)]
+    states = [
+        (x, y, _degrees(h, unit, start.heading))
+        for (x, y), h in zip(where.tolist(), headings.tolist(), strict=True)
+    ]
+    return kept + tuple(states)
 
 
 class _Moves:

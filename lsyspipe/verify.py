@@ -39,6 +39,7 @@ def verify_all(
     max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
     max_memory: int = compose.DEFAULT_MAX_MEMORY,
 ) -> list[Check]:
+    """The checks of every spec in ``specs``, one report each."""
     return [check for spec in specs for check in verify(spec, max_symbols, max_memory)]
 
 

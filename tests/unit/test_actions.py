@@ -4,6 +4,7 @@ import pytest
 
 from lsyspipe import actions, compose, pen, rewrite, turtle
 from lsyspipe.spec import loads, schema
+
 from ..conftest import assert_same_drawing
 
 

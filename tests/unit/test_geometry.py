@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from lsyspipe.geometry import Geometry
+from lsyspipe.geometry import Geometry, fingerprint
 
 
 def square() -> Geometry:
@@ -47,7 +47,7 @@ def test_fingerprint_ignores_float_noise_on_exact_fractions_of_the_size():
     def drawing(x: float) -> Geometry:
         return Geometry.from_segments(np.array([[[0, 0], [x, 0]], [[x, 0], [1, 0]]], float))
 
-    exact = drawing(1 / 128).fingerprint()
-    assert drawing(1 / 128 + 1e-15).fingerprint() == exact
-    assert drawing(1 / 128 - 1e-15).fingerprint() == exact
-    assert drawing(1 / 128 + 1e-5).fingerprint() != exact
+    exact = fingerprint(drawing(1 / 128))
+    assert fingerprint(drawing(1 / 128 + 1e-15)) == exact
+    assert fingerprint(drawing(1 / 128 - 1e-15)) == exact
+    assert fingerprint(drawing(1 / 128 + 1e-5)) != exact

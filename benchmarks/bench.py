@@ -42,7 +42,7 @@ import numpy as np
 
 from lsyspipe import compose, pipeline, regress, render, rewrite, turtle
 from lsyspipe.actions import actions_for
-from lsyspipe.spec import Spec, Style
+from lsyspipe.model import Spec, Style
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"

@@ -25,7 +25,7 @@ from typing import TYPE_CHECKING
 from .numbers import Number
 
 if TYPE_CHECKING:  # a spec holds actions; only the type is needed here
-    from .spec import Spec
+    from .model import Spec
 
 __all__ = [
     "DEFAULT_ACTIONS",

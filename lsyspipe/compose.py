@@ -28,7 +28,7 @@ from . import growth, rewrite, turtle
 from .actions import Action, actions_for, turn
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import MAX_COORDINATE, Geometry
-from .spec import Spec
+from .model import Spec
 
 __all__ = [
     "BYTES_PER_SYMBOL",

@@ -36,7 +36,8 @@ from . import growth, predict, turtle
 from .actions import DEFAULT_ACTIONS
 from .errors import LsysError
 from .files import excerpt, read_input, write_atomic
-from .spec import Spec, loads
+from .model import Spec
+from .spec import loads
 
 __all__ = ["Entry", "Imported", "import_file", "parse", "spec_name", "translate"]
 

@@ -31,8 +31,9 @@ from . import __version__, compose, measure, predict, verify, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, write_atomic
 from .geometry import Geometry, fingerprint
+from .model import Spec, Style
 from .render import png_bytes, png_drawing, svg_document, svg_strip
-from .spec import Spec, Style, find_spec_files, load_spec
+from .spec import find_spec_files, load_spec
 
 __all__ = ["MANIFEST", "Entry", "GalleryResult", "build"]
 

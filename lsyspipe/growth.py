@@ -20,7 +20,7 @@ from typing import TypeVar
 
 import numpy as np
 
-from .spec import Spec
+from .model import Spec
 
 __all__ = [
     "alphabet",

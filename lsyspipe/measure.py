@@ -19,7 +19,7 @@ import numpy as np
 from . import compose, growth, predict, rewrite, turtle
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
-from .spec import Spec
+from .model import Spec
 
 __all__ = [
     "CLOSURE_TOLERANCE",

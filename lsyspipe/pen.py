@@ -25,8 +25,8 @@ import numpy as np
 from .actions import KINDS, Action, Kind, turn
 from .errors import InterpretError
 from .geometry import Geometry, Polygon
+from .model import Spec
 from .modules import ModuleWord
-from .spec import Spec
 
 __all__ = ["draw"]
 

@@ -15,8 +15,9 @@ from pathlib import Path
 from . import compose, fractint, gallery, growth, measure, predict, regress, rewrite, verify
 from .errors import ExpansionLimitError, LsysError, Problem, SpecError
 from .geometry import Geometry
+from .model import Spec
 from .render import svg_document, write_png, write_svg
-from .spec import Spec, find_spec_files, load_spec
+from .spec import find_spec_files, load_spec
 
 __all__ = [
     "DEFAULT_SPECS",

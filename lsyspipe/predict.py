@@ -17,7 +17,7 @@ from fractions import Fraction
 
 from . import growth, turtle
 from .actions import uses
-from .spec import Spec
+from .model import Spec
 
 __all__ = [
     "Predictions",

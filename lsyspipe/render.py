@@ -30,7 +30,7 @@ import numpy as np
 from .errors import RenderError
 from .files import write_atomic
 from .geometry import Geometry, Polygon
-from .spec import Style
+from .model import Style
 
 __all__ = [
     "SUBPIXELS",

@@ -31,8 +31,8 @@ import numpy as np
 
 from .errors import ExpansionLimitError, ExpressionError
 from .growth import max_word_length, reachable_from, word_length
+from .model import Rule, Spec
 from .modules import ModuleWord, Neighbours, Production, match_left, match_right
-from .spec import Rule, Spec
 
 __all__ = [
     "DEFAULT_CHUNK",

@@ -1,4 +1,4 @@
-"""Load a spec: YAML text -> checked data -> :class:`Spec` (frozen dataclasses).
+"""Load a spec: YAML text -> checked data -> :class:`~lsyspipe.model.Spec`.
 
 Three passes, each reporting *every* mistake it finds, located at a line and column:
 
@@ -18,7 +18,7 @@ import json
 import math
 import types
 import unicodedata
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
 from functools import cache
 from importlib import resources
@@ -31,6 +31,7 @@ import yaml
 from .actions import Action
 from .errors import ExpressionError, InputError, Problem, SpecSyntaxError, SpecValidationError
 from .files import EXCERPT, excerpt, read_input
+from .model import BoxDimension, Expectations, Rule, Spec, Style, frozen_map
 from .modules import (
     ModuleWord,
     Pattern,
@@ -41,17 +42,11 @@ from .modules import (
     parse_predecessor,
     parse_successor,
 )
-from .numbers import Expression, Number, parse_expression, parse_number
+from .numbers import Number, parse_expression, parse_number
 
 __all__ = [
     "MAX_FILE_BYTES",
     "MAX_NESTING",
-    "Action",
-    "BoxDimension",
-    "Expectations",
-    "Rule",
-    "Spec",
-    "Style",
     "find_spec_files",
     "load_spec",
     "loads",
@@ -70,131 +65,6 @@ _PLAIN_TAGS = {
 } | {_TIMESTAMP}
 
 Path_ = tuple[str | int, ...]
-
-
-def _frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
-    return types.MappingProxyType(dict(items or {}))
-
-
-@dataclass(frozen=True)
-class Rule:
-    """The successors of one symbol; more than one makes the rule stochastic."""
-
-    symbol: str
-    successors: tuple[str, ...]
-    weights: tuple[float, ...]
-
-    @property
-    def stochastic(self) -> bool:
-        """Whether the rule chooses among successors."""
-        return len(self.successors) > 1
-
-
-@dataclass(frozen=True)
-class Style:
-    """How a spec is drawn (``render`` in the YAML)."""
-
-    stroke: str = "#1d3557"
-    background: str = "#ffffff"
-    stroke_width: float = 1.0
-    size: int = 1024
-    leaf_color: str = "#2a9d8f"
-    leaf_size: float = 3.0
-    palette: tuple[str, ...] = ()
-    width_factor: float = 0.5**0.5
-
-    @property
-    def colors(self) -> tuple[str, ...]:
-        """The colours a drawing's colour indices count through (the stroke alone by default)."""
-        return self.palette or (self.stroke,)
-
-
-@dataclass(frozen=True)
-class BoxDimension:
-    value: Number
-    tolerance: float = 0.05
-    iterations: int | None = None
-    largest_box: float = 0.25
-
-
-@dataclass(frozen=True)
-class Expectations:
-    """The ``expect`` block: what must hold, checked by ``lsyspipe verify``."""
-
-    length_ratio: Number | None = None
-    segments: Expression | None = None
-    segments_at: Mapping[int, int] = field(default_factory=lambda: types.MappingProxyType({}))
-    similarity_dimension: Number | None = None
-    box_dimension: BoxDimension | None = None
-    closed: bool | None = None
-    area_ratio: Number | None = None
-
-
-@dataclass(frozen=True)
-class Spec:
-    """A validated L-system spec; symbols are one ASCII character each."""
-
-    name: str
-    axiom: str
-    rules: Mapping[str, Rule] = field(default_factory=_frozen_map)
-    title: str = ""
-    description: str = ""
-    angle: Number = field(default_factory=lambda: parse_number(90))
-    heading: Number = field(default_factory=lambda: parse_number(0))
-    step: Number = field(default_factory=lambda: parse_number(1))
-    scale: Number = field(default_factory=lambda: parse_number(1))
-    iterations: int = 4
-    seed: int = 0
-    actions: Mapping[str, tuple[Action, ...]] = field(default_factory=_frozen_map)
-    style: Style = field(default_factory=Style)
-    expect: Expectations = field(default_factory=Expectations)
-    source: str | None = None
-    productions: tuple[Production, ...] = ()
-    ignore: str = ""
-    parametric: bool = False
-    axiom_word: ModuleWord | None = None
-
-    @property
-    def display_title(self) -> str:
-        """The title, or the name where there is none."""
-        return self.title or self.name
-
-    @property
-    def stochastic(self) -> bool:
-        """Whether any rule or production chooses among successors."""
-        return any(rule.stochastic for rule in self.rules.values()) or any(
-            p.stochastic for p in self.productions
-        )
-
-    @property
-    def general(self) -> bool:
-        """Whether the spec has context-sensitive or parametric rules: then ``productions``
-        holds every rule (context rules first) and words are rewritten module by module."""
-        return self.parametric or bool(self.productions)
-
-    @property
-    def predictable(self) -> bool:
-        """Whether the growth matrix gives its counts exactly: deterministic and context-free,
-        without parameters."""
-        return not self.general and not self.stochastic
-
-    def symbols(self) -> str:
-        """Every symbol the axiom and the rules can produce, sorted, without repeats."""
-        found = set(self.axiom if self.axiom_word is None else self.axiom_word.symbols)
-        for rule in self.rules.values():
-            found |= {rule.symbol, *"".join(rule.successors)}
-        for production in self.productions:
-            found.add(production.strict.symbol)
-            found |= {t.symbol for successor in production.successors for t in successor}
-        return "".join(sorted(found))
-
-    def step_at(self, n: int) -> float:
-        """The step length used to draw iteration ``n``: ``step * scale**n`` (infinite
-        where that is beyond the floats, which the drawers refuse)."""
-        try:
-            return self.step.value * self.scale.value**n
-        except OverflowError:
-            return math.inf
 
 
 @cache
@@ -879,7 +749,7 @@ class _Builder(_RuleChecks, _DrawingChecks):
             title=data.get("title", ""),
             description=data.get("description", ""),
             axiom=axiom,
-            rules=_frozen_map(rules),
+            rules=frozen_map(rules),
             angle=numbers["angle"],  # type: ignore[arg-type]
             heading=numbers["heading"],  # type: ignore[arg-type]
             step=numbers["step"],  # type: ignore[arg-type]
@@ -887,7 +757,7 @@ class _Builder(_RuleChecks, _DrawingChecks):
             # JSON Schema's integers include 2.0: the values are made ints here.
             iterations=int(data.get("iterations", 4)),
             seed=int(data.get("seed", 0)),
-            actions=_frozen_map(actions),
+            actions=frozen_map(actions),
             style=style,
             expect=expect,
             source=self.document.file,

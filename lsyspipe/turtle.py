@@ -66,8 +66,8 @@ from . import pen
 from .actions import Action, actions_for, needs_pen, turn, uses
 from .errors import InterpretError
 from .geometry import Geometry
+from .model import Spec
 from .modules import ModuleWord
-from .spec import Spec
 
 __all__ = [
     "Program",

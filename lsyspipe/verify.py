@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from . import compose, measure, predict, rewrite, turtle
+from .model import BoxDimension, Spec
 from .numbers import Expression, Number
-from .spec import BoxDimension, Spec
 
 __all__ = ["SEGMENT_DEPTHS", "Check", "verify", "verify_all"]
 

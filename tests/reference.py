@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 from lsyspipe.actions import DEFAULT_ACTIONS, turn
-from lsyspipe.spec import Spec
+from lsyspipe.model import Spec
 
 
 def expand_naive(word: str, rules: dict[str, str], n: int) -> str:

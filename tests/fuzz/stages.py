@@ -9,7 +9,8 @@ from pathlib import Path
 
 from lsyspipe import measure, pipeline, verify
 from lsyspipe.errors import LsysError
-from lsyspipe.spec import Spec, loads
+from lsyspipe.model import Spec
+from lsyspipe.spec import loads
 
 #: Small budgets: a fuzz example must take milliseconds, not seconds.
 MAX_SYMBOLS = 20_000

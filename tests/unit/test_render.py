@@ -6,9 +6,9 @@ from PIL import Image
 
 from lsyspipe import render
 from lsyspipe.geometry import Geometry
+from lsyspipe.model import Style
 from lsyspipe.regress import RMS_TOLERANCE, compare_images
 from lsyspipe.render import SUBPIXELS, png_bytes, png_drawing, svg_document, write_svg
-from lsyspipe.spec import Style
 
 SVG = "{http://www.w3.org/2000/svg}"
 

@@ -1,0 +1,148 @@
+"""The data model of a spec: frozen dataclasses, built by :mod:`lsyspipe.spec` from YAML.
+
+A :class:`Spec` is an L-system (axiom, rules or productions, how each symbol draws) with how
+it is drawn (:class:`Style`) and what must hold for it (:class:`Expectations`). Every value
+has been checked by the loader: symbols are one ASCII character, numbers are finite.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from .actions import Action
+from .modules import ModuleWord, Production
+from .numbers import Expression, Number, parse_number
+
+__all__ = ["BoxDimension", "Expectations", "Rule", "Spec", "Style", "frozen_map"]
+
+
+def frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
+    """A read-only mapping of ``items``."""
+    return types.MappingProxyType(dict(items or {}))
+
+
+@dataclass(frozen=True)
+class Rule:
+    """The successors of one symbol; more than one makes the rule stochastic."""
+
+    symbol: str
+    successors: tuple[str, ...]
+    weights: tuple[float, ...]
+
+    @property
+    def stochastic(self) -> bool:
+        """Whether the rule chooses among successors."""
+        return len(self.successors) > 1
+
+
+@dataclass(frozen=True)
+class Style:
+    """How a spec is drawn (``render`` in the YAML)."""
+
+    stroke: str = "#1d3557"
+    background: str = "#ffffff"
+    stroke_width: float = 1.0
+    size: int = 1024
+    leaf_color: str = "#2a9d8f"
+    leaf_size: float = 3.0
+    palette: tuple[str, ...] = ()
+    width_factor: float = 0.5**0.5
+
+    @property
+    def colors(self) -> tuple[str, ...]:
+        """The colours a drawing's colour indices count through (the stroke alone by default)."""
+        return self.palette or (self.stroke,)
+
+
+@dataclass(frozen=True)
+class BoxDimension:
+    """``expect.box_dimension``: the value, its tolerance, the depth and the largest box."""
+
+    value: Number
+    tolerance: float = 0.05
+    iterations: int | None = None
+    largest_box: float = 0.25
+
+
+@dataclass(frozen=True)
+class Expectations:
+    """The ``expect`` block: what must hold, checked by ``lsyspipe verify``."""
+
+    length_ratio: Number | None = None
+    segments: Expression | None = None
+    segments_at: Mapping[int, int] = field(default_factory=lambda: types.MappingProxyType({}))
+    similarity_dimension: Number | None = None
+    box_dimension: BoxDimension | None = None
+    closed: bool | None = None
+    area_ratio: Number | None = None
+
+
+@dataclass(frozen=True)
+class Spec:
+    """A validated L-system spec; symbols are one ASCII character each."""
+
+    name: str
+    axiom: str
+    rules: Mapping[str, Rule] = field(default_factory=frozen_map)
+    title: str = ""
+    description: str = ""
+    angle: Number = field(default_factory=lambda: parse_number(90))
+    heading: Number = field(default_factory=lambda: parse_number(0))
+    step: Number = field(default_factory=lambda: parse_number(1))
+    scale: Number = field(default_factory=lambda: parse_number(1))
+    iterations: int = 4
+    seed: int = 0
+    actions: Mapping[str, tuple[Action, ...]] = field(default_factory=frozen_map)
+    style: Style = field(default_factory=Style)
+    expect: Expectations = field(default_factory=Expectations)
+    source: str | None = None
+    productions: tuple[Production, ...] = ()
+    ignore: str = ""
+    parametric: bool = False
+    axiom_word: ModuleWord | None = None
+
+    @property
+    def display_title(self) -> str:
+        """The title, or the name where there is none."""
+        return self.title or self.name
+
+    @property
+    def stochastic(self) -> bool:
+        """Whether any rule or production chooses among successors."""
+        return any(rule.stochastic for rule in self.rules.values()) or any(
+            p.stochastic for p in self.productions
+        )
+
+    @property
+    def general(self) -> bool:
+        """Whether the spec has context-sensitive or parametric rules: then ``productions``
+        holds every rule (context rules first) and words are rewritten module by module."""
+        return self.parametric or bool(self.productions)
+
+    @property
+    def predictable(self) -> bool:
+        """Whether the growth matrix gives its counts exactly: deterministic and context-free,
+        without parameters."""
+        return not self.general and not self.stochastic
+
+    def symbols(self) -> str:
+        """Every symbol the axiom and the rules can produce, sorted, without repeats."""
+        found = set(self.axiom if self.axiom_word is None else self.axiom_word.symbols)
+        for rule in self.rules.values():
+            found |= {rule.symbol, *"".join(rule.successors)}
+        for production in self.productions:
+            found.add(production.strict.symbol)
+            found |= {t.symbol for successor in production.successors for t in successor}
+        return "".join(sorted(found))
+
+    def step_at(self, n: int) -> float:
+        """The step length used to draw iteration ``n``: ``step * scale**n`` (infinite
+        where that is beyond the floats, which the drawers refuse)."""
+        try:
+            return self.step.value * self.scale.value**n
+        except OverflowError:
+            return math.inf

@@ -26,7 +26,7 @@ import numpy as np
 
 from . import growth, rewrite, turtle
 from .actions import Action, actions_for, turn
-from .errors import ExpansionLimitError, InterpretError
+from .errors import LOWER_N, ExpansionLimitError, InterpretError, SpecValidationError
 from .geometry import MAX_COORDINATE, Geometry
 from .model import Spec
 
@@ -111,8 +111,7 @@ def drawing(
     """The length of the word of iteration ``n`` and its geometry: composed where that
     applies (the word is never made), else the word expanded and drawn. Refused before any
     work past ``max_symbols`` or ``max_memory`` (see :func:`check_memory`)."""
-    check_memory(spec, n, max_symbols, max_memory)
-    check_step(spec, n)
+    check_depth(spec, n, max_symbols, max_memory)
     composed = draw(spec, n)
     if composed is not None:
         length = growth.word_length(spec, rewrite.effective_depth(spec, n))  # the same word
@@ -138,6 +137,38 @@ def drawings(
             yield drawing(spec, n, max_symbols, max_memory)
 
 
+def check_depth(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
+    """Refuse to draw iteration ``n`` before any work where it is over a budget: symbols,
+    memory, the range of its step."""
+    check_memory(spec, n, max_symbols, max_memory)
+    check_step(spec, n)
+
+
+def check_iterations(
+    spec: Spec,
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = DEFAULT_MAX_MEMORY,
+) -> None:
+    """Refuse the spec's own ``iterations`` where drawing it is over a budget, as a problem
+    located at ``iterations:`` that names the deepest iteration that fits."""
+    try:
+        check_depth(spec, spec.iterations, max_symbols, max_memory)
+    except (ExpansionLimitError, InterpretError) as error:
+        low, high = -1, spec.iterations  # the deepest that fits is in [low, high)
+        while high - low > 1:
+            middle = (low + high) // 2
+            try:
+                check_depth(spec, middle, max_symbols, max_memory)
+                low = middle
+            except (ExpansionLimitError, InterpretError):
+                high = middle
+        advice = f"lower iterations to at most {low}" if low >= 0 else "lower iterations"
+        reason = str(error).removeprefix(f"{spec.name}: ").replace(LOWER_N, advice)
+        if ("iterations",) not in spec.where:
+            reason = f"iterations (by default {spec.iterations}): {reason}"
+        raise SpecValidationError([spec.problem(("iterations",), reason)]) from None
+
+
 def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
     """Refuse a drawing whose geometry and pictures would take over ``max_memory`` bytes,
     estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each); the word's
@@ -148,7 +179,7 @@ def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
         raise ExpansionLimitError(
             f"{spec.name}: drawing n={n} ({symbols:,} symbols) would take about "
             f"{needed / 2**30:.1f} GiB, over the memory budget of {max_memory / 2**30:.1f} "
-            "GiB; lower -n or raise --max-memory",
+            f"GiB; {LOWER_N} or raise --max-memory",
             predicted=needed,
             budget=max_memory,
         )
@@ -162,7 +193,7 @@ def check_step(spec: Spec, n: int) -> None:
         raise InterpretError(
             f"{spec.name}: the step at n={n} (step {spec.step.text} times scale "
             f"{spec.scale.text} to the power {n}) is {step:g}, beyond {MAX_COORDINATE:g}; "
-            "lower -n or change step or scale"
+            f"{LOWER_N} or change step or scale"
         )
 
 
@@ -171,7 +202,7 @@ def in_range(spec: Spec, n: int, geometry: Geometry) -> Geometry:
     if not geometry.within_range():
         raise InterpretError(
             f"{spec.name}: the drawing at n={n} reaches coordinates beyond "
-            f"{MAX_COORDINATE:g} (or not finite numbers); lower -n or a step, a scale or a "
+            f"{MAX_COORDINATE:g} (or not finite numbers); {LOWER_N} or a step, a scale or a "
             "module's argument"
         )
     return geometry

@@ -69,6 +69,11 @@ class ExpressionError(LsysError):
     """A numeric expression is malformed or uses something outside the whitelist."""
 
 
+#: The advice of an error about a depth given with ``-n``; where the depth is the spec's own
+#: ``iterations``, :func:`lsyspipe.compose.check_iterations` says which line to edit instead.
+LOWER_N = "lower -n"
+
+
 class ExpansionLimitError(LsysError):
     """The expanded word would exceed the symbol budget; raised before any work is done."""
 

@@ -222,6 +222,7 @@ def _render_one(file: str, staging: str, max_memory: int) -> Entry:
 
 def _render_spec(spec: Spec, folder: Path, max_memory: int) -> dict[str, Any]:
     depth = spec.iterations
+    compose.check_iterations(spec, max_memory=max_memory)
     drawn = list(compose.drawings(spec, depth + 1, max_memory=max_memory))
     drawings = [geometry for _, geometry in drawn]
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)

@@ -14,13 +14,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .actions import Action
+from .errors import Problem
 from .modules import ModuleWord, Production
 from .numbers import Expression, Number, parse_number
 
 __all__ = ["BoxDimension", "Expectations", "Rule", "Spec", "Style", "frozen_map"]
 
 
-def frozen_map(items: Mapping[str, Any] | None = None) -> Mapping[str, Any]:
+def frozen_map(items: Mapping[Any, Any] | None = None) -> Mapping[Any, Any]:
     """A read-only mapping of ``items``."""
     return types.MappingProxyType(dict(items or {}))
 
@@ -104,6 +105,11 @@ class Spec:
     ignore: str = ""
     parametric: bool = False
     axiom_word: ModuleWord | None = None
+    #: Where the spec's fields and its rules' keys are written in ``source``: line and
+    #: column by path (``("iterations",)``, ``("rules", "F")``), for errors found later.
+    where: Mapping[tuple[str, ...], tuple[int, int]] = field(
+        default_factory=frozen_map, compare=False, repr=False
+    )
 
     @property
     def display_title(self) -> str:
@@ -138,6 +144,12 @@ class Spec:
             found.add(production.strict.symbol)
             found |= {t.symbol for successor in production.successors for t in successor}
         return "".join(sorted(found))
+
+    def problem(self, path: tuple[str, ...], message: str) -> Problem:
+        """``message`` located where ``path`` is written in the spec's file (unlocated, line
+        0, for a spec not read from a file)."""
+        line, column = self.where.get(path, (0, 0))
+        return Problem(self.source or self.name, line, column, path, message)
 
     def step_at(self, n: int) -> float:
         """The step length used to draw iteration ``n``: ``step * scale**n`` (infinite

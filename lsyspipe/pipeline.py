@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from . import compose, fractint, gallery, growth, measure, predict, regress, rewrite, verify
-from .errors import ExpansionLimitError, LsysError, Problem, SpecError
+from .errors import LOWER_N, ExpansionLimitError, LsysError, Problem, SpecError
 from .geometry import Geometry
 from .model import Spec
 from .render import svg_document, write_png, write_svg
@@ -65,15 +65,23 @@ def load(path: str | Path) -> Spec:
     return load_spec(path)
 
 
-def validate(paths: Iterable[str | Path] = (DEFAULT_SPECS,)) -> Validation:
-    """Load every spec file named or found in the folders named, collecting all problems."""
+def validate(
+    paths: Iterable[str | Path] = (DEFAULT_SPECS,),
+    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+) -> Validation:
+    """Load every spec file named or found in the folders named, collecting all problems:
+    what the loader finds, and a spec's ``iterations`` over the budgets (what every command
+    that draws it would refuse)."""
     files = find_spec_files(paths)
     specs: list[Spec] = []
     problems: list[Problem] = []
     failed: list[str] = []
     for file in files:
         try:
-            specs.append(load_spec(file))
+            spec = load_spec(file)
+            compose.check_iterations(spec, max_symbols, max_memory)
+            specs.append(spec)
         except SpecError as error:
             problems += error.problems
             failed.append(str(file))
@@ -97,7 +105,7 @@ def counts(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -
         if longest > MAX_COUNT:
             raise ExpansionLimitError(
                 f"{spec.name}: the word at n={where:,} has more than {MAX_COUNT_DIGITS:,} "
-                "digits of symbols: too many to count exactly and print; lower -n",
+                f"digits of symbols: too many to count exactly and print; {LOWER_N}",
                 predicted=longest,
                 budget=MAX_COUNT,
             )
@@ -147,6 +155,8 @@ def render(
     unknown = sorted(set(formats) - set(FORMATS))
     if unknown:
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
+    if n is None:
+        compose.check_iterations(spec, max_symbols, max_memory)
     depth = spec.iterations if n is None else n
     geometry = draw(spec, depth, max_symbols, max_memory)
     note = f"{spec.display_title}: nothing to draw"
@@ -169,6 +179,8 @@ def measure_spec(
     progress: measure.Progress | None = None,
 ) -> list[measure.Row]:
     """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
+    if max_n is None:
+        compose.check_iterations(spec, max_symbols)
     return measure.measure(spec, max_n, dimension, max_symbols, progress)
 
 
@@ -228,5 +240,5 @@ def verify_paths(
 ) -> tuple[list[verify.Check], Validation]:
     """Check the ``expect`` block of every spec found; specs that do not load are in the
     returned :class:`Validation`."""
-    validation = validate(paths)
+    validation = validate(paths, max_symbols, max_memory)
     return verify.verify_all(validation.specs, max_symbols, max_memory), validation

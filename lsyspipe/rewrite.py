@@ -29,7 +29,7 @@ from collections.abc import Iterator, Mapping
 
 import numpy as np
 
-from .errors import ExpansionLimitError, ExpressionError
+from .errors import LOWER_N, ExpansionLimitError, ExpressionError
 from .growth import max_word_length, reachable_from, word_length
 from .model import Rule, Spec
 from .modules import ModuleWord, Neighbours, Production, match_left, match_right
@@ -91,7 +91,7 @@ def effective_depth(spec: Spec, n: int) -> int:
     if n > MAX_ITERATIONS:
         raise ExpansionLimitError(
             f"{spec.name}: n={n:,} is over the limit of {MAX_ITERATIONS:,} iterations (its "
-            "word changes at every one); lower -n",
+            f"word changes at every one); {LOWER_N}",
             predicted=n,
             budget=MAX_ITERATIONS,
         )
@@ -115,7 +115,7 @@ def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> 
         where, longest = n, word_length(spec, n)
     raise ExpansionLimitError(
         f"{spec.name}: the word at n={where} would have {bound}{longest:,} symbols (predicted by "
-        f"the growth matrix), over the budget of {max_symbols:,}; lower -n or raise --max-symbols",
+        f"the growth matrix), over the budget of {max_symbols:,}; {LOWER_N} or raise --max-symbols",
         predicted=longest,
         budget=max_symbols,
     )
@@ -257,7 +257,7 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
         raise ExpansionLimitError(
             f"{spec.name}: the word at n={k} could have up to {bound:,} symbols (its "
             f"{len(word):,} modules at n={k - 1}, each rewritten by its longest rule), over "
-            f"the budget of {max_symbols:,}; lower -n or raise --max-symbols",
+            f"the budget of {max_symbols:,}; {LOWER_N} or raise --max-symbols",
             predicted=bound,
             budget=max_symbols,
         )

@@ -18,7 +18,7 @@ import json
 import math
 import types
 import unicodedata
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field, replace
 from functools import cache
 from importlib import resources
@@ -28,7 +28,7 @@ from typing import Any
 import jsonschema
 import yaml
 
-from .actions import Action
+from .actions import DEFAULT_ACTIONS, Action
 from .errors import ExpressionError, InputError, Problem, SpecSyntaxError, SpecValidationError
 from .files import EXCERPT, excerpt, read_input
 from .model import BoxDimension, Expectations, Rule, Spec, Style, frozen_map
@@ -203,8 +203,7 @@ class _Document:
                 [document.problem_at(refused.mark, (), refused.message)]
             ) from None
         except yaml.MarkedYAMLError as error:
-            mark = error.problem_mark or error.context_mark
-            message = error.problem or error.context or "invalid YAML"
+            mark, message = _yaml_message(error)
             raise SpecSyntaxError([document.problem_at(mark, (), f"YAML: {message}")]) from None
         except yaml.reader.ReaderError as error:  # a control character, before any token
             raise SpecSyntaxError([document.reader_problem(text, error)]) from None
@@ -371,6 +370,7 @@ class _Checks:
         schema passed."""
         self.document = document
         self.typed = typed
+        self.shapes: list[tuple[Path_, str, str]] = []  # words to check for branches
         self.problems = problems
 
     def fail(self, path: Path_, message: str, key: bool = False) -> None:
@@ -473,6 +473,10 @@ class _RuleChecks(_Checks):
             if any(successor is None for successor in successors):
                 ok = False
                 continue
+            for (text, where, _), successor in zip(choices, successors, strict=True):
+                if isinstance(successor, tuple):
+                    successor = "".join(t.symbol for t in successor)
+                self.shapes.append((where, f"the successor {excerpt(text)}", successor or ""))
             weights = tuple(weight for _, _, weight in choices)
             if parametric or production.has_context or _written_with_context(key):
                 templates = tuple(
@@ -744,6 +748,10 @@ class _Builder(_RuleChecks, _DrawingChecks):
             axiom_word = ModuleWord(axiom, ((),) * len(axiom))
         if actions is None or style is None or expect is None or None in numbers.values():
             return None
+        self.shapes.append((("axiom",), f"the axiom {excerpt(data['axiom'])}", axiom))
+        self.branches({**DEFAULT_ACTIONS, **actions}, "module" if parametric else "position")
+        if self.problems:
+            return None
         return Spec(
             name=name,
             title=data.get("title", ""),
@@ -765,7 +773,71 @@ class _Builder(_RuleChecks, _DrawingChecks):
             ignore=ignore,
             parametric=parametric,
             axiom_word=axiom_word,
+            where=frozen_map(self.where()),
         )
+
+    def branches(self, actions: Mapping[str, tuple[Action, ...]], unit: str) -> None:
+        """The axiom and every successor close the branches they open: then every word
+        does (a ``[`` or a ``]`` is whatever symbol pushes or pops). ``unit``: what a
+        position counts, symbols or modules."""
+        for path, what, symbols in self.shapes:
+            problem = _unclosed(symbols, actions, unit)
+            if problem:
+                rule = "a successor" if what.startswith("the successor") else "the axiom"
+                self.fail(
+                    path,
+                    f"{what} {problem}: {rule} must close every branch it opens, and only those",
+                )
+
+    def where(self) -> dict[tuple[str, ...], tuple[int, int]]:
+        """Where the top-level fields and the rules' keys are written, for later errors."""
+        paths: list[Path_] = [(key,) for key in self.data]
+        rules = self.data.get("rules")
+        paths += [("rules", key) for key in rules] if isinstance(rules, dict) else []
+        return {tuple(map(str, p)): self.document.locate(p, key=True) for p in paths}
+
+
+def _unclosed(symbols: str, actions: Mapping[str, tuple[Action, ...]], unit: str) -> str:
+    """What is wrong with the branches of ``symbols``, or an empty string: a pop with no
+    branch open, or a branch never closed."""
+    opened: list[int] = []
+    for i, symbol in enumerate(symbols):
+        for action in actions.get(symbol, ()):
+            if action.does == "push":
+                opened.append(i)
+            elif action.does == "pop" and not opened:
+                return f"closes a branch at {unit} {i + 1} ({symbol!r}) that it never opened"
+            elif action.does == "pop":
+                opened.pop()
+    if opened:
+        i = opened[0]
+        return f"opens a branch at {unit} {i + 1} ({symbols[i]!r}) that it never closes"
+    return ""
+
+
+def _yaml_message(error: yaml.MarkedYAMLError) -> tuple[Any, str]:
+    """Where to point at for PyYAML's ``error``, and what to say. Where it names a context
+    (``while scanning a quoted scalar``), that is where the mistake was made: a quote left
+    open is found only at the end of the file, so the context is located and the problem's
+    place said in words."""
+    problem = error.problem or "invalid YAML"
+    if "'\\t'" in problem or "\t" in problem:
+        problem += " (indent with spaces: YAML does not allow tabs there)"
+    context, mark, at = error.context, error.context_mark, error.problem_mark
+    if (
+        context
+        and mark is not None
+        and at is not None
+        and (mark.line, mark.column)
+        != (
+            at.line,
+            at.column,
+        )
+    ):
+        return mark, f"{context} here: {problem} at line {at.line + 1}, column {at.column + 1}"
+    if context and at is None:
+        return mark, f"{context}: {problem}"
+    return at or mark, problem
 
 
 def _float(value: int | float) -> float:

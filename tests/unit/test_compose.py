@@ -30,10 +30,9 @@ def test_the_bundled_plants_and_curves_are_composed():
         "name: c\naxiom: AB\nrules: {A<B: BB}\n",
         'name: p\naxiom: F(1)\nrules: {"F(x)": F(x/2)}\n',
         "name: w\naxiom: F\nrules: {F: F!F}\n",  # a width: drawn by the pen
-        "name: u\naxiom: F\nrules: {F: 'F[+F'}\n",  # a successor that leaves a branch open
         "name: a\naxiom: F\nrules: {F: F+F}\nangle: 1/sqrt(2)\n",  # no unit of turns
     ],
-    ids=["stochastic", "context", "parametric", "pen", "unbalanced", "irrational-angle"],
+    ids=["stochastic", "context", "parametric", "pen", "irrational-angle"],
 )
 def test_composition_does_not_apply_where_parts_would_not_fit(text):
     assert not compose.applies(loads(text))

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from lsyspipe import pipeline, turtle
-from lsyspipe.errors import InterpretError
+from lsyspipe.errors import InterpretError, SpecError
+from lsyspipe.modules import ModuleWord
 from lsyspipe.render import png_drawing, svg_document
 from lsyspipe.spec import loads
 
@@ -70,13 +71,21 @@ def test_scale_step_multiplies_the_step_until_the_branch_ends():
 
 
 def test_a_parametric_bracket_error_is_located():
+    # The loader refuses such an axiom; the pen still checks the words it is given.
+    word = ModuleWord("F]", ((1.0,), ()))
     with pytest.raises(InterpretError, match="position 2 of the word pops an empty stack"):
-        draw("name: p\naxiom: F(1) ]\nrules: {}\n")
+        draw("name: p\naxiom: F(1)\nrules: {}\n", word)
 
 
 def test_an_unclosed_branch_is_an_error():
+    word = ModuleWord("F[F", ((1.0,), (), (1.0,)))
     with pytest.raises(InterpretError, match="never closed"):
-        draw("name: p\naxiom: F(1) [ F(1)\nrules: {}\n")
+        draw("name: p\naxiom: F(1)\nrules: {}\n", word)
+
+
+def test_the_loader_refuses_a_parametric_axiom_whose_branch_is_never_closed():
+    with pytest.raises(SpecError, match=r"axiom F\(1\) \[ F\(1\) opens a branch at module 2"):
+        loads("name: p\naxiom: F(1) [ F(1)\nrules: {}\n")
 
 
 def test_the_svg_has_a_stroke_per_width_and_colour_and_fills_polygons():

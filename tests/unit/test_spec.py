@@ -2,6 +2,7 @@ import json
 
 import pytest
 
+from lsyspipe import pipeline
 from lsyspipe.errors import SpecSyntaxError, SpecValidationError
 from lsyspipe.spec import MAX_FILE_BYTES, load_spec, loads, schema
 
@@ -28,10 +29,12 @@ def test_there_are_enough_bad_specs():
 
 @pytest.mark.parametrize("path", bad_specs(), ids=lambda p: p.stem)
 def test_bad_spec_gives_its_exact_message(path, monkeypatch):
+    # Through validate: the loader's checks and those of a spec's own iterations.
     monkeypatch.chdir(BAD)
-    with pytest.raises((SpecSyntaxError, SpecValidationError)) as caught:
-        load_spec(path.name)
-    assert str(caught.value) + "\n" == path.with_suffix(".expected").read_text("utf-8")
+    result = pipeline.validate([path.name])
+    assert result.failed_files == (path.name,)
+    shown = "".join(f"{problem}\n" for problem in result.problems)
+    assert shown == path.with_suffix(".expected").read_text("utf-8")
 
 
 def test_schema_in_package_is_the_schema_in_schemas_folder():

@@ -48,6 +48,39 @@ def _parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _Formatter(argparse.HelpFormatter):
+    """argparse's own, but an epilog of examples is printed as written."""
+
+    def _fill_text(self, text: str, width: int, indent: str) -> str:
+        if text.startswith("examples:"):
+            return text
+        return super()._fill_text(text, width, indent)
+
+
+def _command(
+    commands: Commands, name: str, help: str, description: str, examples: str
+) -> argparse.ArgumentParser:
+    """A subcommand's parser: its description, its ``--help`` ending with ``examples`` (one
+    per line, ``command  # what it does``), and its own usage on a usage error."""
+    lines = [line.strip() for line in examples.strip().splitlines()]
+    parser: argparse.ArgumentParser = commands.add_parser(
+        name,
+        help=help,
+        description=description,
+        epilog="examples:\n" + "\n".join(f"  {line}" for line in lines),
+        formatter_class=_Formatter,
+    )
+    parser.set_defaults(parser=parser)
+    return parser
+
+
+def _count(number: int, noun: str) -> str:
+    """``1 spec``, ``2 specs``, ``1,000 errors``, ``3 entries``."""
+    if number == 1:
+        return f"1 {noun}"
+    return f"{number:,} {noun[:-1] + 'ies' if noun.endswith('y') else noun + 's'}"
+
+
 # --- options several commands share ---------------------------------------------------------
 
 
@@ -65,22 +98,31 @@ def _paths_argument(parser: argparse.ArgumentParser, metavar: str = "PATH") -> N
     )
 
 
-def _depth_option(parser: argparse.ArgumentParser) -> None:
+def _depth_option(
+    parser: argparse.ArgumentParser, what: str = "the iteration", dest: str = "n"
+) -> None:
     parser.add_argument(
-        "-n", type=_natural, default=None, help="iterations (default: the spec's iterations)"
+        "-n",
+        dest=dest,
+        type=_natural,
+        default=None,
+        metavar="N",
+        help=f"{what} (default: the spec's iterations)",
     )
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command ``argv`` names (default: the process's arguments); its exit status."""
-    arguments = _parser().parse_args(argv)
+    arguments, unknown = _parser().parse_known_args(argv)
+    if unknown:  # said by the command's own parser, with its own usage
+        arguments.parser.error(f"unrecognized arguments: {' '.join(unknown)}")
     from .errors import LsysError  # after parsing: --help never loads numpy
 
     try:
         run: Callable[[argparse.Namespace], int] = arguments.run
         code = run(arguments)
     except LsysError as error:
-        print(f"error: {error}", file=sys.stderr)
+        print(f"error: {_cut(str(error))}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # `lsyspipe expand ... | head`
         _quiet_stdout()
@@ -101,6 +143,24 @@ def main(argv: Sequence[str] | None = None) -> int:
     return code
 
 
+#: An error shows at most this many lines, each at most this many characters.
+MOST_LINES, MOST_CHARACTERS = 10, 500
+
+
+def _cut(message: str) -> str:
+    """A long message cut to a readable excerpt, saying how much was left out."""
+    lines = message.splitlines() or [""]
+    shown = [
+        line
+        if len(line) <= MOST_CHARACTERS
+        else f"{line[:MOST_CHARACTERS]}... ({len(line) - MOST_CHARACTERS:,} characters more)"
+        for line in lines[:MOST_LINES]
+    ]
+    if len(lines) > MOST_LINES:
+        shown.append(f"... and {_count(len(lines) - MOST_LINES, 'line')} more")
+    return "\n".join(shown)
+
+
 def _quiet_stdout() -> None:
     """After a closed pipe: send what is left of stdout nowhere, so that Python's flush at
     exit does not fail a second time."""
@@ -113,11 +173,18 @@ def _quiet_stdout() -> None:
 
 
 def _validate_command(commands: Commands) -> None:
-    validate = commands.add_parser(
+    validate = _command(
+        commands,
         "validate",
-        help="check spec files against the schema",
-        description="Check spec files; print one line per error (file:line:column: field: "
-        "message), or 'ok: N specs'. Exit 1 if any spec is wrong.",
+        help="check spec files: everything that can be known before drawing",
+        description="Check spec files against the schema and everything else that can be "
+        "known before drawing (symbols, expressions, rules, branches that close, iterations "
+        "within the budgets); print one line per error (file:line:column: field: message), "
+        "or 'ok: N specs'. Exit 1 if any spec is wrong.",
+        examples="""
+            lsyspipe validate                       # every spec in specs/
+            lsyspipe validate specs/koch-curve.yaml my-specs/
+        """,
     )
     _paths_argument(validate)
     validate.set_defaults(run=_validate)
@@ -130,22 +197,29 @@ def _validate(arguments: argparse.Namespace) -> int:
     for problem in result.problems:
         print(problem)
     if result.files == 0:
-        print(f"no spec files in {', '.join(arguments.paths)}", file=sys.stderr)
+        print(f"error: no spec files (*.yaml) in {', '.join(arguments.paths)}", file=sys.stderr)
         return 1
     if not result.ok:
-        print(
-            f"{len(result.problems)} error(s) in {len(result.failed_files)} of {result.files} specs"
-        )
+        errors = _count(len(result.problems), "error")
+        if result.files == 1:
+            print(f"{errors} in 1 spec")
+        else:
+            print(f"{errors} in {len(result.failed_files)} of {result.files} specs")
         return 1
-    print(f"ok: {len(result.specs)} specs")
+    print(f"ok: {_count(len(result.specs), 'spec')}")
     return 0
 
 
 def _expand_command(commands: Commands) -> None:
-    expand = commands.add_parser(
+    expand = _command(
+        commands,
         "expand",
         help="print the word after n iterations",
         description="Print the word of a spec after N iterations, or its symbol counts.",
+        examples="""
+            lsyspipe expand specs/algae.yaml -n 5            # the word: ABAABABA...
+            lsyspipe expand specs/koch-curve.yaml -n 1000 --counts   # exact, from the growth matrix
+        """,
     )
     _spec_argument(expand)
     _depth_option(expand)
@@ -162,27 +236,41 @@ def _expand(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
     spec = pipeline.load(arguments.spec)
-    n = spec.iterations if arguments.n is None else arguments.n
     if arguments.counts:
+        n = spec.iterations if arguments.n is None else arguments.n
         print(json.dumps(pipeline.counts(spec, n, arguments.max_symbols)))
     else:
-        word = pipeline.expand(spec, n, arguments.max_symbols)
+        word = pipeline.expand(spec, arguments.n, arguments.max_symbols)
         text = word.decode("ascii") if isinstance(word, bytes) else word.text()
         sys.stdout.write(text + "\n")
     return 0
 
 
 def _render_command(commands: Commands) -> None:
-    render = commands.add_parser(
+    render = _command(
+        commands,
         "render",
         help="draw a spec as SVG and PNG",
         description="Draw iteration N of a spec into DIR/NAME/NAME-nN.svg and .png and print "
-        "the paths written.",
+        "the paths written. DIR is renders/ unless -o says otherwise: the gallery's folder "
+        "(outputs/) is rebuilt as a whole by 'lsyspipe gallery'.",
+        examples="""
+            lsyspipe render specs/koch-snowflake.yaml    # into renders/koch-snowflake/
+            lsyspipe render specs/heighway-dragon.yaml -n 16 --size 2048 --format png
+        """,
     )
     _spec_argument(render)
     _depth_option(render)
     render.add_argument(
-        "-o", "--out", default="outputs", metavar="DIR", help="output folder (default: outputs/)"
+        "-o", "--out", default="renders", metavar="DIR", help="output folder (default: renders/)"
+    )
+    render.add_argument(
+        "--size",
+        type=_natural,
+        default=None,
+        metavar="PIXELS",
+        help="pixels of the picture's longest side, 16 to 8192 (default: the spec's "
+        "render.size, else 1024)",
     )
     render.add_argument(
         "--format",
@@ -206,6 +294,7 @@ def _render(arguments: argparse.Namespace) -> int:
         arguments.format,
         arguments.max_symbols,
         arguments.max_memory,
+        arguments.size,
     )
     for path in result.paths:
         print(path)
@@ -215,22 +304,22 @@ def _render(arguments: argparse.Namespace) -> int:
 
 
 def _measure_command(commands: Commands) -> None:
-    measure = commands.add_parser(
+    measure = _command(
+        commands,
         "measure",
         help="measure length growth, dimensions, closure and area",
+        examples="""
+            lsyspipe measure specs/koch-curve.yaml -n 6      # the ratio 4/3 at every depth
+            lsyspipe measure specs/koch-snowflake.yaml --dimension --json
+        """,
         description="One row per iteration 0..N: word length, segments and drawn length "
         "(measured, and predicted by the growth matrix), the length ratio L(n+1)/L(n) "
         "measured and predicted, the bounds, and the area of closed curves. Words over "
         "16,777,216 symbols are followed in pieces in bounded memory (rows marked *).",
     )
     _spec_argument(measure)
-    measure.add_argument(
-        "--max-n",
-        type=_natural,
-        default=None,
-        metavar="N",
-        help="last iteration (default: the spec's iterations)",
-    )
+    _depth_option(measure, "the last iteration measured", dest="max_n")
+    measure.add_argument("--max-n", dest="max_n", type=_natural, help=argparse.SUPPRESS)
     measure.add_argument(
         "--dimension", action="store_true", help="also fit the box-counting and divider dimensions"
     )
@@ -259,9 +348,14 @@ def _measure(arguments: argparse.Namespace) -> int:
 
 
 def _verify_command(commands: Commands) -> None:
-    verify = commands.add_parser(
+    verify = _command(
+        commands,
         "verify",
         help="check that specs meet their expect blocks",
+        examples="""
+            lsyspipe verify                         # every spec in specs/
+            lsyspipe verify specs/koch-curve.yaml
+        """,
         description="Measure every stated expectation of each spec and print one line per "
         "check: spec, check, expected, measured, ok or FAIL. Exit 1 if any check fails.",
     )
@@ -279,24 +373,39 @@ def _verify(arguments: argparse.Namespace) -> int:
     )
     for problem in validation.problems:
         print(problem)
-    table = [["spec", "check", "expected", "measured", ""]]
-    table += [[c.spec, c.check, c.expected, c.measured, "ok" if c.ok else "FAIL"] for c in checks]
-    _print_table(table, right=())
+    if checks:
+        table = [["spec", "check", "expected", "measured", ""]]
+        table += [
+            [c.spec, c.check, c.expected, c.measured, "ok" if c.ok else "FAIL"] for c in checks
+        ]
+        _print_table(table, right=())
     failed = sum(not c.ok for c in checks)
-    print(f"{len(checks) - failed} passed, {failed} failed")
+    summary = f"{len(checks) - failed} passed, {failed} failed"
+    if validation.failed_files:
+        summary += f"; {_count(len(validation.failed_files), 'spec')} not checked (not valid)"
+    print(summary)
     return 1 if failed or not validation.ok else 0
 
 
 def _import_command(commands: Commands) -> None:
-    importer = commands.add_parser(
+    importer = _command(
+        commands,
         "import",
         help="turn another program's L-system files into specs",
         description="Write one spec per entry of another program's L-system file.",
+        examples="""
+            lsyspipe import fractint tests/fractint/fractint.l -o fractint/
+        """,
     )
     formats = importer.add_subparsers(dest="format", metavar="FORMAT", required=True)
-    fractint = formats.add_parser(
+    fractint = _command(
+        formats,
         "fractint",
         help="Fractint's .l files",
+        examples="""
+            lsyspipe import fractint tests/fractint/fractint.l              # into fractint/
+            lsyspipe import fractint tests/fractint/fractint.l --only Koch1,Dragon -o mine/
+        """,
         description="Translate each entry of a Fractint .l file into DIR/NAME.yaml (NAME: the "
         "entry's name in lower case, words joined by hyphens), its comments as the "
         "description. Fractint's commands map onto actions: F D draw, G M move, + - | \\nn "
@@ -310,10 +419,11 @@ def _import_command(commands: Commands) -> None:
     )
     fractint.add_argument(
         "--only",
-        nargs="+",
-        default=(),
-        metavar="NAME",
-        help="import only these entries (names in any case)",
+        action="append",
+        type=_names,
+        default=[],
+        metavar="NAME[,NAME...]",
+        help="import only these entries (names in any case; repeat or separate by commas)",
     )
     importer.set_defaults(run=_import)
 
@@ -321,19 +431,26 @@ def _import_command(commands: Commands) -> None:
 def _import(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
-    results = pipeline.import_fractint(arguments.file, arguments.out, arguments.only)
+    only = [name for names in arguments.only for name in names]
+    results = pipeline.import_fractint(arguments.file, arguments.out, only)
     written = [r for r in results if r.path is not None]
     for result in results:
         if result.error:
             print(f"{arguments.file}:{result.line}: {result.entry}: {result.error}")
-    print(f"wrote {len(written)} of {len(results)} entries to {arguments.out}/")
+    print(f"wrote {len(written)} of {_count(len(results), 'entry')} to {arguments.out}/")
     return 0 if len(written) == len(results) else 1
 
 
 def _gallery_command(commands: Commands) -> None:
-    gallery = commands.add_parser(
+    gallery = _command(
+        commands,
         "gallery",
         help="render every spec into a gallery (the regression baseline)",
+        examples="""
+            lsyspipe gallery                        # specs/ into outputs/
+            lsyspipe gallery --check                # compare a fresh rendering with outputs/
+            lsyspipe gallery my-specs/ -o my-gallery/
+        """,
         description="Render, measure and verify every spec into DIR (default outputs/): per "
         "spec an SVG and PNG, a strip of the first iterations, a plot and metrics.json, and "
         "an index.html. DIR is replaced as a whole when the new gallery is complete. With "
@@ -364,8 +481,8 @@ def _gallery_command(commands: Commands) -> None:
     mode.add_argument(
         "--update",
         action="store_true",
-        help="accept a fresh rendering as the new baseline even where specs failed "
-        "(without it, a build with failures keeps the previous gallery)",
+        help="put the new gallery in place even where specs failed (they are listed on the "
+        "page); without --update, a build in which a spec failed keeps the previous gallery",
     )
     gallery.set_defaults(run=_gallery)
 
@@ -400,6 +517,11 @@ def _gallery(arguments: argparse.Namespace) -> int:
     progress.close()
     for entry in result.failed:
         print(f"failed: {entry.name}: {entry.error}")
+    if result.kept:
+        shown = ", ".join(result.kept[:3])
+        if len(result.kept) > 3:
+            shown += f" and {len(result.kept) - 3:,} more"
+        print(f"kept {_count(len(result.kept), 'file')} that lsyspipe did not write: {shown}")
     if not result.replaced:
         print(
             f"{len(result.failed)} of {len(result.entries)} specs failed: the gallery in "
@@ -458,6 +580,14 @@ def _bytes(text: str) -> int:
     if not 0 < value < 1 << 60:
         raise argparse.ArgumentTypeError(f"{text!r} is not a size (say 512M or 2G)")
     return int(value)
+
+
+def _names(text: str) -> list[str]:
+    """``Koch1,Dragon``: names separated by commas."""
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    if not names:
+        raise argparse.ArgumentTypeError(f"{text!r} names no entry")
+    return names
 
 
 def _formats(text: str) -> list[str]:

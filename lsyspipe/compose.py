@@ -137,9 +137,14 @@ def drawings(
             yield drawing(spec, n, max_symbols, max_memory)
 
 
-def check_depth(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
-    """Refuse to draw iteration ``n`` before any work where it is over a budget: symbols,
-    memory, the range of its step."""
+def check_depth(
+    spec: Spec, n: int, max_symbols: int, max_memory: int, drawing: bool = True
+) -> None:
+    """Refuse to draw iteration ``n`` (or, without ``drawing``, to expand it) before any
+    work where it is over a budget: symbols, memory, the range of its step."""
+    if not drawing:
+        rewrite.check_budget(spec, n, max_symbols)
+        return
     check_memory(spec, n, max_symbols, max_memory)
     check_step(spec, n)
 
@@ -148,17 +153,19 @@ def check_iterations(
     spec: Spec,
     max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
     max_memory: int = DEFAULT_MAX_MEMORY,
+    drawing: bool = True,
 ) -> None:
-    """Refuse the spec's own ``iterations`` where drawing it is over a budget, as a problem
-    located at ``iterations:`` that names the deepest iteration that fits."""
+    """Refuse the spec's own ``iterations`` where drawing it (or, without ``drawing``,
+    expanding it) is over a budget, as a problem located at ``iterations:`` that names the
+    deepest iteration that fits."""
     try:
-        check_depth(spec, spec.iterations, max_symbols, max_memory)
+        check_depth(spec, spec.iterations, max_symbols, max_memory, drawing)
     except (ExpansionLimitError, InterpretError) as error:
         low, high = -1, spec.iterations  # the deepest that fits is in [low, high)
         while high - low > 1:
             middle = (low + high) // 2
             try:
-                check_depth(spec, middle, max_symbols, max_memory)
+                check_depth(spec, middle, max_symbols, max_memory, drawing)
                 low = middle
             except (ExpansionLimitError, InterpretError):
                 high = middle

@@ -26,10 +26,13 @@ unmatched bracket, which Fractint treats in its own way, a colour step other tha
 
 from __future__ import annotations
 
+import difflib
 import json
+import os
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 
 from . import growth, predict, turtle
@@ -186,9 +189,10 @@ def spec_name(name: str) -> str:
     return kebab[:63].rstrip("-") or "entry"
 
 
-def translate(entry: Entry, source: str, name: str | None = None) -> str:
+def translate(entry: Entry, source: str, name: str | None = None, schema: str | None = None) -> str:
     """The YAML text of the spec for ``entry``; raise :class:`LsysError` saying why there is
-    none."""
+    none. ``schema``: the path of the schema from where the spec is written, for editors
+    (the first line of the file names it)."""
     if entry.problems:
         first = entry.problems[:3]
         if len(entry.problems) > len(first):  # an unclosed { can swallow the whole file
@@ -218,7 +222,18 @@ def translate(entry: Entry, source: str, name: str | None = None) -> str:
     name = name or spec_name(entry.name)
     text = _yaml(entry, source, name, axiom, rules, actions, colors, iterations=1)
     spec = loads(text, file=f"{name}.yaml", stem=name)
-    return _yaml(entry, source, name, axiom, rules, actions, colors, iterations=_iterations(spec))
+    text = _yaml(entry, source, name, axiom, rules, actions, colors, _iterations(spec))
+    if schema is None:
+        return text
+    return f"# yaml-language-server: $schema={schema}\n{text}"
+
+
+def _schema_from(out: Path) -> str:
+    """The schema's path as seen from ``out``: the repository's ``schemas/`` where the
+    import runs in one, else the copy installed with lsyspipe."""
+    here = Path("schemas") / "lsystem.schema.json"
+    schema = here if here.is_file() else Path(str(resources.files("lsyspipe"))) / here.name
+    return Path(os.path.relpath(schema.resolve(), out.resolve())).as_posix()
 
 
 def _symbol(char: str) -> str:
@@ -406,7 +421,6 @@ def _yaml(
         return _printable(json.dumps(value, ensure_ascii=False))
 
     lines = [
-        "# yaml-language-server: $schema=../schemas/lsystem.schema.json",
         f"# Imported by `lsyspipe import fractint` from {_printable(source)}, entry "
         f"{_printable(entry.name)} (line {entry.line}).",
         f"name: {name}",
@@ -457,13 +471,19 @@ def import_file(path: str | Path, out_dir: str | Path, only: Sequence[str] = ())
         known = {e.name.lower() for e in entries}
         missing = [n for n in only if n.lower() not in known]
         if missing:
+            names = {e.name.lower(): e.name for e in entries}
+            close = difflib.get_close_matches(missing[0].lower(), names, n=1, cutoff=0.7)
+            guess = f"; did you mean {names[close[0]]}?" if close else ""
+            shown = ", ".join(list(names.values())[:12])
+            if len(names) > 12:
+                shown += f" and {len(names) - 12:,} more"
             raise LsysError(
-                f"{path}: no entry named {', '.join(missing)} (entries: "
-                f"{', '.join(e.name for e in entries)})"
+                f"{path}: no entry named {', '.join(missing)}{guess} (entries: {shown})"
             )
         wanted = {n.lower() for n in only}
         entries = [e for e in entries if e.name.lower() in wanted]
     out = Path(out_dir)
+    schema = _schema_from(out)
     results = []
     taken: set[str] = set()
     for entry in entries:
@@ -473,7 +493,7 @@ def import_file(path: str | Path, out_dir: str | Path, only: Sequence[str] = ())
             name = f"{spec_name(entry.name)}-{count}"
         taken.add(name)
         try:
-            yaml_text = translate(entry, path.name, name)
+            yaml_text = translate(entry, path.name, name, schema)
         except LsysError as error:
             results.append(Imported(entry.name, entry.line, name, error=str(error)))
             continue

@@ -35,9 +35,13 @@ from .model import Spec, Style
 from .render import png_bytes, png_drawing, svg_document, svg_strip
 from .spec import find_spec_files, load_spec
 
-__all__ = ["MANIFEST", "Entry", "GalleryResult", "build"]
+__all__ = ["DIFF_FOLDER", "MANIFEST", "SPEC_FILES", "Entry", "GalleryResult", "build"]
 
 MANIFEST = "gallery.json"
+#: The folder of a gallery where ``gallery --check`` puts its pictures of what changed.
+DIFF_FOLDER = "_diff"
+#: The files the gallery writes into a spec's folder NAME.
+SPEC_FILES = ("{name}.svg", "{name}.png", "{name}-strip.png", "{name}-plot.png", "metrics.json")
 #: Longest side of the gallery's pictures, in pixels: enough for the page, small in git.
 IMAGE_SIZE = 480
 STRIP_PANEL = 150
@@ -67,6 +71,7 @@ class GalleryResult:
     out_dir: Path
     entries: tuple[Entry, ...]
     replaced: bool = True  # False: a spec failed, and the previous gallery was kept
+    kept: tuple[str, ...] = ()  # files in the folder that the gallery did not write, kept
 
     @property
     def failed(self) -> tuple[Entry, ...]:
@@ -108,14 +113,50 @@ def build(
             )
             _write_index(staging, entries)
             kept = any(not e.ok for e in entries) and not replace_failed and out.exists()
+            foreign: list[str] = []
             if kept:
                 shutil.rmtree(staging)
             else:
+                foreign = _carry_foreign_files(out, staging)
                 _swap_into_place(staging, out)
         except BaseException:
             shutil.rmtree(staging, ignore_errors=True)
             raise
-    return GalleryResult(out, tuple(entries), replaced=not kept)
+    return GalleryResult(out, tuple(entries), replaced=not kept, kept=tuple(foreign))
+
+
+def _carry_foreign_files(out: Path, staging: Path) -> list[str]:
+    """Copy into the new gallery every file of the old one that the gallery did not write
+    (a picture ``render`` put there, a note), so that replacing the folder loses none of
+    them; their paths, relative to ``out``."""
+    if not out.is_dir():
+        return []
+    carried = []
+    for path in sorted(out.rglob("*")):
+        relative = path.relative_to(out)
+        if path.is_dir() or _written_by_gallery(relative):
+            continue
+        target = staging / relative
+        if target.exists():
+            continue
+        try:
+            target.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(path, target, follow_symlinks=False)
+        except OSError as error:
+            reason = f"cannot be kept in the new gallery: {os_reason(error)}"
+            raise OutputError(path, reason) from None
+        carried.append(str(relative))
+    return carried
+
+
+def _written_by_gallery(relative: Path) -> bool:
+    """Whether a file at ``relative`` in a gallery is one the gallery (or its check) writes."""
+    parts = relative.parts
+    if parts[0] == DIFF_FOLDER or parts[0].startswith(SCRATCH):
+        return True
+    if len(parts) == 1:
+        return parts[0] in ("index.html", MANIFEST)
+    return len(parts) == 2 and parts[1] in [f.format(name=parts[0]) for f in SPEC_FILES]
 
 
 def _check_unique_names(files: Sequence[Path]) -> None:

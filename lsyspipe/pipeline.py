@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections import Counter
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 from . import compose, fractint, gallery, growth, measure, predict, regress, rewrite, verify
@@ -17,9 +17,10 @@ from .errors import LOWER_N, ExpansionLimitError, LsysError, Problem, SpecError
 from .geometry import Geometry
 from .model import Spec
 from .render import svg_document, write_png, write_svg
-from .spec import find_spec_files, load_spec
+from .spec import find_spec_files, load_spec, schema
 
 __all__ = [
+    "DEFAULT_RENDERS",
     "DEFAULT_SPECS",
     "FORMATS",
     "Rendered",
@@ -39,6 +40,8 @@ __all__ = [
 ]
 
 DEFAULT_SPECS = Path("specs")
+#: Where ``render`` writes by default: not the gallery, which is rebuilt as a whole.
+DEFAULT_RENDERS = Path("renders")
 FORMATS = ("svg", "png")
 #: Exact counts are printed in full: at most this many digits (Python prints 4,300 at most).
 MAX_COUNT_DIGITS = 4_000
@@ -88,9 +91,14 @@ def validate(
     return Validation(tuple(specs), tuple(problems), len(files), tuple(failed))
 
 
-def expand(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> rewrite.Word:
-    """The word after ``n`` iterations (refused past ``max_symbols``)."""
-    return rewrite.expand(spec, n, max_symbols)
+def expand(
+    spec: Spec, n: int | None = None, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS
+) -> rewrite.Word:
+    """The word after ``n`` iterations (default the spec's ``iterations``), refused past
+    ``max_symbols``."""
+    if n is None:
+        compose.check_iterations(spec, max_symbols, drawing=False)
+    return rewrite.expand(spec, spec.iterations if n is None else n, max_symbols)
 
 
 def counts(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:
@@ -145,16 +153,26 @@ class Rendered:
 def render(
     spec: Spec,
     n: int | None = None,
-    out_dir: str | Path = "outputs",
+    out_dir: str | Path = DEFAULT_RENDERS,
     formats: Sequence[str] = FORMATS,
     max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
     max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    size: int | None = None,
 ) -> Rendered:
     """Draw iteration ``n`` (default the spec's ``iterations``) into
-    ``out_dir/NAME/NAME-nN.svg`` and ``.png``."""
+    ``out_dir/NAME/NAME-nN.svg`` and ``.png``, ``size`` pixels on the longest side (default
+    the spec's ``render.size``)."""
     unknown = sorted(set(formats) - set(FORMATS))
     if unknown:
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
+    if size is not None:
+        sizes = schema()["properties"]["render"]["properties"]["size"]  # render.size's range
+        if not sizes["minimum"] <= size <= sizes["maximum"]:
+            raise LsysError(
+                f"a size of {size:,} pixels: sizes are {sizes['minimum']} to "
+                f"{sizes['maximum']:,} pixels"
+            )
+        spec = replace(spec, style=replace(spec.style, size=size))
     if n is None:
         compose.check_iterations(spec, max_symbols, max_memory)
     depth = spec.iterations if n is None else n

@@ -31,7 +31,7 @@ from .files import read_input, write_atomic
 __all__ = ["DIFF_FOLDER", "RMS_TOLERANCE", "Change", "CheckReport", "check", "compare_images"]
 
 RMS_TOLERANCE = 2.0
-DIFF_FOLDER = "_diff"
+DIFF_FOLDER = gallery.DIFF_FOLDER
 _COMPARED = ("{name}.png", "{name}-strip.png")
 
 

@@ -14,6 +14,7 @@ Typed objects are built only once all three passes found nothing.
 
 from __future__ import annotations
 
+import difflib
 import json
 import math
 import types
@@ -309,14 +310,32 @@ class _Document:
 
 
 def _schema_problems(document: _Document) -> list[Problem]:
+    """What the schema says of the document, each located and, where the schema's own
+    words would puzzle, said plainly (with a guess at what was meant)."""
     problems = []
     for error in _validator().iter_errors(document.data):
         path: Path_ = tuple(error.absolute_path)
         if error.validator == "additionalProperties" and isinstance(error.instance, dict):
             allowed = sorted(error.schema.get("properties", {}))
             for extra in sorted(set(error.instance) - set(allowed)):
-                hint = f" (expected one of: {', '.join(allowed)})" if allowed else ""
+                hint = _did_you_mean(extra, allowed)
+                hint += f" (expected one of: {', '.join(allowed)})" if allowed else ""
                 problems.append(document.problem((*path, extra), "unknown field" + hint, key=True))
+        elif error.validator == "required" and isinstance(error.instance, dict):
+            for missing in error.validator_value:
+                if missing in error.instance:
+                    continue
+                known = error.schema.get("properties", {})
+                unknown = [k for k in error.instance if k not in known]
+                if difflib.get_close_matches(missing, unknown, n=1, cutoff=0.7):
+                    continue  # the unknown field's own problem asks whether it was meant
+                message = f"the required field {missing!r} is missing"
+                problems.append(document.problem(path, message))
+        elif error.validator == "enum" and isinstance(error.instance, str):
+            choices = [str(c) for c in error.validator_value]
+            message = f"{excerpt(repr(error.instance))} is not one of: {', '.join(choices)}"
+            message += _did_you_mean(error.instance, choices)
+            problems.append(document.problem(path, message))
         elif error.validator == "pattern" and path[-1:] == ("name",):
             problems.append(
                 document.problem(
@@ -339,6 +358,12 @@ def _schema_problems(document: _Document) -> list[Problem]:
         else:
             problems.append(document.problem(path, _shorten(error.message, error.instance)))
     return problems
+
+
+def _did_you_mean(word: str, choices: list[str]) -> str:
+    """``; did you mean 'axiom'?`` where one of ``choices`` is close to ``word``."""
+    close = difflib.get_close_matches(word, choices, n=1, cutoff=0.7)
+    return f"; did you mean {close[0]!r}?" if close else ""
 
 
 def _is_colour(path: Path_) -> bool:

@@ -34,7 +34,7 @@ def test_validate_prints_one_line_per_error_and_exits_1(capsys, monkeypatch):
     expected += (BAD / "missing-axiom.expected").read_text().splitlines()
     assert code == 1
     assert lines[:-1] == expected
-    assert lines[-1] == f"{len(expected)} error(s) in 2 of 2 specs"
+    assert lines[-1] == f"{len(expected)} errors in 2 of 2 specs"
 
 
 def test_expand_prints_the_word(capsys):
@@ -281,3 +281,130 @@ def test_an_explicit_depth_over_budget_says_to_lower_that_depth(capsys, tmp_path
     code, _, err = run(capsys, "render", str(SPECS / "koch-curve.yaml"), "-n", "30")
     assert code == 1
     assert "the word at n=30 would have" in err and "lower -n" in err
+
+
+def test_render_writes_into_renders_by_default_never_into_the_gallery(
+    capsys, tmp_path, monkeypatch
+):
+    monkeypatch.chdir(tmp_path)
+    code, out, _ = run(capsys, "render", str(SPECS / "koch-curve.yaml"), "-n", "2", "--size", "64")
+    assert code == 0
+    assert out.split() == [
+        str(Path("renders", "koch-curve", "koch-curve-n2.svg")),
+        str(Path("renders", "koch-curve", "koch-curve-n2.png")),
+    ]
+    assert not (tmp_path / "outputs").exists()
+    from PIL import Image
+
+    with Image.open(tmp_path / "renders" / "koch-curve" / "koch-curve-n2.png") as picture:
+        assert max(picture.size) == 64
+
+
+def test_a_size_out_of_range_is_refused(capsys, tmp_path):
+    code, _, err = run(capsys, "render", str(SPECS / "koch-curve.yaml"), "--size", "9000")
+    assert code == 1
+    assert err == "error: a size of 9,000 pixels: sizes are 16 to 8,192 pixels\n"
+
+
+def test_a_wrong_option_prints_the_usage_of_its_own_command(capsys):
+    with pytest.raises(SystemExit) as exit:
+        cli.main(["render", str(SPECS / "koch-curve.yaml"), "--bogus"])
+    err = capsys.readouterr().err
+    assert exit.value.code == 2
+    assert err.startswith("usage: lsyspipe render ")
+    assert "lsyspipe render: error: unrecognized arguments: --bogus" in err
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ["validate"],
+        ["expand"],
+        ["render"],
+        ["measure"],
+        ["verify"],
+        ["gallery"],
+        ["import"],
+        ["import", "fractint"],
+    ],
+)
+def test_every_help_ends_with_examples_of_its_command(capsys, command):
+    with pytest.raises(SystemExit):
+        cli.main([*command, "--help"])
+    out = capsys.readouterr().out
+    examples = out[out.index("examples:\n") :].splitlines()[1:]
+    assert examples and all(line.startswith(f"  lsyspipe {command[0]}") for line in examples)
+
+
+def test_only_takes_names_before_or_after_the_file_repeated_or_with_commas(capsys, tmp_path):
+    fractint = str(ROOT / "tests" / "fractint" / "fractint.l")
+    out = tmp_path / "fr"
+    code, printed, _ = run(
+        capsys,
+        "import",
+        "fractint",
+        "--only",
+        "koch1,Dragon",
+        fractint,
+        "--only",
+        "peano1",
+        "-o",
+        str(out),
+    )
+    assert code == 0
+    assert printed == f"wrote 3 of 3 entries to {out}/\n"
+    assert sorted(p.name for p in out.iterdir()) == ["dragon.yaml", "koch1.yaml", "peano1.yaml"]
+
+
+def test_an_unknown_entry_gets_a_guess_and_a_short_list(capsys):
+    fractint = str(ROOT / "tests" / "fractint" / "fractint.l")
+    code, _, err = run(capsys, "import", "fractint", fractint, "--only", "kch1")
+    assert code == 1
+    assert "no entry named kch1; did you mean Koch1? (entries: Koch1, Koch2," in err
+    assert err.endswith(" and 57 more)\n")
+
+
+def test_an_imported_spec_names_the_schema_from_where_it_is_written(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    out = tmp_path / "deep" / "folder"
+    fractint = str(ROOT / "tests" / "fractint" / "fractint.l")
+    run(capsys, "import", "fractint", fractint, "--only", "koch1", "-o", str(out))
+    first = (out / "koch1.yaml").read_text().splitlines()[0]
+    schema = first.removeprefix("# yaml-language-server: $schema=")
+    assert (out / schema).resolve() == (ROOT / "schemas" / "lsystem.schema.json").resolve()
+
+
+def test_counts_are_said_in_the_singular_and_plural(capsys, tmp_path):
+    code, out, _ = run(capsys, "validate", str(SPECS / "koch-curve.yaml"))
+    assert (code, out) == (0, "ok: 1 spec\n")
+    code, out, _ = run(capsys, "validate", str(BAD / "missing-axiom.yaml"))
+    assert out.splitlines()[-1] == "1 error in 1 spec"
+
+
+def test_a_folder_without_specs_is_an_error_line(capsys, tmp_path):
+    code, out, err = run(capsys, "validate", str(tmp_path))
+    assert (code, out) == (1, "")
+    assert err == f"error: no spec files (*.yaml) in {tmp_path}\n"
+
+
+def test_verify_of_a_file_that_is_not_a_spec_prints_its_error_and_no_empty_table(capsys):
+    code, out, _ = run(capsys, "verify", str(ROOT / "README.md"))
+    assert code == 1
+    lines = out.splitlines()
+    assert lines[0].startswith(f"{ROOT / 'README.md'}:") and "YAML:" in lines[0]
+    assert lines[1:] == ["0 passed, 0 failed; 1 spec not checked (not valid)"]
+
+
+def test_measure_takes_its_depth_as_n_like_every_command(capsys):
+    code, out, _ = run(capsys, "measure", str(SPECS / "koch-curve.yaml"), "-n", "2", "--json")
+    assert code == 0 and [row["n"] for row in json.loads(out)] == [0, 1, 2]
+    code, out, _ = run(capsys, "measure", str(SPECS / "koch-curve.yaml"), "--max-n", "1", "--json")
+    assert code == 0 and [row["n"] for row in json.loads(out)] == [0, 1]
+
+
+def test_a_long_error_is_cut_to_an_excerpt_saying_what_was_left_out():
+    message = "\n".join(f"problem {i}" for i in range(25))
+    cut = cli._cut(message).splitlines()
+    assert cut[:10] == [f"problem {i}" for i in range(10)]
+    assert cut[10:] == ["... and 15 lines more"]
+    assert cli._cut("x" * 1200) == "x" * 500 + "... (700 characters more)"

@@ -236,7 +236,7 @@ def test_the_cli_imports_and_validates(tmp_path, capsys):
 
     out = tmp_path / "fr"
     assert cli.main(["import", "fractint", str(BUNDLED), "-o", str(out), "--only", "Koch1"]) == 0
-    assert capsys.readouterr().out.endswith(f"wrote 1 of 1 entries to {out}/\n")
+    assert capsys.readouterr().out.endswith(f"wrote 1 of 1 entry to {out}/\n")
     assert cli.main(["validate", str(out)]) == 0
 
 

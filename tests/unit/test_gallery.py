@@ -122,3 +122,20 @@ def test_a_second_build_into_the_same_folder_is_refused_while_one_runs(few_specs
     out = tmp_path / "out"
     with gallery._locked(out), pytest.raises(LsysError, match="another build is writing"):
         gallery.build([few_specs], out, jobs=1)
+
+
+def test_a_rebuild_keeps_the_files_it_did_not_write_and_says_which(tmp_path):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    shutil.copy(SPECS / "algae.yaml", specs)
+    out = tmp_path / "out"
+    assert gallery.build([specs], out, jobs=1).kept == ()
+    (out / "algae" / "algae-n3.svg").write_text("<svg/>")  # a render put there by hand
+    (out / "NOTES.md").write_text("mine")
+    (out / gallery.DIFF_FOLDER).mkdir()
+    (out / gallery.DIFF_FOLDER / "algae.png").write_bytes(b"stale")  # the check's: dropped
+    result = gallery.build([specs], out, jobs=1)
+    assert result.kept == ("NOTES.md", "algae/algae-n3.svg")
+    assert (out / "NOTES.md").read_text() == "mine"
+    assert (out / "algae" / "algae-n3.svg").read_text() == "<svg/>"
+    assert not (out / gallery.DIFF_FOLDER).exists()

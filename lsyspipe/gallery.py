@@ -26,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 import jinja2
+import numpy as np
 
 from . import __version__, compose, measure, predict, verify, workers
 from .errors import LsysError, OutputError
@@ -300,7 +301,7 @@ def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str
     similarity = predict.similarity_dimension(spec)
     box = measure.box_dimension(drawing)
     divider = measure.divider_lengths(drawing)
-    divider_fit = measure.divider_dimension(drawing)
+    divider_fit = measure.divider_dimension(drawing, divider)  # the walk made once
     checks = verify.verify(spec)
     bounds = drawing.bounds()
     return {
@@ -324,7 +325,10 @@ def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str
         "similarity_dimension_reason": similarity.reason or None,
         "box_dimension": None if box is None else box.value,
         "box_dimension_r_squared": None if box is None else box.r_squared,
+        "box_dimension_caveat": None if box is None else box.caveat or None,
         "divider_dimension": None if divider_fit is None else divider_fit.value,
+        "divider_dimension_r_squared": None if divider_fit is None else divider_fit.r_squared,
+        "divider_dimension_caveat": None if divider_fit is None else divider_fit.caveat or None,
         "divider": None
         if divider is None
         else {"rulers": divider[0].tolist(), "lengths": divider[1].tolist()},
@@ -350,41 +354,56 @@ def _stated(number: Any) -> dict[str, Any] | None:
 def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes:
     """Two log-log panels: drawn length against step size over the iterations (against the
     iteration where the step stays the same), and the divider's measured length against its
-    ruler at the default depth."""
+    ruler at the default depth; each with its fitted line and, where the growth matrix gives
+    a similarity dimension D, the slope 1 - D it predicts."""
     import io
 
     import matplotlib
 
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
-    from matplotlib.ticker import NullFormatter
 
     figure, (left, right) = plt.subplots(1, 2, figsize=(6.4, 2.6), dpi=100)
+    similarity = metrics["similarity_dimension"]
+    _plot_lengths(left, spec, rows, similarity)
+    _plot_divider(right, spec, metrics, similarity)
+    figure.tight_layout()
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", metadata={"Software": None})
+    plt.close(figure)
+    return buffer.getvalue()
+
+
+def _plot_lengths(axes: Any, spec: Spec, rows: list[measure.Row], similarity: float | None) -> None:
+    """Drawn length over the iterations: against the step where it shrinks, with the
+    slope 1 - D through the last point; else against n."""
     drawn = [row for row in rows if row.length > 0]
     steps = [spec.step_at(row.n) for row in drawn]
-    if len(drawn) >= 2 and len(set(steps)) > 1:
-        left.loglog(steps, [row.length for row in drawn], "o-", color=spec.style.stroke)
-        left.invert_xaxis()
-        left.set_xlabel("step length")
-        left.set_ylabel("drawn length")
-    elif len(drawn) >= 2:  # one step at every depth: the length against the depth
-        ns = [row.n for row in drawn]
-        left.semilogy(ns, [row.length for row in drawn], "o-", color=spec.style.stroke)
-        left.set_xlabel("iteration n")
-        left.set_ylabel("drawn length")
-    else:
-        left.text(0.5, 0.5, "nothing drawn", ha="center", va="center")
-    left.set_title("length over the iterations", fontsize=9)
+    lengths = [row.length for row in drawn]
+    axes.set_title("length over the iterations", fontsize=9)
+    if len(drawn) < 2:
+        axes.text(0.5, 0.5, "nothing drawn", ha="center", va="center")
+        return
+    if len(set(steps)) > 1:
+        axes.loglog(steps, lengths, "o-", color=spec.style.stroke, markersize=3, label="drawn")
+        if similarity is not None:
+            slope = 1 - similarity
+            line = [lengths[-1] * (step / steps[-1]) ** slope for step in steps]
+            axes.loglog(steps, line, ":", color="#c1121f", label=f"slope 1 - D = {slope:.3f}")
+        axes.invert_xaxis()
+        axes.set_xlabel("step length")
+    else:  # one step at every depth: the length against the depth
+        axes.semilogy([row.n for row in drawn], lengths, "o-", color=spec.style.stroke)
+        axes.set_xlabel("iteration n")
+    axes.set_ylabel("drawn length")
+    _ticks(axes)
+
+
+def _plot_divider(axes: Any, spec: Spec, metrics: dict[str, Any], similarity: float | None) -> None:
+    """The divider's lengths against its rulers, the fitted line, and the slope 1 - D."""
     divider = metrics["divider"]
-    if divider is not None:
-        right.loglog(
-            divider["rulers"], divider["lengths"], "o", color=spec.style.stroke, markersize=3
-        )
-        right.set_title(f"divider: D = {metrics['divider_dimension']:.3f}", fontsize=9)
-        right.set_xlabel("ruler")
-        right.set_ylabel("measured length")
-    else:
-        right.text(
+    if divider is None:
+        axes.text(
             0.5,
             0.5,
             "divider does not apply:\nnot one connected path",
@@ -392,16 +411,48 @@ def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes
             va="center",
             fontsize=8,
         )
-        right.set_title("divider", fontsize=9)
-    for axes in (left, right):
-        axes.tick_params(labelsize=7)
-        axes.xaxis.set_minor_formatter(NullFormatter())
-        axes.yaxis.set_minor_formatter(NullFormatter())
-    figure.tight_layout()
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", metadata={"Software": None})
-    plt.close(figure)
-    return buffer.getvalue()
+        axes.set_title("divider", fontsize=9)
+        return
+    rulers, lengths = np.asarray(divider["rulers"]), np.asarray(divider["lengths"])
+    axes.loglog(rulers, lengths, "o", color=spec.style.stroke, markersize=3, label="measured")
+    fitted = metrics["divider_dimension"]
+    slope, intercept = np.polyfit(np.log(rulers), np.log(lengths), 1)
+    axes.loglog(
+        rulers,
+        np.exp(intercept) * rulers**slope,
+        "--",
+        color="#457b9d",
+        label=f"fit: D = {fitted:.3f}, r² = {metrics['divider_dimension_r_squared']:.2f}",
+    )
+    if similarity is not None:
+        middle = len(rulers) // 2
+        line = lengths[middle] * (rulers / rulers[middle]) ** (1 - similarity)
+        axes.loglog(rulers, line, ":", color="#c1121f", label=f"D = {similarity:.3f} predicted")
+    if metrics["divider_dimension_caveat"]:
+        axes.set_title("divider: D not applicable", fontsize=9)
+    else:
+        axes.set_title(f"divider: D = {fitted:.3f}", fontsize=9)
+    axes.set_xlabel("ruler")
+    axes.set_ylabel("measured length")
+    _ticks(axes)
+
+
+def _ticks(axes: Any) -> None:
+    """Labelled ticks at 1, 2 and 5 times the powers of ten (at every whole multiple on an
+    axis of less than a decade), small type, and a legend where lines are labelled."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    for axis, limits in ((axes.xaxis, axes.get_xlim()), (axes.yaxis, axes.get_ylim())):
+        if axis.get_scale() != "log":
+            continue
+        low, high = sorted(limits)
+        subs = (1.0, 2.0, 5.0) if high > 10 * low else tuple(float(k) for k in range(1, 10))
+        axis.set_major_locator(LogLocator(base=10, subs=subs))
+        axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
+        axis.set_minor_formatter(NullFormatter())
+    axes.tick_params(labelsize=7)
+    if axes.get_legend_handles_labels()[0]:
+        axes.legend(fontsize=6, loc="best", frameon=False)
 
 
 def _swap_into_place(staging: Path, out: Path) -> None:

@@ -23,6 +23,8 @@ from .model import Spec
 
 __all__ = [
     "CLOSURE_TOLERANCE",
+    "MIN_BOX_R_SQUARED",
+    "MIN_DIVIDER_R_SQUARED",
     "STREAM_ABOVE",
     "DimensionFit",
     "Drawing",
@@ -49,15 +51,39 @@ STREAM_ABOVE = 1 << 24
 Progress = Callable[[int, int, int], None]
 
 
+#: A box-counting fit is reported as not applying below this r² ...
+MIN_BOX_R_SQUARED = 0.99
+#: ... and a divider fit below this one (its points oscillate on self-similar curves).
+MIN_DIVIDER_R_SQUARED = 0.95
+
+
 @dataclass(frozen=True)
 class DimensionFit:
-    """A least-squares slope over a range of scales, with its quality."""
+    """A least-squares slope over a range of scales, with its quality; ``caveat`` says why
+    the number is not a measurement of the dimension, where it is not (:attr:`applies`)."""
 
     value: float
     r_squared: float
     smallest: float
     largest: float
     scales: int
+    caveat: str = ""
+
+    @property
+    def applies(self) -> bool:
+        """Whether the fit measures the dimension: a good fit of a method that applies."""
+        return not self.caveat
+
+    def shown(self, digits: int = 4) -> str:
+        """The value to ``digits`` decimals, or ``n/a`` where it does not apply."""
+        return f"{self.value:.{digits}f}" if self.applies else "n/a"
+
+
+def _poor_fit(r_squared: float, least: float) -> str:
+    """The caveat of a fit whose points do not fall on a line, or an empty string."""
+    if r_squared >= least:
+        return ""
+    return f"poor fit: r² = {r_squared:.3f}, below {least} (the points do not fall on a line)"
 
 
 def _finite(value: Any) -> Any:
@@ -131,6 +157,8 @@ class Row:
                     "smallest": fit.smallest,
                     "largest": fit.largest,
                     "scales": fit.scales,
+                    "applies": fit.applies,
+                    "caveat": fit.caveat or None,
                 }
         return data
 
@@ -436,7 +464,8 @@ def box_dimension(
     counts = [_boxes(points, eps, extent) for eps in sizes]
     eps_array = np.asarray(sizes)
     slope, r_squared = _fit(np.log(1 / eps_array), np.log(np.asarray(counts, dtype=float)))
-    return DimensionFit(slope, r_squared, sizes[-1], sizes[0], len(sizes))
+    caveat = _poor_fit(r_squared, MIN_BOX_R_SQUARED)
+    return DimensionFit(slope, r_squared, sizes[-1], sizes[0], len(sizes), caveat)
 
 
 def _boxes(points: np.ndarray, eps: float, extent: np.ndarray) -> int:
@@ -448,20 +477,50 @@ def _boxes(points: np.ndarray, eps: float, extent: np.ndarray) -> int:
     return int(np.unique(keys).size)
 
 
-def divider_dimension(geometry: Geometry) -> DimensionFit | None:
-    """Richardson's divider dimension of a drawing that is one connected path.
+def divider_dimension(
+    geometry: Geometry, measured: tuple[np.ndarray, np.ndarray] | None = None
+) -> DimensionFit | None:
+    """Richardson's divider dimension of a drawing that is one connected path (from its
+    :func:`divider_lengths`, if ``measured`` already).
 
     A divider of opening r walks the curve: each new point is where the curve first leaves
     the circle of radius r around the last one. On a fractal curve the measured length
     L(r) = N(r) r grows as r shrinks, with log L(r) = (1 - D) log r + c: the coastline
-    paradox of Richardson's maps, as data (:func:`divider_lengths`).
+    paradox of Richardson's maps, as data. It does not apply to a curve that touches
+    itself, where a divider cuts across from one pass to the other (the dragon, the Lévy
+    curve), nor where the lengths do not fall on a line (space-filling curves, whose
+    divider cuts their folds: about 1.6 for the Hilbert curve, which fills the plane).
     """
-    measured = divider_lengths(geometry)
+    measured = measured or divider_lengths(geometry)
     if measured is None:
         return None
     rulers, lengths = measured
     slope, r_squared = _fit(np.log(rulers), np.log(lengths))
-    return DimensionFit(1 - slope, r_squared, float(rulers[0]), float(rulers[-1]), len(rulers))
+    touching = _touching_points(geometry)
+    if touching:
+        caveat = (
+            f"the curve touches itself at {touching:,} points, where a divider cuts across: "
+            "the method does not apply"
+        )
+    else:
+        caveat = _poor_fit(r_squared, MIN_DIVIDER_R_SQUARED)
+    return DimensionFit(
+        1 - slope, r_squared, float(rulers[0]), float(rulers[-1]), len(rulers), caveat
+    )
+
+
+def _touching_points(geometry: Geometry) -> int:
+    """How many points a one-path drawing passes more than once (its ends excepted, where
+    a closed curve meets itself), on a grid of a millionth of its size."""
+    path, bounds = geometry.path(), geometry.bounds()
+    if path is None or bounds is None or len(path) < 3:
+        return 0
+    cells = np.rint((path - [bounds.xmin, bounds.ymin]) / (bounds.size or 1.0) * 1e6)
+    cells = cells.astype(np.int64)
+    if np.array_equal(cells[0], cells[-1]):
+        cells = cells[:-1]
+    _, counts = np.unique(cells, axis=0, return_counts=True)
+    return int(np.count_nonzero(counts > 1))
 
 
 def divider_lengths(geometry: Geometry) -> tuple[np.ndarray, np.ndarray] | None:
@@ -544,7 +603,7 @@ def table(rows: Sequence[Row], dimension: bool = False) -> tuple[list[list[str]]
             cells += [_maybe(row.area, ".6g"), _maybe(row.area_ratio, ".6f")]
         if dimension:
             for fit in (row.box_dimension, row.divider_dimension):
-                cells.append("-" if fit is None else f"{fit.value:.4f}")
+                cells.append("-" if fit is None else fit.shown())
         lines.append(cells)
     return lines, [i for i, name in enumerate(header) if name != "bounds"]
 

@@ -213,6 +213,13 @@ def measure_notes(spec: Spec, rows: Sequence[measure.Row], max_n: int | None = N
     for reason in (predict.predictions(spec).reason, measure.fixed_point_note(spec, max_n)):
         if reason:
             notes.append(f"note: {reason}")
+    caveats: dict[str, list[int]] = {}
+    for row in rows:
+        for what, fit in (("box", row.box_dimension), ("divider", row.divider_dimension)):
+            if fit is not None and fit.caveat:
+                caveats.setdefault(f"{what} dimension: {fit.caveat}", []).append(row.n)
+    for caveat, depths in caveats.items():
+        notes.append(f"note: n/a at n = {', '.join(map(str, depths))}: {caveat}")
     return notes
 
 

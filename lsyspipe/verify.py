@@ -114,8 +114,10 @@ def _box(spec: Spec, box: BoxDimension, max_symbols: int, max_memory: int) -> tu
     expected = f"{_number(box.value)} ± {box.tolerance:g}"
     if fit is None:
         return expected, f"too few box sizes at n={depth}", False
-    ok = abs(fit.value - box.value.value) <= box.tolerance
+    ok = abs(fit.value - box.value.value) <= box.tolerance and fit.applies
     shown = f"{fit.value:.4f} at n={depth} (r²={fit.r_squared:.4f}, {fit.scales} sizes)"
+    if not fit.applies:
+        shown += f"; {fit.caveat}"
     return expected, shown, ok
 
 

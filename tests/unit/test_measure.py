@@ -1,12 +1,15 @@
+import json
 import math
 
 import numpy as np
 import pytest
 
-from lsyspipe import measure, predict
+from lsyspipe import measure, pipeline, predict
 from lsyspipe.geometry import Geometry
-from lsyspipe.spec import loads
+from lsyspipe.spec import load_spec, loads
 from lsyspipe.turtle import interpret
+
+from ..conftest import SPECS
 
 SNOWFLAKE = loads("name: s\naxiom: F--F--F\nrules: {F: F+F--F+F}\nangle: 60\nscale: 1/3")
 DRAGON = loads("name: d\naxiom: FX\nrules: {X: X+YF+, Y: -FX-Y}\nscale: 1/sqrt(2)")
@@ -104,3 +107,39 @@ def test_a_streamed_drawing_that_jumps_is_closed_but_encloses_no_area():
     assert whole.closed and streamed.closed
     assert whole.area is None and streamed.area is None
     assert streamed.segments == 3 and streamed.length == 3.0
+
+
+def _divider_of(name):
+    spec = load_spec(SPECS / f"{name}.yaml")
+    return measure.divider_dimension(pipeline.draw(spec, spec.iterations))
+
+
+def test_the_divider_does_not_apply_to_a_curve_that_touches_itself():
+    fit = _divider_of("heighway-dragon")
+    assert not fit.applies and "touches itself" in fit.caveat and fit.shown() == "n/a"
+
+
+def test_the_divider_of_a_space_filling_curve_is_a_poor_fit_not_a_dimension():
+    fit = _divider_of("hilbert-curve")  # it fills the plane; the divider says about 1.6
+    assert fit.r_squared < measure.MIN_DIVIDER_R_SQUARED
+    assert not fit.applies and fit.caveat.startswith("poor fit: r² = ")
+
+
+def test_a_divider_fit_that_applies_measures_the_similarity_dimension():
+    fit = _divider_of("gosper-island")
+    assert fit.applies and fit.shown() == f"{fit.value:.4f}"
+    assert fit.value == pytest.approx(math.log(3) / math.log(7) * 2, abs=0.01)
+
+
+def test_measure_says_which_dimensions_do_not_apply_in_the_table_the_notes_and_json(capsys):
+    from lsyspipe import cli
+
+    spec = str(SPECS / "hilbert-curve.yaml")
+    assert cli.main(["measure", spec, "--dimension"]) == 0
+    out, err = capsys.readouterr()
+    assert out.splitlines()[-1].rstrip().endswith("n/a")
+    assert "note: n/a at n = 6: divider dimension: poor fit: r² = " in err
+    assert cli.main(["measure", spec, "--dimension", "--json"]) == 0
+    last = json.loads(capsys.readouterr().out)[-1]
+    assert last["divider_dimension_fit"]["applies"] is False
+    assert last["divider_dimension_fit"]["caveat"].startswith("poor fit")

@@ -2,8 +2,8 @@
 
 Three passes, each reporting *every* mistake it finds, located at a line and column:
 
-1. YAML, read by a composer that refuses aliases and anchors (a 372-byte alias bomb expands to
-   10^9 strings when walked), tags other than the plain YAML types, duplicate keys and keys that
+1. YAML, read by a composer that refuses aliases and anchors (a 562-byte alias bomb expands to
+   9^9 strings when walked), tags other than the plain YAML types, duplicate keys and keys that
    are not strings, and files over :data:`MAX_FILE_BYTES`;
 2. the JSON Schema in ``schemas/lsystem.schema.json`` (the one source of truth of the format);
 3. what a schema cannot say: one-character ASCII symbols, numeric expressions, rule keys

@@ -14,7 +14,10 @@ from .conftest import ROOT
 README = (ROOT / "README.md").read_text("utf-8")
 NOT_RUN = ("gallery", "import")
 #: Where an example's files are, when not at the root.
-FOLDERS = {"many-mistakes.yaml": ROOT / "tests" / "bad_specs"}
+FOLDERS = {
+    name: ROOT / "tests" / "bad_specs"
+    for name in ("many-mistakes.yaml", "unbalanced-branch.yaml", "iterations-over-budget.yaml")
+}
 
 
 def blocks():

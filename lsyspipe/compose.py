@@ -155,25 +155,43 @@ def check_iterations(
     max_memory: int = DEFAULT_MAX_MEMORY,
     drawing: bool = True,
 ) -> None:
-    """Refuse the spec's own ``iterations`` where drawing it (or, without ``drawing``,
-    expanding it) is over a budget, as a problem located at ``iterations:`` that names the
-    deepest iteration that fits."""
-    try:
-        check_depth(spec, spec.iterations, max_symbols, max_memory, drawing)
-    except (ExpansionLimitError, InterpretError) as error:
-        low, high = -1, spec.iterations  # the deepest that fits is in [low, high)
-        while high - low > 1:
-            middle = (low + high) // 2
-            try:
-                check_depth(spec, middle, max_symbols, max_memory, drawing)
-                low = middle
-            except (ExpansionLimitError, InterpretError):
-                high = middle
-        advice = f"lower iterations to at most {low}" if low >= 0 else "lower iterations"
-        reason = str(error).removeprefix(f"{spec.name}: ").replace(LOWER_N, advice)
-        if ("iterations",) not in spec.where:
-            reason = f"iterations (by default {spec.iterations}): {reason}"
-        raise SpecValidationError([spec.problem(("iterations",), reason)]) from None
+    """Refuse the depths the spec itself names where drawing them (or, without
+    ``drawing``, expanding them) is over a budget: its ``iterations``, and the depth of its
+    box-dimension check. Each is a problem located where the depth is written, naming the
+    deepest that fits."""
+    problems = []
+    depths: list[tuple[tuple[str, ...], int, bool]] = [(("iterations",), spec.iterations, True)]
+    box = spec.expect.box_dimension
+    if drawing and box is not None and box.iterations is not None:
+        depths.append((("expect", "box_dimension", "iterations"), box.iterations, False))
+    for path, depth, default in depths:
+        try:
+            check_depth(spec, depth, max_symbols, max_memory, drawing)
+        except (ExpansionLimitError, InterpretError) as error:
+            fits = _deepest_fitting(spec, depth, max_symbols, max_memory, drawing)
+            field = ".".join(path)
+            advice = f"lower {field} to at most {fits}" if fits >= 0 else f"lower {field}"
+            reason = str(error).removeprefix(f"{spec.name}: ").replace(LOWER_N, advice)
+            if default and path not in spec.where:
+                reason = f"iterations (by default {depth}): {reason}"
+            problems.append(spec.problem(path, reason))
+    if problems:
+        raise SpecValidationError(problems)
+
+
+def _deepest_fitting(
+    spec: Spec, depth: int, max_symbols: int, max_memory: int, drawing: bool
+) -> int:
+    """The deepest iteration below ``depth`` within the budgets (-1 if none is)."""
+    low, high = -1, depth  # the deepest that fits is in [low, high)
+    while high - low > 1:
+        middle = (low + high) // 2
+        try:
+            check_depth(spec, middle, max_symbols, max_memory, drawing)
+            low = middle
+        except (ExpansionLimitError, InterpretError):
+            high = middle
+    return low
 
 
 def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:

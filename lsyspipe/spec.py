@@ -819,7 +819,12 @@ class _Builder(_RuleChecks, _DrawingChecks):
         paths: list[Path_] = [(key,) for key in self.data]
         rules = self.data.get("rules")
         paths += [("rules", key) for key in rules] if isinstance(rules, dict) else []
-        return {tuple(map(str, p)): self.document.locate(p, key=True) for p in paths}
+        paths.append(("expect", "box_dimension", "iterations"))
+        return {
+            tuple(map(str, p)): self.document.locate(p, key=True)
+            for p in paths
+            if p in self.document.keys
+        }
 
 
 def _unclosed(symbols: str, actions: Mapping[str, tuple[Action, ...]], unit: str) -> str:

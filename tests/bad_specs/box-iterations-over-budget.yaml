@@ -1,0 +1,22 @@
+# The box dimension measured at 30 iterations: 4^30 symbols, which verify would refuse.
+name: box-iterations-over-budget
+title: Koch curve
+description: >-
+  Helge von Koch's curve of 1904. Every segment is split in three and the middle third is
+  replaced by the two sides of an equilateral triangle, so each step multiplies the length by
+  4/3 while the span stays the same: the length grows without bound on a bounded curve.
+axiom: F
+rules:
+  F: F+F--F+F
+angle: 60
+scale: 1/3
+iterations: 5
+render:
+  stroke: "#1d3557"
+  stroke_width: 1.5
+expect:
+  length_ratio: 4/3
+  segments: 4^n
+  similarity_dimension: log(4)/log(3)
+  box_dimension: {value: log(4)/log(3), tolerance: 0.05, iterations: 30}
+  closed: false

@@ -21,8 +21,8 @@ from typing import Any, TextIO
 
 from . import __version__
 
-DEFAULT_MAX_SYMBOLS = 200_000_000  # mirrors rewrite.DEFAULT_MAX_SYMBOLS; --help stays instant
-DEFAULT_MAX_MEMORY = 2 << 30  # mirrors compose.DEFAULT_MAX_MEMORY
+DEFAULT_MAX_SYMBOLS = 200_000_000  # mirrors budget.DEFAULT_MAX_SYMBOLS; --help stays instant
+DEFAULT_MAX_MEMORY = 2 << 30  # mirrors budget.DEFAULT_MAX_MEMORY
 
 Commands = Any  # argparse's subparsers action, which it does not name publicly
 
@@ -241,9 +241,24 @@ def _expand(arguments: argparse.Namespace) -> int:
         print(json.dumps(pipeline.counts(spec, n, arguments.max_symbols)))
     else:
         word = pipeline.expand(spec, arguments.n, arguments.max_symbols)
-        text = word.decode("ascii") if isinstance(word, bytes) else word.text()
-        sys.stdout.write(text + "\n")
+        _write_word(word if isinstance(word, bytes) else word.text().encode("ascii"))
     return 0
+
+
+#: Bytes of a word written at a time.
+WRITE_PIECE = 1 << 20
+
+
+def _write_word(word: bytes) -> None:
+    """The word and a newline to standard output as bytes, in pieces, never copied whole
+    (a closed pipe ends the command quietly, see :func:`main`)."""
+    sys.stdout.flush()
+    out = sys.stdout.buffer
+    view = memoryview(word)
+    for start in range(0, len(view), WRITE_PIECE):
+        out.write(view[start : start + WRITE_PIECE])
+    out.write(b"\n")
+    out.flush()
 
 
 def _render_command(commands: Commands) -> None:

@@ -24,30 +24,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import growth, rewrite, turtle
+from . import budget, growth, rewrite, turtle
 from .actions import Action, actions_for, turn
-from .errors import LOWER_N, ExpansionLimitError, InterpretError, SpecValidationError
-from .geometry import MAX_COORDINATE, Geometry
+from .budget import MAX_COORDINATE
+from .errors import LOWER_N, InterpretError
+from .geometry import Geometry
 from .model import Spec
 
 __all__ = [
-    "BYTES_PER_SYMBOL",
-    "DEFAULT_MAX_MEMORY",
     "applies",
-    "check_memory",
-    "check_step",
     "draw",
     "drawing",
     "drawings",
     "in_range",
 ]
-
-#: What a drawing may take by default: a laptop's share.
-DEFAULT_MAX_MEMORY = 2 << 30
-#: Peak bytes of drawing and rendering per symbol of the longest word on the way, measured
-#: with ``/usr/bin/time lsyspipe render``: the Koch curve at n = 12 (39.1 million
-#: symbols) peaks at 1.0 GB, the Heighway dragon at n = 22 (16.8 million) at 0.5 GB.
-BYTES_PER_SYMBOL = 32
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,7 +69,7 @@ def draw(spec: Spec, n: int) -> Geometry | None:
     table.real[np.abs(table.real) < 1e-15] = 0.0  # cos 90 is 0, not 6e-17
     table.imag[np.abs(table.imag) < 1e-15] = 0.0
     step = spec.step_at(n)
-    n = rewrite.effective_depth(spec, n)
+    n = budget.effective_depth(spec, n)
     reachable = set(growth.alphabet(spec, reachable=True))
     rules = {s: r.successors[0] for s, r in spec.rules.items() if s in reachable}
     level = {s: _layout([s], {}, steps, table) for s in rules}  # iteration 0
@@ -105,16 +95,16 @@ def draw(spec: Spec, n: int) -> Geometry | None:
 def drawing(
     spec: Spec,
     n: int,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = DEFAULT_MAX_MEMORY,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> tuple[int, Geometry]:
     """The length of the word of iteration ``n`` and its geometry: composed where that
     applies (the word is never made), else the word expanded and drawn. Refused before any
     work past ``max_symbols`` or ``max_memory`` (see :func:`check_memory`)."""
-    check_depth(spec, n, max_symbols, max_memory)
+    budget.check_depth(spec, n, max_symbols, max_memory)
     composed = draw(spec, n)
     if composed is not None:
-        length = growth.word_length(spec, rewrite.effective_depth(spec, n))  # the same word
+        length = growth.word_length(spec, budget.effective_depth(spec, n))  # the same word
         return length, in_range(spec, n, composed)
     word = rewrite.expand(spec, n, max_symbols)
     return len(word), in_range(spec, n, turtle.interpret(spec, word, n))
@@ -123,103 +113,18 @@ def drawing(
 def drawings(
     spec: Spec,
     last: int,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = DEFAULT_MAX_MEMORY,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> Iterator[tuple[int, Geometry]]:
     """:func:`drawing` of iterations 0..last, one at a time; with context or parameters each
     word is rewritten from the one before rather than from the axiom."""
     if spec.general:
         for n, word in enumerate(rewrite.iterate(spec, last, max_symbols)):
-            check_step(spec, n)
+            budget.check_step(spec, n)
             yield len(word), in_range(spec, n, turtle.interpret(spec, word, n))
     else:
         for n in range(last + 1):
             yield drawing(spec, n, max_symbols, max_memory)
-
-
-def check_depth(
-    spec: Spec, n: int, max_symbols: int, max_memory: int, drawing: bool = True
-) -> None:
-    """Refuse to draw iteration ``n`` (or, without ``drawing``, to expand it) before any
-    work where it is over a budget: symbols, memory, the range of its step."""
-    if not drawing:
-        rewrite.check_budget(spec, n, max_symbols)
-        return
-    check_memory(spec, n, max_symbols, max_memory)
-    check_step(spec, n)
-
-
-def check_iterations(
-    spec: Spec,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = DEFAULT_MAX_MEMORY,
-    drawing: bool = True,
-) -> None:
-    """Refuse the depths the spec itself names where drawing them (or, without
-    ``drawing``, expanding them) is over a budget: its ``iterations``, and the depth of its
-    box-dimension check. Each is a problem located where the depth is written, naming the
-    deepest that fits."""
-    problems = []
-    depths: list[tuple[tuple[str, ...], int, bool]] = [(("iterations",), spec.iterations, True)]
-    box = spec.expect.box_dimension
-    if drawing and box is not None and box.iterations is not None:
-        depths.append((("expect", "box_dimension", "iterations"), box.iterations, False))
-    for path, depth, default in depths:
-        try:
-            check_depth(spec, depth, max_symbols, max_memory, drawing)
-        except (ExpansionLimitError, InterpretError) as error:
-            fits = _deepest_fitting(spec, depth, max_symbols, max_memory, drawing)
-            field = ".".join(path)
-            advice = f"lower {field} to at most {fits}" if fits >= 0 else f"lower {field}"
-            reason = str(error).removeprefix(f"{spec.name}: ").replace(LOWER_N, advice)
-            if default and path not in spec.where:
-                reason = f"iterations (by default {depth}): {reason}"
-            problems.append(spec.problem(path, reason))
-    if problems:
-        raise SpecValidationError(problems)
-
-
-def _deepest_fitting(
-    spec: Spec, depth: int, max_symbols: int, max_memory: int, drawing: bool
-) -> int:
-    """The deepest iteration below ``depth`` within the budgets (-1 if none is)."""
-    low, high = -1, depth  # the deepest that fits is in [low, high)
-    while high - low > 1:
-        middle = (low + high) // 2
-        try:
-            check_depth(spec, middle, max_symbols, max_memory, drawing)
-            low = middle
-        except (ExpansionLimitError, InterpretError):
-            high = middle
-    return low
-
-
-def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
-    """Refuse a drawing whose geometry and pictures would take over ``max_memory`` bytes,
-    estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each); the word's
-    own budget is checked on the way."""
-    symbols = rewrite.check_budget(spec, n, max_symbols)
-    needed = symbols * BYTES_PER_SYMBOL
-    if needed > max_memory:
-        raise ExpansionLimitError(
-            f"{spec.name}: drawing n={n} ({symbols:,} symbols) would take about "
-            f"{needed / 2**30:.1f} GiB, over the memory budget of {max_memory / 2**30:.1f} "
-            f"GiB; {LOWER_N} or raise --max-memory",
-            predicted=needed,
-            budget=max_memory,
-        )
-
-
-def check_step(spec: Spec, n: int) -> None:
-    """Refuse to draw iteration ``n`` where its step, ``step * scale^n``, leaves the range
-    a drawing may have (before any work, so no infinity reaches numpy)."""
-    step = spec.step_at(n)
-    if not 0 <= step <= MAX_COORDINATE:
-        raise InterpretError(
-            f"{spec.name}: the step at n={n} (step {spec.step.text} times scale "
-            f"{spec.scale.text} to the power {n}) is {step:g}, beyond {MAX_COORDINATE:g}; "
-            f"{LOWER_N} or change step or scale"
-        )
 
 
 def in_range(spec: Spec, n: int, geometry: Geometry) -> Geometry:

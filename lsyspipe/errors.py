@@ -70,7 +70,7 @@ class ExpressionError(LsysError):
 
 
 #: The advice of an error about a depth given with ``-n``; where the depth is the spec's own
-#: ``iterations``, :func:`lsyspipe.compose.check_iterations` says which line to edit instead.
+#: ``iterations``, :func:`lsyspipe.budget.check_iterations` says which line to edit instead.
 LOWER_N = "lower -n"
 
 

@@ -28,7 +28,7 @@ from typing import Any
 import jinja2
 import numpy as np
 
-from . import __version__, compose, measure, predict, verify, workers
+from . import __version__, budget, compose, measure, predict, verify, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, write_atomic
 from .geometry import Geometry, fingerprint
@@ -87,7 +87,7 @@ def build(
     progress: Progress | None = None,
     replace_failed: bool = False,
     seconds: float = workers.DEFAULT_SECONDS,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> GalleryResult:
     """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
 
@@ -264,7 +264,7 @@ def _render_one(file: str, staging: str, max_memory: int) -> Entry:
 
 def _render_spec(spec: Spec, folder: Path, max_memory: int) -> dict[str, Any]:
     depth = spec.iterations
-    compose.check_iterations(spec, max_memory=max_memory)
+    budget.check_iterations(spec, max_memory=max_memory)
     drawn = list(compose.drawings(spec, depth + 1, max_memory=max_memory))
     drawings = [geometry for _, geometry in drawn]
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)

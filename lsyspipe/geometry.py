@@ -18,11 +18,10 @@ from functools import cached_property
 
 import numpy as np
 
-__all__ = ["GRID_OFFSET", "MAX_COORDINATE", "Bounds", "Geometry", "Polygon", "fingerprint"]
+from .budget import MAX_COORDINATE
 
-#: The largest coordinate a drawing may reach: far beyond any picture, and far enough below
-#: the floats' limit (1.8e308) that lengths, areas and squared distances stay finite.
-MAX_COORDINATE = 1e100
+__all__ = ["GRID_OFFSET", "Bounds", "Geometry", "Polygon", "fingerprint"]
+
 
 #: Where a fingerprint's grid cells begin, in cells. Drawings are full of coordinates that
 #: are exact halves, quarters, ... of their size; rounding those to the nearest cell would

@@ -18,8 +18,6 @@ from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from typing import TypeVar
 
-import numpy as np
-
 from .model import Spec
 
 __all__ = [
@@ -146,6 +144,8 @@ def growth_rate(spec: Spec) -> Fraction | float:
     reached = set(alphabet(spec, reachable=True))
     reachable = [i for i, s in enumerate(symbols) if s in reached]
     sub = [[matrix[i][j] for j in reachable] for i in reachable]
+    import numpy as np  # here only: the counts are Python's integers, validate needs no numpy
+
     value = float(max(abs(np.linalg.eigvals(np.asarray(sub, dtype=np.float64)))))
     guess = round(value)
     if guess and abs(value - guess) < 1e-9 and _is_eigenvalue(sub, guess):

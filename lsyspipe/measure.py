@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from . import compose, growth, predict, rewrite, turtle
+from . import budget, compose, growth, predict, rewrite, turtle
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
 from .model import Spec
@@ -197,7 +197,7 @@ def measure(
     spec: Spec,
     max_n: int | None = None,
     dimension: bool = False,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
     progress: Progress | None = None,
 ) -> list[Row]:
     """One :class:`Row` per iteration 0..max_n (default the spec's ``iterations``).
@@ -208,10 +208,10 @@ def measure(
     """
     last = spec.iterations if max_n is None else max_n
     if fixed_point_note(spec, last):  # more rows than lsyspipe iterates, all alike
-        last = rewrite.fixed_point(spec) + 1  # type: ignore[operator]
-    rewrite.check_budget(spec, last, max_symbols)
+        last = budget.fixed_point(spec) + 1  # type: ignore[operator]
+    budget.check_budget(spec, last, max_symbols)
     try:
-        rewrite.check_budget(spec, last + 1, max_symbols)
+        budget.check_budget(spec, last + 1, max_symbols)
         depths = last + 2
     except ExpansionLimitError:
         depths = last + 1
@@ -286,14 +286,14 @@ def follow(
     spec: Spec,
     n: int,
     program: turtle.Program | None = None,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
     progress: Progress | None = None,
     chunk: int = rewrite.DEFAULT_CHUNK,
 ) -> Drawing:
     """Measure iteration ``n`` of a deterministic spec without holding its word or drawing:
     the word is expanded in pieces and the turtle follows them one after another, carrying
     its state and stack across, while the totals are added up."""
-    compose.check_step(spec, n)
+    budget.check_step(spec, n)
     program = program or turtle.program_for(spec)
     total = growth.word_length(spec, n)
     start = turtle.State(0.0, 0.0, spec.heading.value)
@@ -364,10 +364,10 @@ class _Totals:
 
 def fixed_point_note(spec: Spec, max_n: int | None = None) -> str:
     """Why the rows of :func:`measure` stop early (empty if they do not): more were asked
-    for than :data:`~lsyspipe.rewrite.MAX_ITERATIONS`, and the word stops changing."""
+    for than :data:`~lsyspipe.budget.MAX_ITERATIONS`, and the word stops changing."""
     last = spec.iterations if max_n is None else max_n
-    fixed = rewrite.fixed_point(spec)
-    if fixed is None or last <= rewrite.MAX_ITERATIONS:
+    fixed = budget.fixed_point(spec)
+    if fixed is None or last <= budget.MAX_ITERATIONS:
         return ""
     return (
         f"the word stops changing at n={fixed} (a fixed point): the rows stop at n={fixed + 1}; "

@@ -11,13 +11,18 @@ from collections import Counter
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from . import compose, fractint, gallery, growth, measure, predict, regress, rewrite, verify
+# Only what every command needs: each function imports the stages it runs, so that
+# `lsyspipe validate` never loads numpy, matplotlib or cairo.
+from . import budget
 from .errors import LOWER_N, ExpansionLimitError, LsysError, Problem, SpecError
-from .geometry import Geometry
 from .model import Spec
-from .render import svg_document, write_png, write_svg
 from .spec import find_spec_files, load_spec, schema
+
+if TYPE_CHECKING:  # the types of the stages' results
+    from . import fractint, gallery, measure, regress, rewrite, verify
+    from .geometry import Geometry
 
 __all__ = [
     "DEFAULT_RENDERS",
@@ -70,8 +75,8 @@ def load(path: str | Path) -> Spec:
 
 def validate(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> Validation:
     """Load every spec file named or found in the folders named, collecting all problems:
     what the loader finds, and a spec's ``iterations`` over the budgets (what every command
@@ -83,7 +88,7 @@ def validate(
     for file in files:
         try:
             spec = load_spec(file)
-            compose.check_iterations(spec, max_symbols, max_memory)
+            budget.check_iterations(spec, max_symbols, max_memory)
             specs.append(spec)
         except SpecError as error:
             problems += error.problems
@@ -92,23 +97,27 @@ def validate(
 
 
 def expand(
-    spec: Spec, n: int | None = None, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS
+    spec: Spec, n: int | None = None, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
 ) -> rewrite.Word:
     """The word after ``n`` iterations (default the spec's ``iterations``), refused past
     ``max_symbols``."""
+    from . import rewrite
+
     if n is None:
-        compose.check_iterations(spec, max_symbols, drawing=False)
+        budget.check_iterations(spec, max_symbols, drawing=False)
     return rewrite.expand(spec, spec.iterations if n is None else n, max_symbols)
 
 
-def counts(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:
+def counts(spec: Spec, n: int, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:
     """How many of each symbol the word after ``n`` iterations holds.
 
     Deterministic context-free systems are answered exactly by the growth matrix, without
     expanding, for any n; the others count the expanded word (modules by their symbol).
     """
+    from . import growth
+
     if spec.predictable:
-        depth = rewrite.effective_depth(spec, n)
+        depth = budget.effective_depth(spec, n)
         longest, where = growth.max_word_length(spec, depth, stop_above=MAX_COUNT)
         if longest > MAX_COUNT:
             raise ExpansionLimitError(
@@ -126,12 +135,14 @@ def counts(spec: Spec, n: int, max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS) -
 def draw(
     spec: Spec,
     n: int,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> Geometry:
     """The geometry of iteration ``n`` (composed from the iteration before where that
     applies, see :mod:`lsyspipe.compose`), refused before any work where the growth matrix
     says it would take more than ``max_memory`` bytes."""
+    from . import compose
+
     return compose.drawing(spec, n, max_symbols, max_memory)[1]
 
 
@@ -155,13 +166,15 @@ def render(
     n: int | None = None,
     out_dir: str | Path = DEFAULT_RENDERS,
     formats: Sequence[str] = FORMATS,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
     size: int | None = None,
 ) -> Rendered:
     """Draw iteration ``n`` (default the spec's ``iterations``) into
     ``out_dir/NAME/NAME-nN.svg`` and ``.png``, ``size`` pixels on the longest side (default
     the spec's ``render.size``)."""
+    from .render import svg_document, write_png, write_svg
+
     unknown = sorted(set(formats) - set(FORMATS))
     if unknown:
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
@@ -174,7 +187,7 @@ def render(
             )
         spec = replace(spec, style=replace(spec.style, size=size))
     if n is None:
-        compose.check_iterations(spec, max_symbols, max_memory)
+        budget.check_iterations(spec, max_symbols, max_memory)
     depth = spec.iterations if n is None else n
     geometry = draw(spec, depth, max_symbols, max_memory)
     note = f"{spec.display_title}: nothing to draw"
@@ -193,18 +206,22 @@ def measure_spec(
     spec: Spec,
     max_n: int | None = None,
     dimension: bool = False,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
     progress: measure.Progress | None = None,
 ) -> list[measure.Row]:
     """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
+    from . import measure
+
     if max_n is None:
-        compose.check_iterations(spec, max_symbols)
+        budget.check_iterations(spec, max_symbols)
     return measure.measure(spec, max_n, dimension, max_symbols, progress)
 
 
 def measure_notes(spec: Spec, rows: Sequence[measure.Row], max_n: int | None = None) -> list[str]:
     """What a reader of :func:`measure_spec`'s rows should know, one line each: rows
     followed in pieces, a drawing of nothing, why a figure is not predicted, a fixed point."""
+    from . import measure, predict
+
     notes = []
     if any(row.streamed for row in rows):
         notes.append("* followed in pieces, never held whole (no dimensions at that depth)")
@@ -229,10 +246,12 @@ def build_gallery(
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
     replace_failed: bool = False,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> gallery.GalleryResult:
     """Render every spec found in ``paths`` into the gallery ``out_dir`` (see
     :func:`lsyspipe.gallery.build`)."""
+    from . import gallery
+
     return gallery.build(
         paths, out_dir, jobs, progress, replace_failed=replace_failed, max_memory=max_memory
     )
@@ -243,10 +262,12 @@ def check_gallery(
     baseline: str | Path = "outputs",
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> regress.CheckReport:
     """Render afresh and compare with the gallery ``baseline`` (see
     :func:`lsyspipe.regress.check`)."""
+    from . import regress
+
     return regress.check(paths, baseline, jobs, progress, max_memory)
 
 
@@ -255,15 +276,19 @@ def import_fractint(
 ) -> list[fractint.Imported]:
     """Write a spec for each entry of the Fractint ``.l`` file ``path`` (or those in
     ``only``) into ``out_dir``; see :mod:`lsyspipe.fractint`."""
+    from . import fractint
+
     return fractint.import_file(path, out_dir, only)
 
 
 def verify_paths(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> tuple[list[verify.Check], Validation]:
     """Check the ``expect`` block of every spec found; specs that do not load are in the
     returned :class:`Validation`."""
+    from . import verify
+
     validation = validate(paths, max_symbols, max_memory)
     return verify.verify_all(validation.specs, max_symbols, max_memory), validation

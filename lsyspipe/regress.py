@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import compose, gallery
+from . import budget, gallery
 from .errors import LsysError
 from .files import read_input, write_atomic
 
@@ -64,7 +64,7 @@ def check(
     baseline: str | Path = "outputs",
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> CheckReport:
     """Render afresh into a temporary folder and compare with ``baseline``."""
     base = Path(baseline)

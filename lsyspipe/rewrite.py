@@ -29,96 +29,28 @@ from collections.abc import Iterator, Mapping
 
 import numpy as np
 
+from .budget import DEFAULT_MAX_SYMBOLS, check_budget, effective_depth
 from .errors import LOWER_N, ExpansionLimitError, ExpressionError
-from .growth import max_word_length, reachable_from, word_length
+from .growth import reachable_from
 from .model import Rule, Spec
 from .modules import ModuleWord, Neighbours, Production, match_left, match_right
 
 __all__ = [
     "DEFAULT_CHUNK",
-    "DEFAULT_MAX_SYMBOLS",
-    "MAX_ITERATIONS",
-    "check_budget",
-    "effective_depth",
     "expand",
     "expand_chunks",
     "expand_word",
-    "fixed_point",
     "iterate",
 ]
 
 #: What :func:`expand` gives: bytes, or modules with parameters for a parametric spec.
 Word = bytes | ModuleWord
 
-DEFAULT_MAX_SYMBOLS = 200_000_000
-#: The most iterations any stage runs; a word that stops changing stops there, for any n.
-MAX_ITERATIONS = 10_000
 #: Symbols per piece of :func:`expand_chunks`.
 DEFAULT_CHUNK = 1 << 22
 
-# Past this depth a refusal names the first iteration over the budget, not the size at n.
-_EXACT_REPORT_UP_TO = 10_000
 _GOLDEN = 0x9E3779B97F4A7C15
 _MASK = (1 << 64) - 1
-
-
-def fixed_point(spec: Spec) -> int | None:
-    """The first iteration from which the word of a deterministic context-free spec no
-    longer changes, found from which symbols it holds: once every symbol it holds is
-    rewritten to itself (or has no rule), rewriting changes nothing. None if that never
-    happens (or the spec is stochastic, or has context or parameters)."""
-    if not spec.predictable:
-        return None
-    rules = {s: r.successors[0] for s, r in spec.rules.items()}
-    stable = {s for s, successor in rules.items() if successor == s}
-    held, seen = frozenset(spec.axiom), set()
-    for k in range(MAX_ITERATIONS + 1):
-        if all(s in stable or s not in rules for s in held):
-            return k
-        if held in seen:  # the symbols held come round again: never fixed
-            return None
-        seen.add(held)
-        held = frozenset("".join(rules.get(s, s) for s in held))
-    return None
-
-
-def effective_depth(spec: Spec, n: int) -> int:
-    """The iteration whose word is that of iteration ``n``: ``n`` itself, or the fixed point
-    if the word stops changing before; refused past :data:`MAX_ITERATIONS` otherwise."""
-    fixed = fixed_point(spec)
-    if fixed is not None and fixed < n:
-        return fixed
-    if n > MAX_ITERATIONS:
-        raise ExpansionLimitError(
-            f"{spec.name}: n={n:,} is over the limit of {MAX_ITERATIONS:,} iterations (its "
-            f"word changes at every one); {LOWER_N}",
-            predicted=n,
-            budget=MAX_ITERATIONS,
-        )
-    return n
-
-
-def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> int:
-    """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``
-    (or ``n`` over :data:`MAX_ITERATIONS` while the word still changes). Specs with context
-    or parameters are checked as they expand instead (returns 0)."""
-    if spec.general:
-        if n > MAX_ITERATIONS:
-            effective_depth(spec, n)
-        return 0
-    n = effective_depth(spec, n)
-    longest, where = max_word_length(spec, n, stop_above=max_symbols)
-    if longest <= max_symbols:
-        return longest
-    bound = "at most " if spec.stochastic else ""
-    if n <= _EXACT_REPORT_UP_TO and word_length(spec, n) > max_symbols:
-        where, longest = n, word_length(spec, n)
-    raise ExpansionLimitError(
-        f"{spec.name}: the word at n={where} would have {bound}{longest:,} symbols (predicted by "
-        f"the growth matrix), over the budget of {max_symbols:,}; {LOWER_N} or raise --max-symbols",
-        predicted=longest,
-        budget=max_symbols,
-    )
 
 
 def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Word:

@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from . import compose, measure, predict, rewrite, turtle
+from . import budget, compose, measure, predict, rewrite, turtle
 from .model import BoxDimension, Spec
 from .numbers import Expression, Number
 
@@ -36,8 +36,8 @@ class Check:
 
 def verify_all(
     specs: Iterable[Spec],
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> list[Check]:
     """The checks of every spec in ``specs``, one report each."""
     return [check for spec in specs for check in verify(spec, max_symbols, max_memory)]
@@ -45,8 +45,8 @@ def verify_all(
 
 def verify(
     spec: Spec,
-    max_symbols: int = rewrite.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = compose.DEFAULT_MAX_MEMORY,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> list[Check]:
     """One :class:`Check` per stated expectation of ``spec``, in the order of the format."""
     expect = spec.expect

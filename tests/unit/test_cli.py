@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from lsyspipe import cli, rewrite
+from lsyspipe import budget, cli
 from lsyspipe.spec import MAX_FILE_BYTES
 
 from ..conftest import BAD, ROOT, SPECS
@@ -110,7 +110,7 @@ def test_bad_usage_exits_2(argv):
 
 
 def test_cli_default_budget_is_the_library_default():
-    assert cli.DEFAULT_MAX_SYMBOLS == rewrite.DEFAULT_MAX_SYMBOLS
+    assert cli.DEFAULT_MAX_SYMBOLS == budget.DEFAULT_MAX_SYMBOLS
 
 
 @pytest.mark.skipif(shutil.which("lsyspipe") is None, reason="console script not installed")
@@ -408,3 +408,53 @@ def test_a_long_error_is_cut_to_an_excerpt_saying_what_was_left_out():
     assert cut[:10] == [f"problem {i}" for i in range(10)]
     assert cut[10:] == ["... and 15 lines more"]
     assert cli._cut("x" * 1200) == "x" * 500 + "... (700 characters more)"
+
+
+def test_expand_into_a_pipe_closed_early_exits_quietly():
+    # `lsyspipe expand ... | head -c 10`: the reader goes after ten bytes of 67 million.
+    command = [
+        sys.executable,
+        "-m",
+        "lsyspipe",
+        "expand",
+        str(SPECS / "koch-curve.yaml"),
+        "-n",
+        "12",
+    ]
+    process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    assert process.stdout.read(10) == b"F+F--F+F+F"
+    process.stdout.close()
+    assert process.wait(timeout=60) == 0
+    assert process.stderr.read() == b""
+
+
+def test_expand_writes_the_word_as_bytes_with_a_newline(tmp_path):
+    out = tmp_path / "word.txt"
+    with out.open("wb") as file:
+        subprocess.run(
+            [sys.executable, "-m", "lsyspipe", "expand", str(SPECS / "algae.yaml"), "-n", "5"],
+            stdout=file,
+            check=True,
+        )
+    assert out.read_bytes() == b"ABAABABAABAAB\n"
+
+
+@pytest.mark.parametrize(
+    ("argv", "unloaded"),
+    [
+        (["validate", "specs/koch-curve.yaml"], ["numpy", "matplotlib", "cairocffi", "PIL"]),
+        (["expand", "specs/koch-curve.yaml", "-n", "2"], ["matplotlib", "cairocffi", "PIL"]),
+        (["render", "--help"], ["numpy", "yaml", "jsonschema", "matplotlib", "cairocffi"]),
+    ],
+    ids=["validate", "expand", "help"],
+)
+def test_each_command_imports_only_what_it_uses(argv, unloaded):
+    program = (
+        "import sys\nfrom lsyspipe import cli\ntry:\n    cli.main(sys.argv[1:])\n"
+        "except SystemExit:\n    pass\n"
+        f"print(sorted(m for m in {unloaded!r} if m in sys.modules))"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", program, *argv], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    assert done.stdout.splitlines()[-1] == "[]"

@@ -1,7 +1,8 @@
 import pytest
 
+from lsyspipe.budget import check_budget
 from lsyspipe.errors import ExpansionLimitError, ExpressionError, SpecValidationError
-from lsyspipe.rewrite import check_budget, expand, expand_chunks, expand_word, iterate
+from lsyspipe.rewrite import expand, expand_chunks, expand_word, iterate
 from lsyspipe.spec import loads
 
 from ..reference import expand_naive, expand_stochastic_naive

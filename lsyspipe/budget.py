@@ -1,0 +1,191 @@
+"""The budgets: what a stage would cost, known before it starts, and the refusals.
+
+Every number here comes from the growth matrix (:mod:`lsyspipe.growth`) and the spec, never
+from doing the work: the longest word on the way to iteration n (exact for deterministic
+rules, an upper bound for stochastic ones), the memory a drawing of it takes, the range of
+its step. A refusal says what to lower: ``-n`` where the depth was given, or the line of the
+spec that names it (:func:`check_iterations`). No numpy is needed to know it, so ``lsyspipe
+validate`` stays light.
+"""
+
+from __future__ import annotations
+
+from .errors import LOWER_N, ExpansionLimitError, InterpretError, SpecValidationError
+from .growth import max_word_length, word_length
+from .model import Spec
+
+__all__ = [
+    "BYTES_PER_SYMBOL",
+    "DEFAULT_MAX_MEMORY",
+    "DEFAULT_MAX_SYMBOLS",
+    "MAX_COORDINATE",
+    "MAX_ITERATIONS",
+    "check_budget",
+    "check_depth",
+    "check_iterations",
+    "check_memory",
+    "check_step",
+    "effective_depth",
+    "fixed_point",
+]
+
+#: The longest word any stage makes by default (``--max-symbols``).
+DEFAULT_MAX_SYMBOLS = 200_000_000
+#: The most iterations any stage runs; a word that stops changing stops there, for any n.
+MAX_ITERATIONS = 10_000
+#: What a drawing may take by default: a laptop's share.
+DEFAULT_MAX_MEMORY = 2 << 30
+#: Peak bytes of drawing and rendering per symbol of the longest word on the way, measured
+#: with ``/usr/bin/time lsyspipe render``: the Koch curve at n = 12 (39.1 million
+#: symbols) peaks at 1.0 GB, the Heighway dragon at n = 22 (16.8 million) at 0.5 GB.
+BYTES_PER_SYMBOL = 32
+#: The largest coordinate a drawing may reach: far beyond any picture, and far enough below
+#: the floats' limit (1.8e308) that lengths, areas and squared distances stay finite.
+MAX_COORDINATE = 1e100
+
+# Past this depth a refusal names the first iteration over the budget, not the size at n.
+_EXACT_REPORT_UP_TO = 10_000
+
+
+def fixed_point(spec: Spec) -> int | None:
+    """The first iteration from which the word of a deterministic context-free spec no
+    longer changes, found from which symbols it holds: once every symbol it holds is
+    rewritten to itself (or has no rule), rewriting changes nothing. None if that never
+    happens (or the spec is stochastic, or has context or parameters)."""
+    if not spec.predictable:
+        return None
+    rules = {s: r.successors[0] for s, r in spec.rules.items()}
+    stable = {s for s, successor in rules.items() if successor == s}
+    held, seen = frozenset(spec.axiom), set()
+    for k in range(MAX_ITERATIONS + 1):
+        if all(s in stable or s not in rules for s in held):
+            return k
+        if held in seen:  # the symbols held come round again: never fixed
+            return None
+        seen.add(held)
+        held = frozenset("".join(rules.get(s, s) for s in held))
+    return None
+
+
+def effective_depth(spec: Spec, n: int) -> int:
+    """The iteration whose word is that of iteration ``n``: ``n`` itself, or the fixed point
+    if the word stops changing before; refused past :data:`MAX_ITERATIONS` otherwise."""
+    fixed = fixed_point(spec)
+    if fixed is not None and fixed < n:
+        return fixed
+    if n > MAX_ITERATIONS:
+        raise ExpansionLimitError(
+            f"{spec.name}: n={n:,} is over the limit of {MAX_ITERATIONS:,} iterations (its "
+            f"word changes at every one); {LOWER_N}",
+            predicted=n,
+            budget=MAX_ITERATIONS,
+        )
+    return n
+
+
+def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> int:
+    """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``
+    (or ``n`` over :data:`MAX_ITERATIONS` while the word still changes). Specs with context
+    or parameters are checked as they expand instead (returns 0)."""
+    if spec.general:
+        if n > MAX_ITERATIONS:
+            effective_depth(spec, n)
+        return 0
+    n = effective_depth(spec, n)
+    longest, where = max_word_length(spec, n, stop_above=max_symbols)
+    if longest <= max_symbols:
+        return longest
+    bound = "at most " if spec.stochastic else ""
+    if n <= _EXACT_REPORT_UP_TO and word_length(spec, n) > max_symbols:
+        where, longest = n, word_length(spec, n)
+    raise ExpansionLimitError(
+        f"{spec.name}: the word at n={where} would have {bound}{longest:,} symbols (predicted by "
+        f"the growth matrix), over the budget of {max_symbols:,}; {LOWER_N} or raise --max-symbols",
+        predicted=longest,
+        budget=max_symbols,
+    )
+
+
+def check_depth(
+    spec: Spec, n: int, max_symbols: int, max_memory: int, drawing: bool = True
+) -> None:
+    """Refuse to draw iteration ``n`` (or, without ``drawing``, to expand it) before any
+    work where it is over a budget: symbols, memory, the range of its step."""
+    if not drawing:
+        check_budget(spec, n, max_symbols)
+        return
+    check_memory(spec, n, max_symbols, max_memory)
+    check_step(spec, n)
+
+
+def check_iterations(
+    spec: Spec,
+    max_symbols: int = DEFAULT_MAX_SYMBOLS,
+    max_memory: int = DEFAULT_MAX_MEMORY,
+    drawing: bool = True,
+) -> None:
+    """Refuse the depths the spec itself names where drawing them (or, without
+    ``drawing``, expanding them) is over a budget: its ``iterations``, and the depth of its
+    box-dimension check. Each is a problem located where the depth is written, naming the
+    deepest that fits."""
+    problems = []
+    depths: list[tuple[tuple[str, ...], int, bool]] = [(("iterations",), spec.iterations, True)]
+    box = spec.expect.box_dimension
+    if drawing and box is not None and box.iterations is not None:
+        depths.append((("expect", "box_dimension", "iterations"), box.iterations, False))
+    for path, depth, default in depths:
+        try:
+            check_depth(spec, depth, max_symbols, max_memory, drawing)
+        except (ExpansionLimitError, InterpretError) as error:
+            fits = _deepest_fitting(spec, depth, max_symbols, max_memory, drawing)
+            field = ".".join(path)
+            advice = f"lower {field} to at most {fits}" if fits >= 0 else f"lower {field}"
+            reason = str(error).removeprefix(f"{spec.name}: ").replace(LOWER_N, advice)
+            if default and path not in spec.where:
+                reason = f"iterations (by default {depth}): {reason}"
+            problems.append(spec.problem(path, reason))
+    if problems:
+        raise SpecValidationError(problems)
+
+
+def _deepest_fitting(
+    spec: Spec, depth: int, max_symbols: int, max_memory: int, drawing: bool
+) -> int:
+    """The deepest iteration below ``depth`` within the budgets (-1 if none is)."""
+    low, high = -1, depth  # the deepest that fits is in [low, high)
+    while high - low > 1:
+        middle = (low + high) // 2
+        try:
+            check_depth(spec, middle, max_symbols, max_memory, drawing)
+            low = middle
+        except (ExpansionLimitError, InterpretError):
+            high = middle
+    return low
+
+
+def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
+    """Refuse a drawing whose geometry and pictures would take over ``max_memory`` bytes,
+    estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each); the word's
+    own budget is checked on the way."""
+    symbols = check_budget(spec, n, max_symbols)
+    needed = symbols * BYTES_PER_SYMBOL
+    if needed > max_memory:
+        raise ExpansionLimitError(
+            f"{spec.name}: drawing n={n} ({symbols:,} symbols) would take about "
+            f"{needed / 2**30:.1f} GiB, over the memory budget of {max_memory / 2**30:.1f} "
+            f"GiB; {LOWER_N} or raise --max-memory",
+            predicted=needed,
+            budget=max_memory,
+        )
+
+
+def check_step(spec: Spec, n: int) -> None:
+    """Refuse to draw iteration ``n`` where its step, ``step * scale^n``, leaves the range
+    a drawing may have (before any work, so no infinity reaches numpy)."""
+    step = spec.step_at(n)
+    if not 0 <= step <= MAX_COORDINATE:
+        raise InterpretError(
+            f"{spec.name}: the step at n={n} (step {spec.step.text} times scale "
+            f"{spec.scale.text} to the power {n}) is {step:g}, beyond {MAX_COORDINATE:g}; "
+            f"{LOWER_N} or change step or scale"
+        )

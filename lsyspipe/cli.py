@@ -468,8 +468,11 @@ def _gallery_command(commands: Commands) -> None:
         """,
         description="Render, measure and verify every spec into DIR (default outputs/): per "
         "spec an SVG and PNG, a strip of the first iterations, a plot and metrics.json, and "
-        "an index.html. DIR is replaced as a whole when the new gallery is complete. With "
-        "--check, render afresh into a temporary folder and compare with DIR instead.",
+        "an index.html. Only the specs whose inputs changed (the spec file, lsyspipe's code, "
+        "the toolchain's versions; recorded in DIR/gallery.json) are rendered; the others "
+        "keep their files. DIR is replaced as a whole when the new gallery is complete. With "
+        "--check, render those that changed afresh into a temporary folder and compare them "
+        "with DIR instead.",
     )
     _paths_argument(gallery, "SPECS")
     gallery.add_argument(
@@ -487,6 +490,12 @@ def _gallery_command(commands: Commands) -> None:
         help="worker processes (default: the number of CPUs)",
     )
     _add_memory(gallery)
+    gallery.add_argument(
+        "--full",
+        action="store_true",
+        help="render every spec afresh, even those whose inputs (the spec file, lsyspipe, the "
+        "toolchain) are those their entry was made from; with --check, compare every spec",
+    )
     mode = gallery.add_mutually_exclusive_group()
     mode.add_argument(
         "--check",
@@ -508,13 +517,22 @@ def _gallery(arguments: argparse.Namespace) -> int:
     progress = _Progress(sys.stderr)
     if arguments.check:
         report = pipeline.check_gallery(
-            arguments.paths, arguments.out, arguments.jobs, progress, arguments.max_memory
+            arguments.paths,
+            arguments.out,
+            arguments.jobs,
+            progress,
+            arguments.max_memory,
+            arguments.full,
         )
         progress.close()
         for change in report.changes:
             print(f"{change.kind}: {change.name}: {change.detail}")
         if report.ok:
-            print(f"ok: {report.compared} specs match {arguments.out}")
+            print(
+                f"ok: {_count(report.compared + report.unchanged, 'spec')} match "
+                f"{arguments.out} ({report.compared} compared afresh, {report.unchanged} "
+                "unchanged: made from the same inputs)"
+            )
             return 0
         print(
             f"{len(report.changes)} spec(s) differ from {arguments.out}; before | after | "
@@ -528,6 +546,7 @@ def _gallery(arguments: argparse.Namespace) -> int:
         progress,
         replace_failed=arguments.update,
         max_memory=arguments.max_memory,
+        full=arguments.full,
     )
     progress.close()
     for entry in result.failed:
@@ -543,9 +562,12 @@ def _gallery(arguments: argparse.Namespace) -> int:
             f"{result.out_dir} is kept as it was; accept one with failures with --update"
         )
         return 1
+    done = f"{len(result.rendered)} rendered, {len(result.unchanged)} unchanged"
+    if result.removed:
+        done += f", {len(result.removed)} removed ({', '.join(result.removed)})"
     print(
-        f"{len(result.entries) - len(result.failed)} of {len(result.entries)} specs in "
-        f"{result.out_dir / 'index.html'}"
+        f"{len(result.entries) - len(result.failed)} of {_count(len(result.entries), 'spec')} "
+        f"in {result.out_dir / 'index.html'} ({done})"
     )
     return 1 if result.failed else 0
 

@@ -28,13 +28,13 @@ from typing import Any
 import jinja2
 import numpy as np
 
-from . import __version__, budget, compose, measure, predict, verify, workers
+from . import __version__, budget, compose, digests, measure, predict, verify, workers
 from .errors import LsysError, OutputError
-from .files import os_reason, write_atomic
+from .files import os_reason, read_input, write_atomic
 from .geometry import Geometry, fingerprint
 from .model import Spec, Style
 from .render import png_bytes, png_drawing, svg_document, svg_strip
-from .spec import find_spec_files, load_spec
+from .spec import MAX_FILE_BYTES, find_spec_files, load_spec
 
 __all__ = ["DIFF_FOLDER", "MANIFEST", "SPEC_FILES", "Entry", "GalleryResult", "build"]
 
@@ -73,6 +73,13 @@ class GalleryResult:
     entries: tuple[Entry, ...]
     replaced: bool = True  # False: a spec failed, and the previous gallery was kept
     kept: tuple[str, ...] = ()  # files in the folder that the gallery did not write, kept
+    unchanged: tuple[str, ...] = ()  # specs whose inputs were unchanged: their files kept
+    removed: tuple[str, ...] = ()  # specs of the previous gallery that are gone
+
+    @property
+    def rendered(self) -> tuple[str, ...]:
+        """The specs rendered afresh (failures included)."""
+        return tuple(e.name for e in self.entries if e.name not in set(self.unchanged))
 
     @property
     def failed(self) -> tuple[Entry, ...]:
@@ -88,12 +95,17 @@ def build(
     replace_failed: bool = False,
     seconds: float = workers.DEFAULT_SECONDS,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    full: bool = False,
+    plots: bool = True,
 ) -> GalleryResult:
     """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
 
-    ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery already.
-    A build in which a spec failed leaves a previous gallery in place (the result says so)
-    unless ``replace_failed``. Each spec has ``seconds`` to render.
+    A spec whose inputs (:mod:`lsyspipe.digests`) are those its entry in the previous
+    gallery was made from keeps its files; the others are rendered, all of them with
+    ``full``. ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery
+    already. A build in which a spec failed leaves a previous gallery in place (the result
+    says so) unless ``replace_failed``. Each spec has ``seconds`` to render; without
+    ``plots``, none is drawn (what ``gallery --check`` builds).
     """
     out = Path(out_dir)
     _check_replaceable(out)
@@ -107,12 +119,20 @@ def build(
         raise OutputError(out.parent, os_reason(error)) from None
     with _locked(out):
         _remove_leftovers(out)
+        made_from = input_digests(files)
+        previous = {} if full else previous_digests(out)
         staging = _scratch(out, "staging")
         try:
-            entries = _render_all(
-                files, staging, jobs or os.cpu_count() or 1, progress, seconds, max_memory
+            reused = _reuse(files, made_from, previous, out, staging, plots)
+            fresh = [f for f in files if f.stem not in reused]
+            rendered = _render_all(
+                fresh, staging, jobs or os.cpu_count() or 1, progress, seconds, max_memory, plots
             )
-            _write_index(staging, entries)
+            entries = [entry for _, entry in _paired(files, rendered, reused)]
+            if progress:
+                for done, name in enumerate(sorted(reused), start=len(fresh) + 1):
+                    progress(reused[name], done, len(files))
+            _write_index(staging, entries, made_from)
             kept = any(not e.ok for e in entries) and not replace_failed and out.exists()
             foreign: list[str] = []
             if kept:
@@ -123,7 +143,88 @@ def build(
         except BaseException:
             shutil.rmtree(staging, ignore_errors=True)
             raise
-    return GalleryResult(out, tuple(entries), replaced=not kept, kept=tuple(foreign))
+    names = {f.stem for f in files}
+    return GalleryResult(
+        out,
+        tuple(entries),
+        replaced=not kept,
+        kept=tuple(foreign),
+        unchanged=tuple(sorted(reused)),
+        removed=tuple(sorted(set(previous) - names)),
+    )
+
+
+def _paired(
+    files: Sequence[Path], rendered: Sequence[Entry], reused: dict[str, Entry]
+) -> list[tuple[Path, Entry]]:
+    """Each file with its entry, in the files' order."""
+    fresh = iter(rendered)
+    return [(f, reused[f.stem] if f.stem in reused else next(fresh)) for f in files]
+
+
+def input_digests(files: Sequence[Path]) -> dict[str, str]:
+    """Each spec's digest of what its entry is made from, by the spec's name (its stem)."""
+    code, tools = digests.code_digest(), digests.toolchain()
+    found = {}
+    for file in files:
+        try:
+            data = read_input(file, MAX_FILE_BYTES, "spec file")
+        except LsysError:
+            continue  # rendered, and its error said, like any spec that does not load
+        found[file.stem] = digests.spec_digest(data, code, tools)
+    return found
+
+
+def previous_digests(out: Path) -> dict[str, str]:
+    """The digests a gallery's manifest records (nothing where there is no gallery, or its
+    manifest is not one this version wrote)."""
+    try:
+        manifest = json.loads((out / MANIFEST).read_text("utf-8"))
+    except (OSError, ValueError, UnicodeDecodeError):
+        return {}
+    made_from = manifest.get("made_from") if isinstance(manifest, dict) else None
+    if not isinstance(made_from, dict):
+        return {}
+    return {k: v for k, v in made_from.items() if isinstance(k, str) and isinstance(v, str)}
+
+
+def _reuse(
+    files: Sequence[Path],
+    made_from: dict[str, str],
+    previous: dict[str, str],
+    out: Path,
+    staging: Path,
+    plots: bool,
+) -> dict[str, Entry]:
+    """The entries of the previous gallery whose inputs are unchanged, their files copied
+    (linked where the file system allows) into ``staging``."""
+    reused = {}
+    for file in files:
+        name = file.stem
+        if name not in made_from or previous.get(name) != made_from[name]:
+            continue
+        wanted = [f.format(name=name) for f in SPEC_FILES if plots or "-plot" not in f]
+        folder = out / name
+        try:
+            metrics = json.loads((folder / "metrics.json").read_text("utf-8"))
+            if not all((folder / f).is_file() for f in wanted) or not isinstance(metrics, dict):
+                continue
+            (staging / name).mkdir(parents=True)
+            for f in wanted:
+                _link_or_copy(folder / f, staging / name / f)
+        except (OSError, ValueError, UnicodeDecodeError):
+            shutil.rmtree(staging / name, ignore_errors=True)
+            continue  # made afresh, as if it had changed
+        reused[name] = Entry(name, str(file), metrics)
+    return reused
+
+
+def _link_or_copy(source: Path, target: Path) -> None:
+    """``target`` the same file as ``source``: a hard link, or a copy."""
+    try:
+        os.link(source, target)
+    except OSError:
+        shutil.copy2(source, target)
 
 
 def _carry_foreign_files(out: Path, staging: Path) -> list[str]:
@@ -231,9 +332,13 @@ def _render_all(
     progress: Progress | None,
     seconds: float,
     max_memory: int,
+    plots: bool = True,
 ) -> list[Entry]:
+    """Render ``files`` into ``staging`` in isolated workers, in the files' order."""
+    if not files:
+        return []
     entries: dict[int, Entry] = {}
-    tasks = [(str(file), str(staging), max_memory) for file in files]
+    tasks = [(str(file), str(staging), max_memory, plots) for file in files]
     jobs = min(jobs, len(files))
     for done, (index, outcome) in enumerate(
         workers.run_isolated(_render_one, tasks, jobs, seconds), start=1
@@ -249,20 +354,21 @@ def _render_all(
     return [entries[i] for i in range(len(files))]
 
 
-def _render_one(file: str, staging: str, max_memory: int) -> Entry:
+def _render_one(file: str, staging: str, max_memory: int, plots: bool = True) -> Entry:
     """Worker: everything the gallery shows of one spec. Runs in a pool process."""
     try:
         spec = load_spec(file)
     except LsysError as error:
         return Entry(Path(file).stem, file, error=str(error))
     try:
-        metrics = _render_spec(spec, Path(staging) / spec.name, max_memory)
+        metrics = _render_spec(spec, Path(staging) / spec.name, max_memory, plots)
     except LsysError as error:
         return Entry(spec.name, file, error=str(error))
     return Entry(spec.name, file, metrics)
 
 
-def _render_spec(spec: Spec, folder: Path, max_memory: int) -> dict[str, Any]:
+def _render_spec(spec: Spec, folder: Path, max_memory: int, plots: bool = True) -> dict[str, Any]:
+    """Every file of one spec's entry (the plot only with ``plots``); its metrics."""
     depth = spec.iterations
     budget.check_iterations(spec, max_memory=max_memory)
     drawn = list(compose.drawings(spec, depth + 1, max_memory=max_memory))
@@ -280,7 +386,8 @@ def _render_spec(spec: Spec, folder: Path, max_memory: int) -> dict[str, Any]:
     )
     write_atomic(folder / f"{spec.name}-strip.png", png_bytes(strip))
     metrics = _metrics(spec, rows, drawing)
-    write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
+    if plots:
+        write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
     write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     return metrics
 
@@ -479,11 +586,15 @@ def _swap_into_place(staging: Path, out: Path) -> None:
         raise OutputError(out, os_reason(error)) from None
 
 
-def _write_index(folder: Path, entries: Sequence[Entry]) -> None:
+def _write_index(folder: Path, entries: Sequence[Entry], made_from: dict[str, str]) -> None:
+    """The manifest (fingerprints, failures, what each entry was made from) and the page."""
     manifest = {
         "lsyspipe": __version__,
         "specs": {e.name: e.metrics["fingerprint"] for e in entries if e.metrics},
         "failed": {e.name: e.error for e in entries if not e.ok},
+        "made_from": {e.name: made_from[e.name] for e in entries if e.ok and e.name in made_from},
+        "code": digests.code_digest(),
+        "toolchain": digests.toolchain(),
     }
     write_atomic(folder / MANIFEST, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
     write_atomic(folder / "index.html", index_html(entries))

@@ -247,13 +247,21 @@ def build_gallery(
     progress: gallery.Progress | None = None,
     replace_failed: bool = False,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    full: bool = False,
 ) -> gallery.GalleryResult:
-    """Render every spec found in ``paths`` into the gallery ``out_dir`` (see
-    :func:`lsyspipe.gallery.build`)."""
+    """Render the specs found in ``paths`` into the gallery ``out_dir``, keeping the entries
+    whose inputs are unchanged (all rendered with ``full``); see
+    :func:`lsyspipe.gallery.build`."""
     from . import gallery
 
     return gallery.build(
-        paths, out_dir, jobs, progress, replace_failed=replace_failed, max_memory=max_memory
+        paths,
+        out_dir,
+        jobs,
+        progress,
+        replace_failed=replace_failed,
+        max_memory=max_memory,
+        full=full,
     )
 
 
@@ -263,12 +271,13 @@ def check_gallery(
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    full: bool = False,
 ) -> regress.CheckReport:
-    """Render afresh and compare with the gallery ``baseline`` (see
-    :func:`lsyspipe.regress.check`)."""
+    """Compare the specs whose inputs changed (all of them with ``full``) with the gallery
+    ``baseline`` (see :func:`lsyspipe.regress.check`)."""
     from . import regress
 
-    return regress.check(paths, baseline, jobs, progress, max_memory)
+    return regress.check(paths, baseline, jobs, progress, max_memory, full)
 
 
 def import_fractint(

@@ -27,6 +27,7 @@ import numpy as np
 from . import budget, gallery
 from .errors import LsysError
 from .files import read_input, write_atomic
+from .spec import find_spec_files
 
 __all__ = ["DIFF_FOLDER", "RMS_TOLERANCE", "Change", "CheckReport", "check", "compare_images"]
 
@@ -44,9 +45,13 @@ class Change:
 
 @dataclass(frozen=True)
 class CheckReport:
+    """What a check found: the specs compared afresh, those whose inputs were unchanged
+    (not rendered), and every change."""
+
     baseline: Path
     compared: int
     changes: tuple[Change, ...]
+    unchanged: int = 0
 
     @property
     def ok(self) -> bool:
@@ -65,26 +70,49 @@ def check(
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    full: bool = False,
 ) -> CheckReport:
-    """Render afresh into a temporary folder and compare with ``baseline``."""
+    """Compare a fresh rendering with ``baseline``: the specs whose inputs differ from those
+    the baseline's entries were made from (every spec with ``full``) are rendered into a
+    temporary folder, without plots, and compared; the others are unchanged."""
     base = Path(baseline)
     if not (base / gallery.MANIFEST).exists():
         raise LsysError(
             f"{base} holds no gallery ({gallery.MANIFEST} is missing): run 'lsyspipe gallery' first"
         )
     before = _baseline_manifest(base / gallery.MANIFEST)
+    files = find_spec_files(paths)
+    if not files:
+        raise LsysError(f"no spec files in {', '.join(map(str, paths))}")
+    made_from = gallery.input_digests(files)
+    previous = {} if full else gallery.previous_digests(base)
+    same = {  # made from the same inputs, and the baseline's pictures of it are there
+        f.stem
+        for f in files
+        if f.stem in before
+        and f.stem in made_from
+        and previous.get(f.stem) == made_from[f.stem]
+        and all((base / f.stem / p.format(name=f.stem)).is_file() for p in _COMPARED)
+    }
     diff_dir = base / DIFF_FOLDER
     shutil.rmtree(diff_dir, ignore_errors=True)
     with tempfile.TemporaryDirectory(prefix="lsyspipe-check-") as scratch:
         fresh_dir = Path(scratch) / "gallery"
-        result = gallery.build(paths, fresh_dir, jobs, progress, max_memory=max_memory)
-        changes = [Change(e.name, "failed", e.error.splitlines()[0]) for e in result.failed]
-        after = {e.name: e.metrics["fingerprint"] for e in result.entries if e.metrics}
+        changed = [f for f in files if f.stem not in same]
+        entries: tuple[gallery.Entry, ...] = ()
+        if changed:
+            result = gallery.build(
+                changed, fresh_dir, jobs, progress, max_memory=max_memory, full=True, plots=False
+            )
+            entries = result.entries
+        changes = [Change(e.name, "failed", e.error.splitlines()[0]) for e in entries if not e.ok]
+        after = {e.name: e.metrics["fingerprint"] for e in entries if e.metrics}
+        after.update({name: before[name] for name in same})
         for name in sorted(set(before) - set(after) - {c.name for c in changes}):
             changes.append(Change(name, "missing", "in the baseline but not rendered afresh"))
         for name in sorted(set(after) - set(before)):
             changes.append(Change(name, "new", "rendered afresh but not in the baseline"))
-        for name in sorted(set(before) & set(after)):
+        for name in sorted(set(before) & set(after) - same):
             reasons = []
             if before[name] != after[name]:
                 reasons.append("geometry fingerprint differs")
@@ -106,7 +134,8 @@ def check(
                 changes.append(Change(name, "changed", "; ".join(reasons)))
     if changes:
         write_atomic(diff_dir / "report.html", _report(changes, diff_dir))
-    return CheckReport(base, len(set(before) & set(after)), tuple(changes))
+    compared = len(set(before) & set(after) - same)
+    return CheckReport(base, compared, tuple(changes), unchanged=len(same))
 
 
 #: A baseline's manifest and pictures are at most this large.

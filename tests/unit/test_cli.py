@@ -177,7 +177,8 @@ def test_gallery_check_and_update_through_the_cli(capsys, tmp_path):
         shutil.copy(SPECS / f"{name}.yaml", specs)
     out = str(tmp_path / "outputs")
     code, stdout, err = run(capsys, "gallery", str(specs), "-o", out, "--jobs", "2")
-    assert code == 0 and stdout.endswith("2 of 2 specs in " + str(Path(out) / "index.html") + "\n")
+    index = str(Path(out) / "index.html")
+    assert code == 0 and stdout.endswith(f"2 of 2 specs in {index} (2 rendered, 0 unchanged)\n")
     assert "[2/2]" in err  # plain progress lines when not on a terminal
     assert run(capsys, "gallery", str(specs), "-o", out, "--check")[0] == 0
     levy = specs / "levy-c-curve.yaml"

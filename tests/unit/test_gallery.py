@@ -3,7 +3,7 @@ import shutil
 
 import pytest
 
-from lsyspipe import gallery
+from lsyspipe import digests, gallery, regress
 from lsyspipe.errors import LsysError
 
 from ..conftest import SPECS
@@ -139,3 +139,61 @@ def test_a_rebuild_keeps_the_files_it_did_not_write_and_says_which(tmp_path):
     assert (out / "NOTES.md").read_text() == "mine"
     assert (out / "algae" / "algae-n3.svg").read_text() == "<svg/>"
     assert not (out / gallery.DIFF_FOLDER).exists()
+
+
+def _tree(folder):
+    """Every file under ``folder`` by its relative path, with its bytes."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
+
+
+def test_an_incremental_build_renders_only_what_changed_and_equals_a_full_one(few_specs, tmp_path):
+    out = tmp_path / "out"
+    first = gallery.build([few_specs], out, jobs=2)
+    assert sorted(first.rendered) == ["algae", "binary-tree", "koch-curve"] and not first.unchanged
+    koch = few_specs / "koch-curve.yaml"
+    koch.write_text(koch.read_text().replace('stroke: "#1d3557"', 'stroke: "#9b2226"'))
+    again = gallery.build([few_specs], out, jobs=2)
+    assert again.rendered == ("koch-curve",)
+    assert again.unchanged == ("algae", "binary-tree")
+    full = gallery.build([few_specs], tmp_path / "full", jobs=2, full=True)
+    assert len(full.rendered) == 3
+    assert _tree(out) == _tree(tmp_path / "full")
+
+
+def test_a_change_to_lsyspipe_or_its_toolchain_renders_every_spec(few_specs, tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    gallery.build([few_specs], out, jobs=2)
+    assert len(gallery.build([few_specs], out, jobs=2).unchanged) == 3
+    monkeypatch.setattr(digests, "code_digest", lambda: "another version of lsyspipe")
+    assert len(gallery.build([few_specs], out, jobs=2).rendered) == 3
+    monkeypatch.setattr(digests, "toolchain", lambda: {"numpy": "another numpy"})
+    assert len(gallery.build([few_specs], out, jobs=2).rendered) == 3
+
+
+def test_a_deleted_spec_leaves_the_gallery_and_its_manifest(few_specs, tmp_path):
+    out = tmp_path / "out"
+    gallery.build([few_specs], out, jobs=2)
+    (few_specs / "algae.yaml").unlink()
+    result = gallery.build([few_specs], out, jobs=2)
+    assert result.removed == ("algae",) and not result.rendered
+    manifest = json.loads((out / gallery.MANIFEST).read_text())
+    assert (
+        sorted(manifest["specs"]) == sorted(manifest["made_from"]) == ["binary-tree", "koch-curve"]
+    )
+    assert not (out / "algae").exists()
+
+
+def test_check_renders_only_the_specs_whose_inputs_changed_and_full_compares_all(
+    few_specs, tmp_path
+):
+    out = tmp_path / "out"
+    gallery.build([few_specs], out, jobs=2)
+    report = regress.check([few_specs], out, jobs=2)
+    assert (report.ok, report.compared, report.unchanged) == (True, 0, 3)
+    koch = few_specs / "koch-curve.yaml"
+    koch.write_text(koch.read_text().replace("iterations: 5", "iterations: 4"))
+    report = regress.check([few_specs], out, jobs=2)
+    assert (report.compared, report.unchanged) == (1, 2)
+    assert [(c.name, c.kind) for c in report.changes] == [("koch-curve", "changed")]
+    report = regress.check([few_specs], out, jobs=2, full=True)
+    assert (report.compared, report.unchanged) == (3, 0)

@@ -415,7 +415,7 @@ def test_a_baseline_picture_that_does_not_decode_names_the_file(tmp_path):
     gallery.build(["specs/koch-curve.yaml"], tmp_path, jobs=1)
     (tmp_path / "koch-curve" / "koch-curve.png").write_bytes(b"\x89PNG but not really")
     with pytest.raises(LsysError, match=r"koch-curve\.png: not a picture that decodes"):
-        regress.check(["specs/koch-curve.yaml"], tmp_path, jobs=1)
+        regress.check(["specs/koch-curve.yaml"], tmp_path, jobs=1, full=True)
 
 
 def test_rules_with_context_are_refused_past_the_iteration_limit_too():

@@ -27,7 +27,7 @@ def snapshot(folder: Path) -> dict:
 def test_a_fresh_rendering_matches_its_own_baseline(baseline):
     specs, out = baseline
     before = snapshot(out)
-    report = regress.check([specs], out, jobs=2)
+    report = regress.check([specs], out, jobs=2, full=True)
     assert report.ok and report.compared == 3
     assert snapshot(out) == before  # --check touches nothing in the baseline
 

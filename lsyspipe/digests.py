@@ -1,0 +1,79 @@
+"""What a gallery entry is made from, as digests: the spec file's bytes, lsyspipe's own code
+and schema, and the versions of the toolchain that draws the pixels.
+
+A spec whose digest is the one its entry was made with gives the same files again, so the
+gallery keeps them instead of making them anew (the way DVC skips a stage whose inputs are
+unchanged), and ``gallery --check`` does not render it. Any change to lsyspipe itself or to
+the toolchain changes every digest.
+
+>>> len(spec_digest(b"name: x", "code", {"numpy": "2.0"}))
+64
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+import json
+import platform
+from collections.abc import Mapping
+from importlib import metadata, resources
+
+__all__ = ["DISTRIBUTIONS", "code_digest", "spec_digest", "toolchain"]
+
+#: The Python distributions whose versions can change what a gallery entry holds.
+DISTRIBUTIONS = (
+    "numpy",
+    "matplotlib",
+    "pillow",
+    "cairocffi",
+    "cairosvg",
+    "jinja2",
+    "pyyaml",
+    "jsonschema",
+)
+
+
+@functools.cache
+def code_digest() -> str:
+    """A digest of lsyspipe's own files: its modules, the page's template and the schema."""
+    digest = hashlib.sha256()
+    package = resources.files("lsyspipe")
+    names = sorted(
+        [p.name for p in package.iterdir() if p.name.endswith(".py")]
+        + ["lsystem.schema.json"]
+        + [f"templates/{p.name}" for p in package.joinpath("templates").iterdir()]
+    )
+    for name in names:
+        data = package.joinpath(name).read_bytes()
+        digest.update(f"{name} {len(data)}\n".encode())
+        digest.update(data)
+    return digest.hexdigest()
+
+
+@functools.cache
+def toolchain() -> dict[str, str]:
+    """The versions that can change pixels or numbers: Python, the distributions of
+    :data:`DISTRIBUTIONS`, libcairo and the FreeType that matplotlib draws text with."""
+    versions = {"python": platform.python_version()}
+    for name in DISTRIBUTIONS:
+        try:
+            versions[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            versions[name] = "absent"
+    import cairocffi
+    from matplotlib import ft2font
+
+    versions["libcairo"] = cairocffi.cairo_version_string()
+    versions["freetype"] = str(ft2font.__freetype_version__)
+    return versions
+
+
+def spec_digest(spec: bytes, code: str, tools: Mapping[str, str]) -> str:
+    """The digest of one entry's inputs: the spec file's bytes, lsyspipe's ``code`` digest
+    and the ``tools``' versions."""
+    digest = hashlib.sha256()
+    digest.update(json.dumps({"code": code, "toolchain": dict(tools)}, sort_keys=True).encode())
+    digest.update(b"\0")
+    digest.update(spec)
+    return digest.hexdigest()

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import signal
 import sys
 import traceback
 from collections.abc import Callable, Sequence
@@ -113,6 +114,7 @@ def _depth_option(
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command ``argv`` names (default: the process's arguments); its exit status."""
+    _catch_signals()
     arguments, unknown = _parser().parse_known_args(argv)
     if unknown:  # said by the command's own parser, with its own usage
         arguments.parser.error(f"unrecognized arguments: {' '.join(unknown)}")
@@ -129,7 +131,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 0
     except KeyboardInterrupt:
         print("interrupted", file=sys.stderr)
-        return 130
+        return 128 + _caught[0]
     except Exception as error:  # a bug: one line, reported as one, never hidden
         if os.environ.get("LSYSPIPE_DEBUG") == "1":
             traceback.print_exc()
@@ -141,6 +143,23 @@ def main(argv: Sequence[str] | None = None) -> int:
         )
         return 3
     return code
+
+
+#: The signal that interrupted the command (SIGINT unless SIGTERM came).
+_caught = [signal.SIGINT.value]
+
+
+def _catch_signals() -> None:
+    """SIGINT and SIGTERM stop the command the same way, within a second, cleaning up on
+    the way out (workers ended, scratch folders removed); SIGINT even where it was ignored
+    when the command started (a background job, a CI runner cancelling it)."""
+
+    def interrupt(signum: int, frame: object) -> None:
+        _caught[0] = signum
+        raise KeyboardInterrupt
+
+    for caught in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(caught, interrupt)
 
 
 #: An error shows at most this many lines, each at most this many characters.

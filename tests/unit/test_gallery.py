@@ -1,5 +1,10 @@
 import json
+import os
 import shutil
+import signal
+import subprocess
+import sys
+import time
 
 import pytest
 
@@ -197,3 +202,36 @@ def test_check_renders_only_the_specs_whose_inputs_changed_and_full_compares_all
     assert [(c.name, c.kind) for c in report.changes] == [("koch-curve", "changed")]
     report = regress.check([few_specs], out, jobs=2, full=True)
     assert (report.compared, report.unchanged) == (3, 0)
+
+
+@pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_signal_to_the_process_group_stops_a_build_within_a_second_leaving_the_gallery(
+    tmp_path, sent
+):
+    # What Ctrl-C on a terminal does (SIGINT to the whole group), or a CI runner cancelling
+    # the job (SIGTERM); SIGINT is ignored where the build starts, as for a background job.
+    out = tmp_path / "out"
+    specs = tmp_path / "specs"
+    shutil.copytree(SPECS, specs)
+    gallery.build([specs], out, jobs=2)
+    before = _tree(out)
+    command = [sys.executable, "-m", "lsyspipe", "gallery", str(specs), "-o", str(out), "--full"]
+    process = subprocess.Popen(
+        command,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        start_new_session=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
+    )
+    assert process.stderr.readline().startswith(b"[1/25]")  # the build is under way
+    os.killpg(process.pid, sent)
+    sent_at = time.monotonic()
+    assert process.wait(timeout=10) == 128 + sent
+    assert time.monotonic() - sent_at < 1.0
+    assert process.stderr.read().decode().splitlines()[-1] == "interrupted"
+    assert _tree(out) == before
+    assert not [
+        p.name
+        for p in tmp_path.iterdir()
+        if p.name.startswith(".lsyspipe-") and not p.name.endswith(".lock")
+    ]

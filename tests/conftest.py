@@ -1,4 +1,5 @@
 import os
+import shutil
 from pathlib import Path
 
 import numpy as np
@@ -45,3 +46,38 @@ def assert_same_drawing(actual, expected, tolerance=1e-12, heading=True):
 @pytest.fixture
 def root() -> Path:
     return ROOT
+
+
+@pytest.fixture(scope="session")
+def _galleries(tmp_path_factory):
+    """Galleries built once a session, by the names of their specs; only ever copied."""
+    from lsyspipe import gallery
+
+    made = {}
+
+    def built(names):
+        key = tuple(sorted(names))
+        if key not in made:
+            root = tmp_path_factory.mktemp("gallery")
+            (root / "specs").mkdir()
+            for name in key:
+                shutil.copy(SPECS / f"{name}.yaml", root / "specs")
+            gallery.build([root / "specs"], root / "outputs", jobs=2)
+            made[key] = root
+        return made[key]
+
+    return built
+
+
+@pytest.fixture
+def built_gallery(tmp_path, _galleries):
+    """``built_gallery(names)``: a folder of those specs and their gallery, in ``tmp_path``
+    (``specs/`` and ``outputs/``), copied from one built once a session."""
+
+    def copy(names):
+        source = _galleries(names)
+        shutil.copytree(source / "specs", tmp_path / "specs")
+        shutil.copytree(source / "outputs", tmp_path / "outputs")
+        return tmp_path / "specs", tmp_path / "outputs"
+
+    return copy

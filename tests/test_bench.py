@@ -5,6 +5,8 @@ import importlib.util
 import json
 import sys
 
+import pytest
+
 from .conftest import ROOT
 
 
@@ -16,6 +18,7 @@ def load_bench():
     return module
 
 
+@pytest.mark.slow
 def test_the_quick_benchmark_runs_every_stage_and_writes_json(tmp_path, capsys):
     bench = load_bench()
     out = tmp_path / "bench.json"

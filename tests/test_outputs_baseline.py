@@ -3,11 +3,14 @@ rendering of specs/. When a change is intended, 'lsyspipe gallery --update' acce
 
 import json
 
+import pytest
+
 from lsyspipe import digests, gallery, regress
 
 from .conftest import ROOT
 
 
+@pytest.mark.slow
 def test_committed_gallery_matches_a_fresh_rendering():
     # Every spec afresh (--full): a check of what lsyspipe draws, whatever the manifest says.
     report = regress.check([ROOT / "specs"], ROOT / "outputs", full=True)

@@ -240,6 +240,7 @@ def test_the_cli_imports_and_validates(tmp_path, capsys):
     assert cli.main(["validate", str(out)]) == 0
 
 
+@pytest.mark.slow
 def test_a_gallery_of_imported_specs_is_built_beside_the_bundled_one(tmp_path):
     from lsyspipe import gallery
 

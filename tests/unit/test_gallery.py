@@ -11,7 +11,9 @@ import pytest
 from lsyspipe import digests, gallery, regress
 from lsyspipe.errors import LsysError
 
-from ..conftest import SPECS
+from ..conftest import ROOT, SPECS
+
+FEW = ("koch-curve", "algae", "binary-tree")
 
 
 @pytest.fixture
@@ -76,9 +78,10 @@ def test_a_folder_that_is_not_a_gallery_is_left_alone(few_specs, tmp_path):
     assert (precious / "thesis.tex").read_text() == "years of work"
 
 
-def test_an_interrupted_gallery_leaves_the_previous_one_intact(few_specs, tmp_path, monkeypatch):
-    out = tmp_path / "out"
-    gallery.build([few_specs], out, jobs=1)
+def test_an_interrupted_gallery_leaves_the_previous_one_intact(
+    built_gallery, tmp_path, monkeypatch
+):
+    few_specs, out = built_gallery(FEW)
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
 
     def interrupted(*_):
@@ -91,12 +94,11 @@ def test_an_interrupted_gallery_leaves_the_previous_one_intact(few_specs, tmp_pa
     after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     assert after == before
     left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
-    assert left == [".lsyspipe-out.lock"]  # the lock, empty, kept (removing it would race)
+    assert left == [".lsyspipe-outputs.lock"]  # the lock, empty, kept (removing it would race)
 
 
-def test_a_build_with_failures_keeps_the_previous_gallery_unless_asked(few_specs, tmp_path):
-    out = tmp_path / "out"
-    gallery.build([few_specs], out, jobs=2)
+def test_a_build_with_failures_keeps_the_previous_gallery_unless_asked(built_gallery):
+    few_specs, out = built_gallery(FEW)
     before = (out / "gallery.json").read_bytes()
     (few_specs / "broken.yaml").write_text("name: broken\naxiom: F\nrules: {F: 7}\n")
     result = gallery.build([few_specs], out, jobs=2)
@@ -129,11 +131,8 @@ def test_a_second_build_into_the_same_folder_is_refused_while_one_runs(few_specs
         gallery.build([few_specs], out, jobs=1)
 
 
-def test_a_rebuild_keeps_the_files_it_did_not_write_and_says_which(tmp_path):
-    specs = tmp_path / "specs"
-    specs.mkdir()
-    shutil.copy(SPECS / "algae.yaml", specs)
-    out = tmp_path / "out"
+def test_a_rebuild_keeps_the_files_it_did_not_write_and_says_which(built_gallery):
+    specs, out = built_gallery(("algae",))
     assert gallery.build([specs], out, jobs=1).kept == ()
     (out / "algae" / "algae-n3.svg").write_text("<svg/>")  # a render put there by hand
     (out / "NOTES.md").write_text("mine")
@@ -151,10 +150,10 @@ def _tree(folder):
     return {str(p.relative_to(folder)): p.read_bytes() for p in folder.rglob("*") if p.is_file()}
 
 
-def test_an_incremental_build_renders_only_what_changed_and_equals_a_full_one(few_specs, tmp_path):
-    out = tmp_path / "out"
-    first = gallery.build([few_specs], out, jobs=2)
-    assert sorted(first.rendered) == ["algae", "binary-tree", "koch-curve"] and not first.unchanged
+def test_an_incremental_build_renders_only_what_changed_and_equals_a_full_one(
+    built_gallery, tmp_path
+):
+    few_specs, out = built_gallery(FEW)
     koch = few_specs / "koch-curve.yaml"
     koch.write_text(koch.read_text().replace('stroke: "#1d3557"', 'stroke: "#9b2226"'))
     again = gallery.build([few_specs], out, jobs=2)
@@ -165,9 +164,8 @@ def test_an_incremental_build_renders_only_what_changed_and_equals_a_full_one(fe
     assert _tree(out) == _tree(tmp_path / "full")
 
 
-def test_a_change_to_lsyspipe_or_its_toolchain_renders_every_spec(few_specs, tmp_path, monkeypatch):
-    out = tmp_path / "out"
-    gallery.build([few_specs], out, jobs=2)
+def test_a_change_to_lsyspipe_or_its_toolchain_renders_every_spec(built_gallery, monkeypatch):
+    few_specs, out = built_gallery(FEW)
     assert len(gallery.build([few_specs], out, jobs=2).unchanged) == 3
     monkeypatch.setattr(digests, "code_digest", lambda: "another version of lsyspipe")
     assert len(gallery.build([few_specs], out, jobs=2).rendered) == 3
@@ -175,9 +173,8 @@ def test_a_change_to_lsyspipe_or_its_toolchain_renders_every_spec(few_specs, tmp
     assert len(gallery.build([few_specs], out, jobs=2).rendered) == 3
 
 
-def test_a_deleted_spec_leaves_the_gallery_and_its_manifest(few_specs, tmp_path):
-    out = tmp_path / "out"
-    gallery.build([few_specs], out, jobs=2)
+def test_a_deleted_spec_leaves_the_gallery_and_its_manifest(built_gallery):
+    few_specs, out = built_gallery(FEW)
     (few_specs / "algae.yaml").unlink()
     result = gallery.build([few_specs], out, jobs=2)
     assert result.removed == ("algae",) and not result.rendered
@@ -188,11 +185,8 @@ def test_a_deleted_spec_leaves_the_gallery_and_its_manifest(few_specs, tmp_path)
     assert not (out / "algae").exists()
 
 
-def test_check_renders_only_the_specs_whose_inputs_changed_and_full_compares_all(
-    few_specs, tmp_path
-):
-    out = tmp_path / "out"
-    gallery.build([few_specs], out, jobs=2)
+def test_check_renders_only_the_specs_whose_inputs_changed_and_full_compares_all(built_gallery):
+    few_specs, out = built_gallery(FEW)
     report = regress.check([few_specs], out, jobs=2)
     assert (report.ok, report.compared, report.unchanged) == (True, 0, 3)
     koch = few_specs / "koch-curve.yaml"
@@ -204,6 +198,7 @@ def test_check_renders_only_the_specs_whose_inputs_changed_and_full_compares_all
     assert (report.compared, report.unchanged) == (3, 0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sent", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_a_signal_to_the_process_group_stops_a_build_within_a_second_leaving_the_gallery(
     tmp_path, sent
@@ -213,7 +208,7 @@ def test_a_signal_to_the_process_group_stops_a_build_within_a_second_leaving_the
     out = tmp_path / "out"
     specs = tmp_path / "specs"
     shutil.copytree(SPECS, specs)
-    gallery.build([specs], out, jobs=2)
+    shutil.copytree(ROOT / "outputs", out)  # the committed gallery, made by this code
     before = _tree(out)
     command = [sys.executable, "-m", "lsyspipe", "gallery", str(specs), "-o", str(out), "--full"]
     process = subprocess.Popen(

@@ -10,14 +10,8 @@ from ..conftest import SPECS
 
 
 @pytest.fixture
-def baseline(tmp_path):
-    specs = tmp_path / "specs"
-    specs.mkdir()
-    for name in ("koch-snowflake", "heighway-dragon", "fractal-plant"):
-        shutil.copy(SPECS / f"{name}.yaml", specs)
-    out = tmp_path / "outputs"
-    gallery.build([specs], out, jobs=2)
-    return specs, out
+def baseline(built_gallery):
+    return built_gallery(("koch-snowflake", "heighway-dragon", "fractal-plant"))
 
 
 def snapshot(folder: Path) -> dict:

@@ -4,6 +4,8 @@ import os
 import signal
 import time
 
+import pytest
+
 from lsyspipe.workers import Failure, run_isolated
 
 
@@ -47,6 +49,7 @@ def test_an_exception_that_escapes_the_task_is_reported_as_a_bug():
     assert isinstance(got[0], Failure) and "ZeroDivisionError: a bug" in got[0].reason
 
 
+@pytest.mark.slow
 def test_workers_die_with_a_caller_killed_outright(tmp_path):
     """SIGKILL of the caller leaves no worker (nor the server they are forked from)."""
     import subprocess

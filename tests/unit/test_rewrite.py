@@ -1,3 +1,5 @@
+from dataclasses import replace
+
 import pytest
 
 from lsyspipe.budget import check_budget
@@ -72,7 +74,8 @@ def test_stochastic_word_is_pinned_across_machines_and_versions():
 
 def test_stochastic_choices_follow_the_weights():
     word = expand(STOCHASTIC, 1)
-    choices = [expand(loads(STOCHASTIC_TEXT.format(seed=s)), 1) for s in range(3000)]
+    spec = loads(STOCHASTIC_TEXT.format(seed=0))  # loaded once: only the seed changes
+    choices = [expand(replace(spec, seed=s), 1) for s in range(3000)]
     share = sum(w == b"FF" for w in choices) / len(choices)
     assert word in (b"F[+F]F", b"F[-F]F", b"FF")
     assert share == pytest.approx(0.5, abs=0.04)

@@ -24,7 +24,6 @@ __all__ = ["DISTRIBUTIONS", "code_digest", "spec_digest", "toolchain"]
 #: The Python distributions whose versions can change what a gallery entry holds.
 DISTRIBUTIONS = (
     "numpy",
-    "matplotlib",
     "pillow",
     "cairocffi",
     "cairosvg",
@@ -54,7 +53,8 @@ def code_digest() -> str:
 @functools.cache
 def toolchain() -> dict[str, str]:
     """The versions that can change pixels or numbers: Python, the distributions of
-    :data:`DISTRIBUTIONS`, libcairo and the FreeType that matplotlib draws text with."""
+    :data:`DISTRIBUTIONS`, and libcairo (which draws the pictures, the plots and their
+    text)."""
     versions = {"python": platform.python_version()}
     for name in DISTRIBUTIONS:
         try:
@@ -62,10 +62,8 @@ def toolchain() -> dict[str, str]:
         except metadata.PackageNotFoundError:
             versions[name] = "absent"
     import cairocffi
-    from matplotlib import ft2font
 
     versions["libcairo"] = cairocffi.cairo_version_string()
-    versions["freetype"] = str(ft2font.__freetype_version__)
     return versions
 
 

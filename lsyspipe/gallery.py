@@ -28,7 +28,7 @@ from typing import Any
 import jinja2
 import numpy as np
 
-from . import __version__, budget, compose, digests, measure, predict, verify, workers
+from . import __version__, budget, chart, compose, digests, measure, predict, verify, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, read_input, write_atomic
 from .geometry import Geometry, fingerprint
@@ -463,103 +463,60 @@ def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes
     iteration where the step stays the same), and the divider's measured length against its
     ruler at the default depth; each with its fitted line and, where the growth matrix gives
     a similarity dimension D, the slope 1 - D it predicts."""
-    import io
-
-    import matplotlib
-
-    matplotlib.use("Agg")
-    from matplotlib import pyplot as plt
-
-    figure, (left, right) = plt.subplots(1, 2, figsize=(6.4, 2.6), dpi=100)
     similarity = metrics["similarity_dimension"]
-    _plot_lengths(left, spec, rows, similarity)
-    _plot_divider(right, spec, metrics, similarity)
-    figure.tight_layout()
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", metadata={"Software": None})
-    plt.close(figure)
-    return buffer.getvalue()
+    return chart.png(
+        _lengths_panel(spec, rows, similarity), _divider_panel(spec, metrics, similarity)
+    )
 
 
-def _plot_lengths(axes: Any, spec: Spec, rows: list[measure.Row], similarity: float | None) -> None:
-    """Drawn length over the iterations: against the step where it shrinks, with the
-    slope 1 - D through the last point; else against n."""
+def _lengths_panel(spec: Spec, rows: list[measure.Row], similarity: float | None) -> chart.Panel:
+    """Drawn length over the iterations: against the step where it shrinks, with the slope
+    1 - D through the last point; else against n."""
     drawn = [row for row in rows if row.length > 0]
     steps = [spec.step_at(row.n) for row in drawn]
     lengths = [row.length for row in drawn]
-    axes.set_title("length over the iterations", fontsize=9)
+    title = "length over the iterations"
     if len(drawn) < 2:
-        axes.text(0.5, 0.5, "nothing drawn", ha="center", va="center")
-        return
-    if len(set(steps)) > 1:
-        axes.loglog(steps, lengths, "o-", color=spec.style.stroke, markersize=3, label="drawn")
-        if similarity is not None:
-            slope = 1 - similarity
-            line = [lengths[-1] * (step / steps[-1]) ** slope for step in steps]
-            axes.loglog(steps, line, ":", color="#c1121f", label=f"slope 1 - D = {slope:.3f}")
-        axes.invert_xaxis()
-        axes.set_xlabel("step length")
-    else:  # one step at every depth: the length against the depth
-        axes.semilogy([row.n for row in drawn], lengths, "o-", color=spec.style.stroke)
-        axes.set_xlabel("iteration n")
-    axes.set_ylabel("drawn length")
-    _ticks(axes)
+        return chart.Panel(title, note="nothing drawn")
+    if len(set(steps)) == 1:  # one step at every depth: the length against the depth
+        series = [chart.Series([row.n for row in drawn], lengths, color=spec.style.stroke)]
+        return chart.Panel(title, "iteration n", "drawn length", series, log_x=False)
+    series = [chart.Series(steps, lengths, color=spec.style.stroke, label="drawn")]
+    if similarity is not None:
+        slope = 1 - similarity
+        line = [lengths[-1] * (step / steps[-1]) ** slope for step in steps]
+        label = f"slope 1 - D = {slope:.3f}"
+        series.append(chart.Series(steps, line, "dotted", "#c1121f", label))
+    return chart.Panel(title, "step length", "drawn length", series, invert_x=True)
 
 
-def _plot_divider(axes: Any, spec: Spec, metrics: dict[str, Any], similarity: float | None) -> None:
+def _divider_panel(spec: Spec, metrics: dict[str, Any], similarity: float | None) -> chart.Panel:
     """The divider's lengths against its rulers, the fitted line, and the slope 1 - D."""
     divider = metrics["divider"]
     if divider is None:
-        axes.text(
-            0.5,
-            0.5,
-            "divider does not apply:\nnot one connected path",
-            ha="center",
-            va="center",
-            fontsize=8,
-        )
-        axes.set_title("divider", fontsize=9)
-        return
+        return chart.Panel("divider", note="does not apply: not one connected path")
     rulers, lengths = np.asarray(divider["rulers"]), np.asarray(divider["lengths"])
-    axes.loglog(rulers, lengths, "o", color=spec.style.stroke, markersize=3, label="measured")
     fitted = metrics["divider_dimension"]
     slope, intercept = np.polyfit(np.log(rulers), np.log(lengths), 1)
-    axes.loglog(
-        rulers,
-        np.exp(intercept) * rulers**slope,
-        "--",
-        color="#457b9d",
-        label=f"fit: D = {fitted:.3f}, r² = {metrics['divider_dimension_r_squared']:.2f}",
-    )
+    label = f"fit: D = {fitted:.3f}, r² = {metrics['divider_dimension_r_squared']:.2f}"
+    series = [
+        chart.Series(rulers.tolist(), lengths.tolist(), "points", spec.style.stroke, "measured"),
+        chart.Series(
+            rulers.tolist(),
+            (np.exp(intercept) * rulers**slope).tolist(),
+            "dashed",
+            "#457b9d",
+            label,
+        ),
+    ]
     if similarity is not None:
         middle = len(rulers) // 2
         line = lengths[middle] * (rulers / rulers[middle]) ** (1 - similarity)
-        axes.loglog(rulers, line, ":", color="#c1121f", label=f"D = {similarity:.3f} predicted")
-    if metrics["divider_dimension_caveat"]:
-        axes.set_title("divider: D not applicable", fontsize=9)
-    else:
-        axes.set_title(f"divider: D = {fitted:.3f}", fontsize=9)
-    axes.set_xlabel("ruler")
-    axes.set_ylabel("measured length")
-    _ticks(axes)
-
-
-def _ticks(axes: Any) -> None:
-    """Labelled ticks at 1, 2 and 5 times the powers of ten (at every whole multiple on an
-    axis of less than a decade), small type, and a legend where lines are labelled."""
-    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
-
-    for axis, limits in ((axes.xaxis, axes.get_xlim()), (axes.yaxis, axes.get_ylim())):
-        if axis.get_scale() != "log":
-            continue
-        low, high = sorted(limits)
-        subs = (1.0, 2.0, 5.0) if high > 10 * low else tuple(float(k) for k in range(1, 10))
-        axis.set_major_locator(LogLocator(base=10, subs=subs))
-        axis.set_major_formatter(FuncFormatter(lambda value, _: f"{value:g}"))
-        axis.set_minor_formatter(NullFormatter())
-    axes.tick_params(labelsize=7)
-    if axes.get_legend_handles_labels()[0]:
-        axes.legend(fontsize=6, loc="best", frameon=False)
+        label = f"D = {similarity:.3f} predicted"
+        series.append(chart.Series(rulers.tolist(), line.tolist(), "dotted", "#c1121f", label))
+    applies = not metrics["divider_dimension_caveat"]
+    title = f"divider: D = {fitted:.3f}" if applies else "divider: D not applicable"
+    return chart.Panel(title, "ruler", "measured length", series)
 
 
 def _swap_into_place(staging: Path, out: Path) -> None:

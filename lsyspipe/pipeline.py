@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 # Only what every command needs: each function imports the stages it runs, so that
-# `lsyspipe validate` never loads numpy, matplotlib or cairo.
+# `lsyspipe validate` never loads numpy or cairo.
 from . import budget
 from .errors import LOWER_N, ExpansionLimitError, LsysError, Problem, SpecError
 from .model import Spec

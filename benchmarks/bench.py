@@ -507,6 +507,159 @@ def run_case(
     return [*rows, measuring, svg_row, png_row]
 
 
+# --- The everyday loop: whole processes, as a user runs them. --------------------------------
+
+#: (spec, n) of the whole-process expansions, each writing its word to a file.
+PROCESS_EXPANSIONS = [("heighway-dragon", 24), ("koch-curve", 13), ("fractal-plant", 12)]
+#: The loop's targets: (stage, case, the least ratio of the baseline's time to lsyspipe's).
+LOOP_TARGETS = [
+    ("gallery --check, nothing changed", "25 specs", 10.0),
+    ("gallery --check, one spec changed", "25 specs", 5.0),
+    ("validate, one spec", "koch-curve", 1 / 1.5),
+    ("expand to a file", "heighway-dragon n=24", 8.0),
+    ("expand to a file", "koch-curve n=13", 8.0),
+    ("expand to a file", "fractal-plant n=12", 8.0),
+]
+
+_CHAR_LOOP_PROCESS = """
+import json, sys
+job = json.loads(sys.argv[1])
+word = job["axiom"]
+for _ in range(job["n"]):
+    word = "".join(job["rules"].get(c, c) for c in word)
+with open(sys.argv[2], "w") as out:
+    out.write(word + "\\n")
+"""
+
+_NODE_WRITER = """
+const LSystem = require('lindenmayer');
+const fs = require('fs');
+const job = JSON.parse(process.argv[2]);
+const system = new LSystem({axiom: job.axiom, productions: job.productions});
+fs.writeFileSync(process.argv[3], system.iterate(job.n) + "\\n");
+"""
+
+
+def process_seconds(
+    command: list[str], repeat: int, cwd: Path | None = None, codes: tuple[int, ...] = (0,)
+) -> float:
+    """The median wall time of running ``command`` ``repeat`` times (once if slow); it must
+    exit with one of ``codes``."""
+    times: list[float] = []
+    while len(times) < repeat and not (times and times[-1] > SLOW):
+        start = time.perf_counter()
+        done = subprocess.run(command, capture_output=True, cwd=cwd)
+        times.append(time.perf_counter() - start)
+        if done.returncode not in codes:
+            raise subprocess.CalledProcessError(done.returncode, command, stderr=done.stderr)
+    return statistics.median(times)
+
+
+def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None]) -> list[Row]:
+    """The everyday loop, each row a ratio measured side by side in this run: the gallery's
+    check against a cold build, the plots' share of a cold build, validate against importing
+    its libraries, and whole-process expansion against the character loop and lindenmayer."""
+    lsyspipe = [sys.executable, "-m", "lsyspipe"]
+    specs = out / "specs"
+    shutil.copytree(SPECS, specs)
+    gallery_dir = out / "gallery"
+    few = min(repeat, 3)
+    rows = []
+
+    log("loop: cold gallery, and its check")
+    cold_command = [*lsyspipe, "gallery", str(specs), "-o", str(gallery_dir), "--full"]
+    check = [*lsyspipe, "gallery", str(specs), "-o", str(gallery_dir), "--check"]
+    cold = process_seconds(cold_command, few)
+    unchanged = process_seconds(check, repeat)
+    koch = specs / "koch-curve.yaml"
+    koch.write_text(koch.read_text().replace('stroke: "#1d3557"', 'stroke: "#9b2226"'))
+    one = process_seconds(check, few, codes=(1,))  # it finds the change: exit 1
+    for stage, seconds in (("nothing changed", unchanged), ("one spec changed", one)):
+        row = Row("25 specs", f"gallery --check, {stage}", seconds, repeat)
+        row.baseline_seconds, row.baseline_runs = cold, few
+        row.note = f"against a cold gallery --full of the same specs ({cold:.2f} s)"
+        rows.append(row)
+
+    log("loop: the plots' share of a cold build")
+    from lsyspipe import gallery
+
+    def build(plots: bool) -> None:
+        target = out / f"share-{plots}"
+        gallery.build([SPECS], target, full=True, plots=plots)
+        shutil.rmtree(target)
+
+    with_plots, without = paired(lambda: build(True), few, lambda: build(False), few)
+    share = max(0.0, 1 - without.seconds / with_plots.seconds)
+    row = Row("25 specs", "plots' share of a cold build", with_plots.seconds, with_plots.runs)
+    row.baseline_seconds, row.baseline_runs = without.seconds, without.runs
+    row.extra["share"] = share
+    row.note = f"plots are {share:.0%} of it (target at most 25%); baseline: no plots"
+    rows.append(row)
+
+    log("loop: validate one spec")
+    validate = process_seconds([*lsyspipe, "validate", str(SPECS / "koch-curve.yaml")], repeat)
+    imports = process_seconds([sys.executable, "-c", "import yaml, jsonschema"], repeat)
+    row = Row("koch-curve", "validate, one spec", validate, repeat)
+    row.baseline_seconds, row.baseline_runs = imports, repeat
+    row.note = "baseline: python -c 'import yaml, jsonschema' (target at most 1.5x it)"
+    rows.append(row)
+
+    for name, n in PROCESS_EXPANSIONS:
+        log(f"loop: expand {name} n={n} to a file")
+        spec = pipeline.load(SPECS / f"{name}.yaml")
+        target = out / "word.txt"
+        ours = [*lsyspipe, "expand", str(SPECS / f"{name}.yaml"), "-n", str(n)]
+        seconds = process_seconds(["sh", "-c", f'"$@" > {target}', "sh", *ours], few)
+        rules = {s: r.successors[0] for s, r in spec.rules.items()}
+        job = json.dumps({"axiom": spec.axiom, "rules": rules, "n": n})
+        loop = [sys.executable, "-c", _CHAR_LOOP_PROCESS, job, str(out / "loop.txt")]
+        baseline = process_seconds(loop, 1)
+        if (out / "loop.txt").read_bytes() != target.read_bytes():
+            raise AssertionError(f"{name} n={n}: the character loop wrote another word")
+        row = Row(f"{name} n={n}", "expand to a file", seconds, few)
+        row.baseline_seconds, row.baseline_runs = baseline, 1
+        row.note = f"{target.stat().st_size - 1:,} symbols; baseline: the character loop"
+        if npm.folder is not None:
+            (npm.folder / "write.js").write_text(_NODE_WRITER)
+            node_job = json.dumps({"axiom": spec.axiom, "productions": rules, "n": n})
+            node = ["node", str(npm.folder / "write.js"), node_job, str(out / "node.txt")]
+            try:
+                row.lindenmayer_seconds = process_seconds(node, 1, cwd=npm.folder)
+            except subprocess.CalledProcessError:
+                row.note += "; lindenmayer failed (out of memory?)"
+        rows.append(row)
+        for file in (target, out / "loop.txt", out / "node.txt"):
+            file.unlink(missing_ok=True)
+    return rows
+
+
+def loop_checks(rows: list[Row]) -> list[str]:
+    """The loop's rows against their targets."""
+    found = {(r.stage, r.case): r for r in rows}
+    lines = []
+    for stage, case, least in LOOP_TARGETS:
+        row = found.get((stage, case))
+        if row is None or row.ratio is None:
+            continue
+        verdict = "ok" if row.ratio >= least else "BELOW TARGET"
+        lines.append(
+            f"{stage} {case}: {row.ratio:.2f}x the baseline (target {least:.2f}x) {verdict}"
+        )
+        if row.lindenmayer_seconds:
+            ratio = row.lindenmayer_seconds / row.seconds
+            verdict = "ok" if ratio >= least else "BELOW TARGET"
+            lines.append(
+                f"{stage} {case}: {ratio:.2f}x lindenmayer (target {least:.2f}x) {verdict}"
+            )
+    share = next((r for r in rows if r.stage == "plots' share of a cold build"), None)
+    if share is not None:
+        verdict = "ok" if share.extra["share"] <= 0.25 else "BELOW TARGET"
+        lines.append(
+            f"plots' share of a cold build: {share.extra['share']:.0%} (target 25%) {verdict}"
+        )
+    return lines
+
+
 # --- Output. ----------------------------------------------------------------------------------
 
 
@@ -585,6 +738,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--repeat", type=int, default=5, help="runs per timing (default 5)")
     parser.add_argument("--json", type=Path, default=None, metavar="PATH", help="also write JSON")
     parser.add_argument("--no-npm", action="store_true", help="do not run lindenmayer")
+    parser.add_argument(
+        "--no-loop", dest="loop", action="store_false", help="leave out the everyday loop's rows"
+    )
     arguments = parser.parse_args(argv)
 
     cases = QUICK_CASES if arguments.quick else CASES
@@ -601,6 +757,10 @@ def main(argv: list[str] | None = None) -> int:
         with tempfile.TemporaryDirectory(prefix="lsyspipe-bench-") as folder:
             for name, n in cases:
                 rows += run_case(name, n, arguments.repeat, npm, Path(folder), log)
+            if not arguments.quick and arguments.loop:
+                loop_folder = Path(folder) / "loop"
+                loop_folder.mkdir()
+                rows += loop_rows(arguments.repeat, npm, loop_folder, log)
     finally:
         npm.close()
     about = machine()
@@ -610,7 +770,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     print(table(rows))
     print()
-    verdicts = checks(rows)
+    verdicts = checks(rows) + loop_checks(rows)
     for line in verdicts:
         print(line)
     if arguments.json:

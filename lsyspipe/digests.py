@@ -61,10 +61,28 @@ def toolchain() -> dict[str, str]:
             versions[name] = metadata.version(name)
         except metadata.PackageNotFoundError:
             versions[name] = "absent"
-    import cairocffi
-
-    versions["libcairo"] = cairocffi.cairo_version_string()
+    versions["libcairo"] = _cairo_version()
     return versions
+
+
+def _cairo_version() -> str:
+    """libcairo's version, asked of the library itself: with ctypes, where it loads under
+    its usual names (importing cairocffi for it would take a third of a second)."""
+    import ctypes
+    import ctypes.util
+
+    for name in ("libcairo.so.2", "libcairo.2.dylib", ctypes.util.find_library("cairo")):
+        if not name:
+            continue
+        try:
+            library = ctypes.CDLL(name)
+        except OSError:
+            continue
+        library.cairo_version_string.restype = ctypes.c_char_p
+        return str(library.cairo_version_string().decode("ascii"))
+    import cairocffi  # where ctypes does not find it, cairocffi's own search
+
+    return str(cairocffi.cairo_version_string())
 
 
 def spec_digest(spec: bytes, code: str, tools: Mapping[str, str]) -> str:

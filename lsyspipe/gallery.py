@@ -108,15 +108,7 @@ def build(
     ``plots``, none is drawn (what ``gallery --check`` builds).
     """
     out = Path(out_dir)
-    _check_replaceable(out)
-    files = find_spec_files(paths)
-    if not files:
-        raise LsysError(f"no spec files in {', '.join(map(str, paths))}")
-    _check_unique_names(files)
-    try:
-        out.parent.mkdir(parents=True, exist_ok=True)
-    except OSError as error:
-        raise OutputError(out.parent, os_reason(error)) from None
+    files = _files_to_build(paths, out)
     with _locked(out):
         _remove_leftovers(out)
         made_from = input_digests(files)
@@ -152,6 +144,21 @@ def build(
         unchanged=tuple(sorted(reused)),
         removed=tuple(sorted(set(previous) - names)),
     )
+
+
+def _files_to_build(paths: Iterable[str | Path], out: Path) -> list[Path]:
+    """The spec files of ``paths``, refused before any work where ``out`` cannot be a
+    gallery, two specs share a name, or there are none."""
+    _check_replaceable(out)
+    files = find_spec_files(paths)
+    if not files:
+        raise LsysError(f"no spec files in {', '.join(map(str, paths))}")
+    _check_unique_names(files)
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise OutputError(out.parent, os_reason(error)) from None
+    return files
 
 
 def _paired(

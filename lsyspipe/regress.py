@@ -84,16 +84,7 @@ def check(
     files = find_spec_files(paths)
     if not files:
         raise LsysError(f"no spec files in {', '.join(map(str, paths))}")
-    made_from = gallery.input_digests(files)
-    previous = {} if full else gallery.previous_digests(base)
-    same = {  # made from the same inputs, and the baseline's pictures of it are there
-        f.stem
-        for f in files
-        if f.stem in before
-        and f.stem in made_from
-        and previous.get(f.stem) == made_from[f.stem]
-        and all((base / f.stem / p.format(name=f.stem)).is_file() for p in _COMPARED)
-    }
+    same = _unchanged(files, base, before, full)
     diff_dir = base / DIFF_FOLDER
     shutil.rmtree(diff_dir, ignore_errors=True)
     with tempfile.TemporaryDirectory(prefix="lsyspipe-check-") as scratch:
@@ -113,29 +104,50 @@ def check(
         for name in sorted(set(after) - set(before)):
             changes.append(Change(name, "new", "rendered afresh but not in the baseline"))
         for name in sorted(set(before) & set(after) - same):
-            reasons = []
-            if before[name] != after[name]:
-                reasons.append("geometry fingerprint differs")
-            for pattern in _COMPARED:
-                file = pattern.format(name=name)
-                old, new = base / name / file, fresh_dir / name / file
-                if not old.exists():
-                    reasons.append(f"{file} is missing from the baseline")
-                    continue
-                rms = _compare_with_baseline(old, new.read_bytes())
-                if rms is None or rms > RMS_TOLERANCE:
-                    shown = "a different size" if rms is None else f"RMS {rms:.2f}"
-                    reasons.append(f"{file} differs ({shown} > {RMS_TOLERANCE})")
-                    if file == f"{name}.png":
-                        write_atomic(
-                            diff_dir / f"{name}.png", diff_image(old.read_bytes(), new.read_bytes())
-                        )
+            reasons = _differences(name, before[name] != after[name], base, fresh_dir)
             if reasons:
                 changes.append(Change(name, "changed", "; ".join(reasons)))
     if changes:
         write_atomic(diff_dir / "report.html", _report(changes, diff_dir))
     compared = len(set(before) & set(after) - same)
     return CheckReport(base, compared, tuple(changes), unchanged=len(same))
+
+
+def _unchanged(files: list[Path], base: Path, before: dict[str, str], full: bool) -> set[str]:
+    """The specs made from the inputs the baseline's entries were made from (none with
+    ``full``) whose pictures the baseline has: nothing of them can differ."""
+    if full:
+        return set()
+    made_from = gallery.input_digests(files)
+    previous = gallery.previous_digests(base)
+    return {
+        f.stem
+        for f in files
+        if f.stem in before
+        and f.stem in made_from
+        and previous.get(f.stem) == made_from[f.stem]
+        and all((base / f.stem / p.format(name=f.stem)).is_file() for p in _COMPARED)
+    }
+
+
+def _differences(name: str, moved: bool, base: Path, fresh_dir: Path) -> list[str]:
+    """How the fresh entry of ``name`` differs from the baseline's (its geometry ``moved``,
+    its pictures beyond the tolerance); a picture of the difference where the main one does."""
+    reasons = ["geometry fingerprint differs"] if moved else []
+    for pattern in _COMPARED:
+        file = pattern.format(name=name)
+        old, new = base / name / file, fresh_dir / name / file
+        if not old.exists():
+            reasons.append(f"{file} is missing from the baseline")
+            continue
+        rms = _compare_with_baseline(old, new.read_bytes())
+        if rms is None or rms > RMS_TOLERANCE:
+            shown = "a different size" if rms is None else f"RMS {rms:.2f}"
+            reasons.append(f"{file} differs ({shown} > {RMS_TOLERANCE})")
+            if file == f"{name}.png":
+                picture = diff_image(old.read_bytes(), new.read_bytes())
+                write_atomic(base / DIFF_FOLDER / f"{name}.png", picture)
+    return reasons
 
 
 #: A baseline's manifest and pictures are at most this large.

@@ -18,10 +18,14 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .render import rgb
+
 __all__ = ["Panel", "Series", "log_ticks", "png"]
 
 #: Margins of a panel's plotting box, in pixels: left, right, top, bottom.
 MARGINS = (46, 10, 20, 34)
+#: How a dashed and a dotted line are drawn (cairo's on and off lengths).
+DASHES = {"dashed": [5.0, 3.0], "dotted": [1.5, 2.0]}
 FONT_SIZE = 9.0
 SMALL_FONT_SIZE = 7.0
 
@@ -185,11 +189,11 @@ class _Drawn:
     def series(self, series: Series) -> None:
         """One series: its line (solid, dashed or dotted) and its points."""
         context = self.context
-        context.set_source_rgb(*_rgb(series.color))
+        context.set_source_rgb(*rgb(series.color))
         points = [self.point(x, y) for x, y in zip(series.xs, series.ys, strict=True)]
         if series.style != "points":
             context.set_line_width(1.4)
-            context.set_dash({"dashed": [5.0, 3.0], "dotted": [1.5, 2.0]}.get(series.style, []))
+            context.set_dash(DASHES.get(series.style, []))
             context.move_to(*points[0])
             for p in points[1:]:
                 context.line_to(*p)
@@ -222,13 +226,13 @@ class _Drawn:
         context.fill()
         for i, series in enumerate(labelled):
             y = by + 11 + 10 * i
-            context.set_source_rgb(*_rgb(series.color))
+            context.set_source_rgb(*rgb(series.color))
             if series.style == "points":
                 context.arc(left + 11, y - 2.5, 2.2, 0, 2 * math.pi)
                 context.fill()
             else:
                 context.set_line_width(1.4)
-                context.set_dash({"dashed": [5.0, 3.0], "dotted": [1.5, 2.0]}.get(series.style, []))
+                context.set_dash(DASHES.get(series.style, []))
                 self.line(left + 4, y - 2.5, left + 18, y - 2.5)
                 context.set_dash([])
             self.text(series.label, left + 22, y, 6.5)
@@ -261,11 +265,3 @@ def _labelled(value: float, ticks: list[float]) -> bool:
 def _label(value: float) -> str:
     """A tick's label: ``0.005``, ``2``, ``1e+04``."""
     return f"{value:g}"
-
-
-def _rgb(color: str) -> tuple[float, float, float]:
-    """``#rrggbb`` (or ``#rgb``) as cairo's three fractions."""
-    digits = color.lstrip("#")
-    if len(digits) == 3:
-        digits = "".join(c * 2 for c in digits)
-    return tuple(int(digits[i : i + 2], 16) / 255 for i in (0, 2, 4))  # type: ignore[return-value]

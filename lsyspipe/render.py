@@ -36,6 +36,7 @@ __all__ = [
     "SUBPIXELS",
     "png_bytes",
     "png_drawing",
+    "rgb",
     "svg_document",
     "svg_strip",
     "write_png",
@@ -261,13 +262,13 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
     surface = cairo.ImageSurface(cairo.FORMAT_ARGB32, frame.width, frame.height)
     context = cairo.Context(surface)
     context.scale(1 / SUBPIXELS, 1 / SUBPIXELS)  # as the SVG's viewBox does
-    context.set_source_rgb(*_rgb(style.background))
+    context.set_source_rgb(*rgb(style.background))
     context.paint()
     context.set_line_cap(cairo.LINE_CAP_ROUND)
     context.set_line_join(cairo.LINE_JOIN_ROUND)
     for lines, color, width in _strokes(geometry, style):
         context.set_line_width(width * SUBPIXELS)
-        context.set_source_rgb(*_rgb(color))
+        context.set_source_rgb(*rgb(color))
         _stroke_path(cairo, context, lines, frame)
     for polygon in geometry.polygons:
         (x, y), *rest = frame.units(polygon.points).tolist()
@@ -275,11 +276,11 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
         for x, y in rest:
             context.line_to(x, y)
         context.close_path()
-        context.set_source_rgb(*_rgb(_color(style, polygon.color)))
+        context.set_source_rgb(*rgb(_color(style, polygon.color)))
         context.fill()
     if geometry.leaves.shape[0]:
         radius = max(1, round(style.leaf_size * SUBPIXELS))
-        context.set_source_rgb(*_rgb(style.leaf_color))
+        context.set_source_rgb(*rgb(style.leaf_color))
         centres = frame.units(geometry.leaves).tolist()
         for low in range(0, len(centres), _STROKE_BLOCK // 16):  # an arc is ~16 path items
             for x, y in centres[low : low + _STROKE_BLOCK // 16]:
@@ -319,7 +320,7 @@ def _stroke_path(cairo: Any, context: Any, geometry: Geometry, frame: _Frame) ->
         last = units[-1]
 
 
-def _rgb(color: str) -> tuple[float, float, float]:
+def rgb(color: str) -> tuple[float, float, float]:
     """A CSS hex colour (#rgb or #rrggbb, as the schema allows) as cairo's 0..1 floats."""
     digits = color.lstrip("#")
     if len(digits) == 3:

@@ -33,4 +33,5 @@ def test_a_panel_without_data_says_why_and_the_bytes_are_the_same_each_time():
     empty = chart.Panel("divider", note="does not apply: not one connected path")
     first = chart.png(empty, width=320)
     assert first == chart.png(empty, width=320)
-    assert (_pixels(first) < 128).any()  # the note and the frame are drawn
+    silent = _pixels(chart.png(chart.Panel("divider"), width=320))
+    assert (_pixels(first) != silent).any()  # the note is written

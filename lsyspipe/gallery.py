@@ -23,18 +23,21 @@ import tempfile
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import jinja2
-import numpy as np
-
-from . import __version__, budget, chart, compose, digests, measure, predict, verify, workers
+# Only what a build needs to know what to make: the drawing stages are imported where a
+# spec is rendered (in the workers), so a build or a check with nothing to render is light.
+from . import __version__, budget, digests, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, read_input, write_atomic
-from .geometry import Geometry, fingerprint
 from .model import Spec, Style
-from .render import png_bytes, png_drawing, svg_document, svg_strip
 from .spec import MAX_FILE_BYTES, find_spec_files, load_spec
+
+if TYPE_CHECKING:
+    import jinja2
+
+    from . import chart, measure
+    from .geometry import Geometry
 
 __all__ = ["DIFF_FOLDER", "MANIFEST", "SPEC_FILES", "Entry", "GalleryResult", "build"]
 
@@ -376,6 +379,9 @@ def _render_one(file: str, staging: str, max_memory: int, plots: bool = True) ->
 
 def _render_spec(spec: Spec, folder: Path, max_memory: int, plots: bool = True) -> dict[str, Any]:
     """Every file of one spec's entry (the plot only with ``plots``); its metrics."""
+    from . import compose, measure
+    from .render import png_bytes, png_drawing, svg_document, svg_strip
+
     depth = spec.iterations
     budget.check_iterations(spec, max_memory=max_memory)
     drawn = list(compose.drawings(spec, depth + 1, max_memory=max_memory))
@@ -412,6 +418,9 @@ def _gallery_style(spec: Spec) -> Style:
 
 
 def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str, Any]:
+    from . import measure, predict, verify
+    from .geometry import fingerprint
+
     similarity = predict.similarity_dimension(spec)
     box = measure.box_dimension(drawing)
     divider = measure.divider_lengths(drawing)
@@ -470,6 +479,8 @@ def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes
     iteration where the step stays the same), and the divider's measured length against its
     ruler at the default depth; each with its fitted line and, where the growth matrix gives
     a similarity dimension D, the slope 1 - D it predicts."""
+    from . import chart
+
     similarity = metrics["similarity_dimension"]
     return chart.png(
         _lengths_panel(spec, rows, similarity), _divider_panel(spec, metrics, similarity)
@@ -479,6 +490,8 @@ def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes
 def _lengths_panel(spec: Spec, rows: list[measure.Row], similarity: float | None) -> chart.Panel:
     """Drawn length over the iterations: against the step where it shrinks, with the slope
     1 - D through the last point; else against n."""
+    from . import chart
+
     drawn = [row for row in rows if row.length > 0]
     steps = [spec.step_at(row.n) for row in drawn]
     lengths = [row.length for row in drawn]
@@ -499,6 +512,10 @@ def _lengths_panel(spec: Spec, rows: list[measure.Row], similarity: float | None
 
 def _divider_panel(spec: Spec, metrics: dict[str, Any], similarity: float | None) -> chart.Panel:
     """The divider's lengths against its rulers, the fitted line, and the slope 1 - D."""
+    import numpy as np
+
+    from . import chart
+
     divider = metrics["divider"]
     if divider is None:
         return chart.Panel("divider", note="does not apply: not one connected path")
@@ -577,6 +594,8 @@ def index_html(entries: Sequence[Entry]) -> str:
 @functools.cache
 def _page_template() -> jinja2.Template:
     """The page's template, escaping every value it is given (jinja2's autoescape)."""
+    import jinja2
+
     environment = jinja2.Environment(
         loader=jinja2.PackageLoader("lsyspipe", "templates"),
         autoescape=True,

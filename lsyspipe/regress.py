@@ -21,13 +21,15 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from html import escape
 from pathlib import Path
-
-import numpy as np
+from typing import TYPE_CHECKING
 
 from . import budget, gallery
 from .errors import LsysError
 from .files import read_input, write_atomic
 from .spec import find_spec_files
+
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = ["DIFF_FOLDER", "RMS_TOLERANCE", "Change", "CheckReport", "check", "compare_images"]
 
@@ -186,6 +188,8 @@ def _compare_with_baseline(path: Path, fresh: bytes) -> float | None:
 
 
 def _pixels(data: bytes) -> np.ndarray:
+    """A PNG's pixels, RGB, as signed integers (their differences fit)."""
+    import numpy as np  # for a comparison only: a check with nothing to compare needs none
     from PIL import Image
 
     with Image.open(io.BytesIO(data)) as image:
@@ -194,6 +198,8 @@ def _pixels(data: bytes) -> np.ndarray:
 
 def compare_images(before: bytes, after: bytes) -> float | None:
     """The RMS of the channel differences (0-255), or None if the sizes differ."""
+    import numpy as np  # for a comparison only: a check with nothing to compare needs none
+
     a, b = _pixels(before), _pixels(after)
     if a.shape != b.shape:
         return None
@@ -202,6 +208,7 @@ def compare_images(before: bytes, after: bytes) -> float | None:
 
 def diff_image(before: bytes, after: bytes) -> bytes:
     """Before | after | difference (changed pixels in red on white), side by side."""
+    import numpy as np  # for a comparison only: a check with nothing to compare needs none
     from PIL import Image
 
     a, b = _pixels(before), _pixels(after)

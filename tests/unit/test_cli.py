@@ -446,8 +446,9 @@ def test_expand_writes_the_word_as_bytes_with_a_newline(tmp_path):
         (["validate", "specs/koch-curve.yaml"], ["numpy", "matplotlib", "cairocffi", "PIL"]),
         (["expand", "specs/koch-curve.yaml", "-n", "2"], ["matplotlib", "cairocffi", "PIL"]),
         (["render", "--help"], ["numpy", "yaml", "jsonschema", "matplotlib", "cairocffi"]),
+        (["gallery", "--check"], ["numpy", "jinja2", "cairocffi", "PIL"]),  # nothing changed
     ],
-    ids=["validate", "expand", "help"],
+    ids=["validate", "expand", "help", "check"],
 )
 def test_each_command_imports_only_what_it_uses(argv, unloaded):
     program = (

@@ -42,6 +42,8 @@ if TYPE_CHECKING:
 __all__ = ["DIFF_FOLDER", "MANIFEST", "SPEC_FILES", "Entry", "GalleryResult", "build"]
 
 MANIFEST = "gallery.json"
+#: A previous gallery's manifest or metrics are read only up to this size.
+MAX_KEPT_FILE = 64 << 20
 #: The folder of a gallery where ``gallery --check`` puts its pictures of what changed.
 DIFF_FOLDER = "_diff"
 #: The files the gallery writes into a spec's folder NAME.
@@ -189,8 +191,8 @@ def previous_digests(out: Path) -> dict[str, str]:
     """The digests a gallery's manifest records (nothing where there is no gallery, or its
     manifest is not one this version wrote)."""
     try:
-        manifest = json.loads((out / MANIFEST).read_text("utf-8"))
-    except (OSError, ValueError, UnicodeDecodeError):
+        manifest = json.loads(read_input(out / MANIFEST, MAX_KEPT_FILE, "manifest"))
+    except (LsysError, ValueError, UnicodeDecodeError):
         return {}
     made_from = manifest.get("made_from") if isinstance(manifest, dict) else None
     if not isinstance(made_from, dict):
@@ -216,13 +218,13 @@ def _reuse(
         wanted = [f.format(name=name) for f in SPEC_FILES if plots or "-plot" not in f]
         folder = out / name
         try:
-            metrics = json.loads((folder / "metrics.json").read_text("utf-8"))
+            metrics = json.loads(read_input(folder / "metrics.json", MAX_KEPT_FILE, "metrics"))
             if not all((folder / f).is_file() for f in wanted) or not isinstance(metrics, dict):
                 continue
             (staging / name).mkdir(parents=True)
             for f in wanted:
                 _link_or_copy(folder / f, staging / name / f)
-        except (OSError, ValueError, UnicodeDecodeError):
+        except (OSError, LsysError, ValueError, UnicodeDecodeError):
             shutil.rmtree(staging / name, ignore_errors=True)
             continue  # made afresh, as if it had changed
         reused[name] = Entry(name, str(file), metrics)

@@ -230,3 +230,12 @@ def test_a_signal_to_the_process_group_stops_a_build_within_a_second_leaving_the
         for p in tmp_path.iterdir()
         if p.name.startswith(".lsyspipe-") and not p.name.endswith(".lock")
     ]
+
+
+def test_a_damaged_manifest_or_metrics_file_means_render_again_never_a_crash(built_gallery):
+    specs, out = built_gallery(FEW)
+    (out / "algae" / "metrics.json").write_text("{not json")
+    result = gallery.build([specs], out, jobs=2)
+    assert result.rendered == ("algae",)
+    (out / gallery.MANIFEST).write_bytes(b"\xff\xfe")
+    assert len(gallery.build([specs], out, jobs=2).rendered) == 3

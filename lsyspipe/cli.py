@@ -43,6 +43,7 @@ def _parser() -> argparse.ArgumentParser:
         _measure_command,
         _verify_command,
         _import_command,
+        _export_command,
         _gallery_command,
     ):
         declare(commands)
@@ -473,6 +474,45 @@ def _import(arguments: argparse.Namespace) -> int:
             print(f"{arguments.file}:{result.line}: {result.entry}: {result.error}")
     print(f"wrote {len(written)} of {_count(len(results), 'entry')} to {arguments.out}/")
     return 0 if len(written) == len(results) else 1
+
+
+def _export_command(commands: Commands) -> None:
+    export = _command(
+        commands,
+        "export",
+        help="write a spec as a program that draws it (Python's turtle)",
+        description="Write iteration N of a spec as a standalone Python program that draws "
+        "it with the standard library's turtle: the axiom and rules as data, the rewriting "
+        "loop, and the drawing loop with a stack for [ and ]. Specs with parameters, "
+        "context or ABOP's drawing state are refused, with the reason.",
+        examples="""
+            lsyspipe export specs/koch-snowflake.yaml -o snowflake.py && python snowflake.py
+            lsyspipe export specs/fractal-plant.yaml -n 4     # the program, to stdout
+        """,
+    )
+    _spec_argument(export)
+    _depth_option(export)
+    export.add_argument(
+        "--to",
+        default="python-turtle",
+        choices=["python-turtle"],
+        help="what to write (default: python-turtle)",
+    )
+    export.add_argument("-o", "--out", metavar="FILE", help="write to FILE (default: stdout)")
+    export.set_defaults(run=_export)
+
+
+def _export(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+    from .files import write_atomic
+
+    spec = pipeline.load(arguments.spec)
+    program = pipeline.export(spec, arguments.n, arguments.to)
+    if arguments.out is None:
+        sys.stdout.write(program)
+    else:
+        print(write_atomic(Path(arguments.out), program))
+    return 0
 
 
 def _gallery_command(commands: Commands) -> None:

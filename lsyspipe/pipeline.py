@@ -35,6 +35,7 @@ __all__ = [
     "counts",
     "draw",
     "expand",
+    "export",
     "import_fractint",
     "load",
     "measure_notes",
@@ -278,6 +279,24 @@ def check_gallery(
     from . import regress
 
     return regress.check(paths, baseline, jobs, progress, max_memory, full)
+
+
+#: What ``export`` can write a spec as.
+EXPORTS = ("python-turtle",)
+
+
+def export(spec: Spec, n: int | None = None, to: str = "python-turtle") -> str:
+    """``spec`` at iteration ``n`` (default its ``iterations``) as a program of ``to``: a
+    standalone Python program drawing it with the standard library's turtle."""
+    from . import export as exporter
+
+    if to not in EXPORTS:
+        raise LsysError(f"cannot export to {to!r} (exports: {', '.join(EXPORTS)})")
+    depth = spec.iterations if n is None else n
+    exporter.python_turtle(spec, depth)  # refused before drawing, with the reason
+    bounds = draw(spec, depth).bounds()
+    window = None if bounds is None else (bounds.xmin, bounds.ymin, bounds.xmax, bounds.ymax)
+    return exporter.python_turtle(spec, depth, window)
 
 
 def import_fractint(

@@ -1,0 +1,149 @@
+"""A spec exported as a Python turtle program draws what lsyspipe draws: the program is run
+with a stand-in ``turtle`` module on its path that records every move."""
+
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from lsyspipe import cli, growth, pipeline
+from lsyspipe.errors import LsysError
+from lsyspipe.spec import load_spec
+
+from ..conftest import SPECS
+
+STAND_IN = '''"""A stand-in for the standard library's turtle: it records, it draws nothing."""
+import json
+import math
+import os
+
+segments, dots = [], []
+
+
+class Screen:
+    def setworldcoordinates(self, *corners):
+        pass
+
+
+def tracer(*args):
+    pass
+
+
+def update():
+    pass
+
+
+def done():
+    with open(os.environ["RECORD"], "w") as out:
+        json.dump({"segments": segments, "dots": dots}, out)
+
+
+class Turtle:
+    def __init__(self):
+        self.x, self.y, self.h, self.down = 0.0, 0.0, 0.0, True
+
+    def hideturtle(self):
+        pass
+
+    def setheading(self, h):
+        self.h = h
+
+    def heading(self):
+        return self.h
+
+    def position(self):
+        return (self.x, self.y)
+
+    def penup(self):
+        self.down = False
+
+    def pendown(self):
+        self.down = True
+
+    def goto(self, place):
+        self.x, self.y = place
+
+    def left(self, degrees):
+        self.h += degrees
+
+    def dot(self, size):
+        dots.append([self.x, self.y])
+
+    def forward(self, distance):
+        r = math.radians(self.h)
+        x, y = self.x + distance * math.cos(r), self.y + distance * math.sin(r)
+        if self.down:
+            segments.append([[self.x, self.y], [x, y]])
+        self.x, self.y = x, y
+'''
+
+
+def _exportable():
+    """The bundled specs the export can say, each at a depth its Python loops draw quickly."""
+    found = []
+    for path in sorted(SPECS.glob("*.yaml")):
+        spec = load_spec(path)
+        if spec.parametric or spec.productions:
+            continue
+        n = spec.iterations
+        while n > 0 and growth.max_word_length(spec, n)[0] > 60_000:
+            n -= 1
+        found.append((path.stem, n))
+    return found
+
+
+def _sorted(points, size):
+    """The rows in an order that float noise does not change: by their coordinates on a
+    grid of a ten-millionth of the drawing's size."""
+    if not len(points):
+        return np.zeros((0, 2))
+    rows = np.asarray(points, dtype=float).reshape(len(points), -1)
+    keys = np.round(rows / size * 1e7)
+    return rows[np.lexsort(keys.T[::-1])]
+
+
+@pytest.mark.parametrize(("name", "n"), _exportable(), ids=lambda v: str(v))
+def test_the_exported_program_draws_the_segments_and_leaves_lsyspipe_draws(name, n, tmp_path):
+    spec = load_spec(SPECS / f"{name}.yaml")
+    program = tmp_path / "program.py"
+    program.write_text(pipeline.export(spec, n))
+    (tmp_path / "turtle.py").write_text(STAND_IN)
+    record = tmp_path / "record.json"
+    environment = {**os.environ, "PYTHONPATH": str(tmp_path), "RECORD": str(record)}
+    subprocess.run([sys.executable, str(program)], env=environment, check=True, timeout=120)
+    drawn = json.loads(record.read_text())
+    ours = pipeline.draw(spec, n)
+    size = max(ours.bounds().size, 1.0) if ours.bounds() else 1.0
+    assert len(drawn["segments"]) == ours.segment_count
+    np.testing.assert_allclose(
+        _sorted(drawn["segments"], size), _sorted(ours.segments, size), atol=1e-9 * size, rtol=0
+    )
+    np.testing.assert_allclose(
+        _sorted(drawn["dots"], size), _sorted(ours.leaves, size), atol=1e-9 * size, rtol=0
+    )
+
+
+@pytest.mark.parametrize(
+    ("name", "reason"),
+    [("row-of-trees", "parameters"), ("hogeweg-hesper-a", "context")],
+)
+def test_what_the_export_cannot_say_is_refused_with_the_reason(name, reason):
+    with pytest.raises(LsysError, match=reason):
+        pipeline.export(load_spec(SPECS / f"{name}.yaml"))
+
+
+def test_a_depth_the_turtle_would_take_minutes_over_is_refused_before_any_work():
+    with pytest.raises(LsysError, match=r"n=20 is too deep for Python's turtle: .*; lower -n"):
+        pipeline.export(load_spec(SPECS / "koch-curve.yaml"), 20)
+
+
+def test_the_cli_writes_the_program_to_a_file_or_to_stdout(capsys, tmp_path):
+    out = tmp_path / "koch.py"
+    assert cli.main(["export", str(SPECS / "koch-curve.yaml"), "-n", "2", "-o", str(out)]) == 0
+    assert capsys.readouterr().out == f"{out}\n"
+    assert cli.main(["export", str(SPECS / "koch-curve.yaml"), "-n", "2"]) == 0
+    assert capsys.readouterr().out == out.read_text()
+    assert "import turtle" in out.read_text() and "lsyspipe import" not in out.read_text()

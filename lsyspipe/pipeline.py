@@ -28,6 +28,7 @@ __all__ = [
     "DEFAULT_RENDERS",
     "DEFAULT_SPECS",
     "FORMATS",
+    "Drawing",
     "Rendered",
     "Validation",
     "build_gallery",
@@ -41,6 +42,7 @@ __all__ = [
     "measure_notes",
     "measure_spec",
     "render",
+    "show",
     "validate",
     "verify_paths",
 ]
@@ -147,12 +149,51 @@ def draw(
     return compose.drawing(spec, n, max_symbols, max_memory)[1]
 
 
+#: Past this many segments a notebook is shown a PNG, not an SVG (which grows heavy).
+MAX_SVG_SEGMENTS = 50_000
+
+
 @dataclass(frozen=True)
-class Rendered:
+class Drawing:
+    """A spec drawn at iteration ``n``, as a notebook (Jupyter) displays it: an SVG, or a
+    PNG for a drawing of more than :data:`MAX_SVG_SEGMENTS` segments."""
+
     spec: Spec
     n: int
-    paths: tuple[Path, ...]
     geometry: Geometry
+
+    def _repr_svg_(self) -> str | None:
+        from .render import svg_document
+
+        if self.geometry.segment_count > MAX_SVG_SEGMENTS:
+            return None  # the notebook asks for the PNG instead
+        title = f"{self.spec.display_title}, n = {self.n}"
+        note = f"{self.spec.display_title}: nothing to draw"
+        return svg_document(self.geometry, self.spec.style, title=title, empty_note=note)
+
+    def _repr_png_(self) -> bytes:
+        from .render import png_drawing
+
+        note = f"{self.spec.display_title}: nothing to draw"
+        return png_drawing(self.geometry, self.spec.style, note)
+
+
+def show(spec: Spec | str | Path, n: int | None = None) -> Drawing:
+    """``spec`` (or the spec file at that path) drawn at ``n`` (default its iterations), to
+    display in a notebook: ``lsyspipe.show("specs/koch-snowflake.yaml")``."""
+    if not isinstance(spec, Spec):
+        spec = load(spec)
+    if n is None:
+        budget.check_iterations(spec)
+    depth = spec.iterations if n is None else n
+    return Drawing(spec, depth, draw(spec, depth))
+
+
+@dataclass(frozen=True)
+class Rendered(Drawing):
+    """What :func:`render` drew and wrote; it displays in a notebook as its drawing does."""
+
+    paths: tuple[Path, ...] = ()
 
     @property
     def note(self) -> str:
@@ -200,7 +241,7 @@ def render(
         paths.append(write_svg(stem.with_suffix(".svg"), svg))
     if "png" in formats:
         paths.append(write_png(stem.with_suffix(".png"), geometry, spec.style, note))
-    return Rendered(spec, depth, tuple(paths), geometry)
+    return Rendered(spec, depth, geometry, tuple(paths))
 
 
 def measure_spec(

@@ -21,7 +21,7 @@ from .actions import actions_for, turn
 from .errors import ExpansionLimitError, LsysError
 from .model import Spec
 
-__all__ = ["MAX_EXPORT_SYMBOLS", "python_turtle"]
+__all__ = ["MAX_EXPORT_SYMBOLS", "check", "program", "python_turtle"]
 
 #: Python's turtle draws a few thousand segments a second: past this, the program would
 #: take minutes, so it is refused.
@@ -33,7 +33,12 @@ def python_turtle(
 ) -> str:
     """The program drawing iteration ``n`` of ``spec``; ``bounds`` (xmin, ymin, xmax, ymax)
     fit the window to the drawing. Raise :class:`LsysError` saying why where it cannot."""
-    _check_expressible(spec, n)
+    check(spec, n)
+    return program(spec, n, bounds)
+
+
+def program(spec: Spec, n: int, bounds: tuple[float, float, float, float] | None = None) -> str:
+    """:func:`python_turtle` of a spec :func:`check` has let through."""
     actions = _actions(spec)
     rules = {s: r.successors[0] for s, r in spec.rules.items() if not r.stochastic}
     choices = {
@@ -64,7 +69,7 @@ def python_turtle(
     )
 
 
-def _check_expressible(spec: Spec, n: int) -> None:
+def check(spec: Spec, n: int) -> None:
     """Refuse what the program cannot draw as lsyspipe does, or not in reasonable time."""
     if spec.parametric:
         raise LsysError(f"{spec.name}: modules with parameters are not exported (yet)")

@@ -84,7 +84,8 @@ class GalleryResult:
     @property
     def rendered(self) -> tuple[str, ...]:
         """The specs rendered afresh (failures included)."""
-        return tuple(e.name for e in self.entries if e.name not in set(self.unchanged))
+        unchanged = set(self.unchanged)
+        return tuple(e.name for e in self.entries if e.name not in unchanged)
 
     @property
     def failed(self) -> tuple[Entry, ...]:
@@ -391,7 +392,7 @@ def _render_spec(spec: Spec, folder: Path, max_memory: int, plots: bool = True) 
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
     drawing = drawings[depth]
     style = _gallery_style(spec)
-    note = f"{spec.display_title}: nothing to draw"
+    note = spec.empty_note
     title = f"{spec.display_title}, n = {depth}"
     write_atomic(folder / f"{spec.name}.svg", svg_document(drawing, style, title, note))
     write_atomic(folder / f"{spec.name}.png", png_drawing(drawing, style, note))

@@ -112,6 +112,11 @@ class Spec:
     )
 
     @property
+    def empty_note(self) -> str:
+        """What a picture of a drawing of nothing says instead."""
+        return f"{self.display_title}: nothing to draw"
+
+    @property
     def display_title(self) -> str:
         """The title, or the name where there is none."""
         return self.title or self.name

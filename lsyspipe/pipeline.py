@@ -168,13 +168,13 @@ class Drawing:
         if self.geometry.segment_count > MAX_SVG_SEGMENTS:
             return None  # the notebook asks for the PNG instead
         title = f"{self.spec.display_title}, n = {self.n}"
-        note = f"{self.spec.display_title}: nothing to draw"
+        note = self.spec.empty_note
         return svg_document(self.geometry, self.spec.style, title=title, empty_note=note)
 
     def _repr_png_(self) -> bytes:
         from .render import png_drawing
 
-        note = f"{self.spec.display_title}: nothing to draw"
+        note = self.spec.empty_note
         return png_drawing(self.geometry, self.spec.style, note)
 
 
@@ -232,7 +232,7 @@ def render(
         budget.check_iterations(spec, max_symbols, max_memory)
     depth = spec.iterations if n is None else n
     geometry = draw(spec, depth, max_symbols, max_memory)
-    note = f"{spec.display_title}: nothing to draw"
+    note = spec.empty_note
     stem = Path(out_dir) / spec.name / f"{spec.name}-n{depth}"
     paths = []
     if "svg" in formats:
@@ -334,10 +334,10 @@ def export(spec: Spec, n: int | None = None, to: str = "python-turtle") -> str:
     if to not in EXPORTS:
         raise LsysError(f"cannot export to {to!r} (exports: {', '.join(EXPORTS)})")
     depth = spec.iterations if n is None else n
-    exporter.python_turtle(spec, depth)  # refused before drawing, with the reason
+    exporter.check(spec, depth)  # refused before drawing, with the reason
     bounds = draw(spec, depth).bounds()
     window = None if bounds is None else (bounds.xmin, bounds.ymin, bounds.xmax, bounds.ymax)
-    return exporter.python_turtle(spec, depth, window)
+    return exporter.program(spec, depth, window)
 
 
 def import_fractint(

@@ -22,6 +22,7 @@ ratios with the project's targets; they inform, they do not fail the run.
 from __future__ import annotations
 
 import argparse
+import compileall
 import json
 import math
 import os
@@ -751,6 +752,10 @@ def main(argv: list[str] | None = None) -> int:
         if sys.stderr.isatty():
             print(f"... {text}", file=sys.stderr, flush=True)
 
+    # What pip installs has its bytecode compiled; an editable install under
+    # PYTHONDONTWRITEBYTECODE would compile lsyspipe's sources again in every process timed
+    # (about 20 ms a process on this machine, a sixth of `validate`).
+    compileall.compile_dir(Path(pipeline.__file__).parent, quiet=1)
     npm = Lindenmayer(wanted=not arguments.no_npm)
     rows: list[Row] = []
     try:

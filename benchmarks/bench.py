@@ -586,7 +586,7 @@ def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], Non
 
     def build(plots: bool) -> None:
         target = out / f"share-{plots}"
-        gallery.build([SPECS], target, full=True, plots=plots)
+        gallery.build([SPECS], target, full=True, extras=plots)
         shutil.rmtree(target)
 
     with_plots, without = paired(lambda: build(True), few, lambda: build(False), few)

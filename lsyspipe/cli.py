@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import signal
 import sys
@@ -40,6 +41,7 @@ def _parser() -> argparse.ArgumentParser:
         _validate_command,
         _expand_command,
         _render_command,
+        _animate_command,
         _measure_command,
         _verify_command,
         _import_command,
@@ -335,6 +337,85 @@ def _render(arguments: argparse.Namespace) -> int:
         print(path)
     if result.note:
         print(f"note: {result.note}", file=sys.stderr)
+    return 0
+
+
+def _animate_command(commands: Commands) -> None:
+    animate = _command(
+        commands,
+        "animate",
+        help="animate a spec: its iterations one by one, or its drawing stroke by stroke",
+        description="Write an animation of a spec into DIR/NAME/NAME-nN-MODE.gif (.png for "
+        "an APNG, .svg) and print its path. --mode iterations (the default) shows iterations "
+        "0..N, one a frame, captioned; --mode drawing draws iteration N in the order the "
+        "turtle draws it, in --seconds. The last frame stays 2 s, then it begins again. The "
+        "same spec gives the same file on every run.",
+        examples="""
+            lsyspipe animate specs/koch-snowflake.yaml           # renders/koch-snowflake/
+            lsyspipe animate specs/heighway-dragon.yaml --mode drawing -n 12
+            lsyspipe animate specs/fractal-plant.yaml --mode drawing --format svg --seconds 10
+        """,
+    )
+    _spec_argument(animate)
+    _depth_option(animate)
+    animate.add_argument(
+        "-o", "--out", default="renders", metavar="DIR", help="output folder (default: renders/)"
+    )
+    animate.add_argument(
+        "--format",
+        dest="fmt",
+        default="gif",
+        choices=["gif", "apng", "svg"],
+        help="gif, apng (an animated PNG) or svg (animated with SMIL) (default: gif)",
+    )
+    animate.add_argument(
+        "--mode",
+        default="iterations",
+        choices=["iterations", "drawing"],
+        help="iterations: one frame per iteration; drawing: iteration N drawn progressively "
+        "(default: iterations)",
+    )
+    animate.add_argument(
+        "--fps",
+        type=_positive,
+        default=None,
+        metavar="F",
+        help="frames a second, at most 50 (default: 1 for iterations, 15 for drawing)",
+    )
+    animate.add_argument(
+        "--seconds",
+        type=_positive,
+        default=None,
+        metavar="S",
+        help="how long the drawing mode takes to draw, at most 120 (default: 6)",
+    )
+    animate.add_argument(
+        "--size",
+        type=_natural,
+        default=None,
+        metavar="PIXELS",
+        help="pixels of a frame's longest side, 16 to 8192 (default: 400)",
+    )
+    _add_memory(animate)
+    animate.set_defaults(run=_animate)
+
+
+def _animate(arguments: argparse.Namespace) -> int:
+    from . import pipeline
+
+    spec = pipeline.load(arguments.spec)
+    path = pipeline.animate(
+        spec,
+        arguments.n,
+        Path(arguments.out),
+        arguments.mode,
+        arguments.fmt,
+        arguments.fps,
+        arguments.seconds,
+        arguments.size,
+        arguments.max_memory,
+    )
+    print(path)
     return 0
 
 
@@ -661,6 +742,16 @@ def _natural(text: str) -> int:
         raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
     if value < 0:
         raise argparse.ArgumentTypeError(f"{text} is negative")
+    return value
+
+
+def _positive(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+    if not (value > 0 and math.isfinite(value)):
+        raise argparse.ArgumentTypeError(f"{text} is not a positive number")
     return value
 
 

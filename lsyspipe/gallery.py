@@ -47,12 +47,23 @@ MAX_KEPT_FILE = 64 << 20
 #: The folder of a gallery where ``gallery --check`` puts its pictures of what changed.
 DIFF_FOLDER = "_diff"
 #: The files the gallery writes into a spec's folder NAME.
-SPEC_FILES = ("{name}.svg", "{name}.png", "{name}-strip.png", "{name}-plot.png", "metrics.json")
+SPEC_FILES = (
+    "{name}.svg",
+    "{name}.png",
+    "{name}-strip.png",
+    "{name}-plot.png",
+    "{name}-growth.gif",
+    "metrics.json",
+)
+#: Of those, the pictures made from what ``gallery --check`` compares, which it never makes.
+UNCOMPARED = ("{name}-plot.png", "{name}-growth.gif")
 #: Longest side of the gallery's pictures, in pixels: enough for the page, small in git.
 IMAGE_SIZE = 480
 STRIP_PANEL = 150
 #: The strip shows iterations 0 .. min(iterations, STRIP_DEPTH).
 STRIP_DEPTH = 5
+#: Longest side of a card's animation of the iterations, in pixels.
+GROWTH_SIZE = 240
 
 Progress = Callable[["Entry", int, int], None]
 
@@ -102,7 +113,7 @@ def build(
     seconds: float = workers.DEFAULT_SECONDS,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
     full: bool = False,
-    plots: bool = True,
+    extras: bool = True,
 ) -> GalleryResult:
     """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
 
@@ -111,7 +122,8 @@ def build(
     ``full``. ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery
     already. A build in which a spec failed leaves a previous gallery in place (the result
     says so) unless ``replace_failed``. Each spec has ``seconds`` to render; without
-    ``plots``, none is drawn (what ``gallery --check`` builds).
+    ``extras``, the pictures of :data:`UNCOMPARED` are not made (what ``gallery --check``
+    builds).
     """
     out = Path(out_dir)
     files = _files_to_build(paths, out)
@@ -121,10 +133,10 @@ def build(
         previous = {} if full else previous_digests(out)
         staging = _scratch(out, "staging")
         try:
-            reused = _reuse(files, made_from, previous, out, staging, plots)
+            reused = _reuse(files, made_from, previous, out, staging, extras)
             fresh = [f for f in files if f.stem not in reused]
             rendered = _render_all(
-                fresh, staging, jobs or os.cpu_count() or 1, progress, seconds, max_memory, plots
+                fresh, staging, jobs or os.cpu_count() or 1, progress, seconds, max_memory, extras
             )
             entries = [entry for _, entry in _paired(files, rendered, reused)]
             if progress:
@@ -207,7 +219,7 @@ def _reuse(
     previous: dict[str, str],
     out: Path,
     staging: Path,
-    plots: bool,
+    extras: bool,
 ) -> dict[str, Entry]:
     """The entries of the previous gallery whose inputs are unchanged, their files copied
     (linked where the file system allows) into ``staging``."""
@@ -216,7 +228,7 @@ def _reuse(
         name = file.stem
         if name not in made_from or previous.get(name) != made_from[name]:
             continue
-        wanted = [f.format(name=name) for f in SPEC_FILES if plots or "-plot" not in f]
+        wanted = [f.format(name=name) for f in SPEC_FILES if extras or f not in UNCOMPARED]
         folder = out / name
         try:
             metrics = json.loads(read_input(folder / "metrics.json", MAX_KEPT_FILE, "metrics"))
@@ -345,13 +357,13 @@ def _render_all(
     progress: Progress | None,
     seconds: float,
     max_memory: int,
-    plots: bool = True,
+    extras: bool = True,
 ) -> list[Entry]:
     """Render ``files`` into ``staging`` in isolated workers, in the files' order."""
     if not files:
         return []
     entries: dict[int, Entry] = {}
-    tasks = [(str(file), str(staging), max_memory, plots) for file in files]
+    tasks = [(str(file), str(staging), max_memory, extras) for file in files]
     jobs = min(jobs, len(files))
     for done, (index, outcome) in enumerate(
         workers.run_isolated(_render_one, tasks, jobs, seconds), start=1
@@ -367,22 +379,23 @@ def _render_all(
     return [entries[i] for i in range(len(files))]
 
 
-def _render_one(file: str, staging: str, max_memory: int, plots: bool = True) -> Entry:
+def _render_one(file: str, staging: str, max_memory: int, extras: bool = True) -> Entry:
     """Worker: everything the gallery shows of one spec. Runs in a pool process."""
     try:
         spec = load_spec(file)
     except LsysError as error:
         return Entry(Path(file).stem, file, error=str(error))
     try:
-        metrics = _render_spec(spec, Path(staging) / spec.name, max_memory, plots)
+        metrics = _render_spec(spec, Path(staging) / spec.name, max_memory, extras)
     except LsysError as error:
         return Entry(spec.name, file, error=str(error))
     return Entry(spec.name, file, metrics)
 
 
-def _render_spec(spec: Spec, folder: Path, max_memory: int, plots: bool = True) -> dict[str, Any]:
-    """Every file of one spec's entry (the plot only with ``plots``); its metrics."""
-    from . import compose, measure
+def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True) -> dict[str, Any]:
+    """Every file of one spec's entry (the plot and the animation only with ``extras``);
+    its metrics."""
+    from . import animate, compose, measure
     from .render import png_bytes, png_drawing, svg_document, svg_strip
 
     depth = spec.iterations
@@ -402,8 +415,12 @@ def _render_spec(spec: Spec, folder: Path, max_memory: int, plots: bool = True) 
     )
     write_atomic(folder / f"{spec.name}-strip.png", png_bytes(strip))
     metrics = _metrics(spec, rows, drawing)
-    if plots:
+    if extras:
         write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
+        grown = drawings[: min(depth, animate.MAX_FRAMES - 1) + 1]
+        write_atomic(
+            folder / f"{spec.name}-growth.gif", animate.growth_gif(spec, grown, GROWTH_SIZE)
+        )
     write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     return metrics
 

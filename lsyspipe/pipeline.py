@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 # `lsyspipe validate` never loads numpy or cairo.
 from . import budget
 from .errors import LOWER_N, ExpansionLimitError, LsysError, Problem, SpecError
+from .files import write_atomic
 from .model import Spec
 from .spec import find_spec_files, load_spec, schema
 
@@ -221,13 +222,7 @@ def render(
     if unknown:
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
     if size is not None:
-        sizes = schema()["properties"]["render"]["properties"]["size"]  # render.size's range
-        if not sizes["minimum"] <= size <= sizes["maximum"]:
-            raise LsysError(
-                f"a size of {size:,} pixels: sizes are {sizes['minimum']} to "
-                f"{sizes['maximum']:,} pixels"
-            )
-        spec = replace(spec, style=replace(spec.style, size=size))
+        spec = replace(spec, style=replace(spec.style, size=_checked_size(size)))
     if n is None:
         budget.check_iterations(spec, max_symbols, max_memory)
     depth = spec.iterations if n is None else n
@@ -242,6 +237,17 @@ def render(
     if "png" in formats:
         paths.append(write_png(stem.with_suffix(".png"), geometry, spec.style, note))
     return Rendered(spec, depth, geometry, tuple(paths))
+
+
+def _checked_size(size: int) -> int:
+    """``size`` if it is in render.size's range (the schema's), else the reason it is not."""
+    sizes = schema()["properties"]["render"]["properties"]["size"]
+    if not sizes["minimum"] <= size <= sizes["maximum"]:
+        raise LsysError(
+            f"a size of {size:,} pixels: sizes are {sizes['minimum']} to "
+            f"{sizes['maximum']:,} pixels"
+        )
+    return size
 
 
 def measure_spec(
@@ -323,6 +329,31 @@ def check_gallery(
 
 
 #: What ``export`` can write a spec as.
+def animate(
+    spec: Spec,
+    n: int | None = None,
+    out_dir: str | Path = DEFAULT_RENDERS,
+    mode: str = "iterations",
+    fmt: str = "gif",
+    fps: float | None = None,
+    seconds: float | None = None,
+    size: int | None = None,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+) -> Path:
+    """``spec`` growing to iteration ``n`` (default its ``iterations``), or iteration ``n``
+    being drawn (``mode="drawing"``), written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png``
+    for an APNG, ``.svg``); see :mod:`lsyspipe.animate`."""
+    from . import animate as animation
+
+    if n is None:
+        budget.check_iterations(spec, max_memory=max_memory)
+    depth = spec.iterations if n is None else n
+    frame_size = animation.DEFAULT_SIZE if size is None else _checked_size(size)
+    made = animation.animate(spec, depth, mode, fmt, fps, seconds, frame_size, max_memory)
+    path = Path(out_dir) / spec.name / f"{spec.name}-n{depth}-{mode}{made.suffix}"
+    return write_atomic(path, made.data)
+
+
 EXPORTS = ("python-turtle",)
 
 

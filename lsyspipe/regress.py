@@ -76,7 +76,8 @@ def check(
 ) -> CheckReport:
     """Compare a fresh rendering with ``baseline``: the specs whose inputs differ from those
     the baseline's entries were made from (every spec with ``full``) are rendered into a
-    temporary folder, without plots, and compared; the others are unchanged."""
+    temporary folder, without the pictures it does not compare, and compared; the others
+    are unchanged."""
     base = Path(baseline)
     if not (base / gallery.MANIFEST).exists():
         raise LsysError(
@@ -95,7 +96,7 @@ def check(
         entries: tuple[gallery.Entry, ...] = ()
         if changed:
             result = gallery.build(
-                changed, fresh_dir, jobs, progress, max_memory=max_memory, full=True, plots=False
+                changed, fresh_dir, jobs, progress, max_memory=max_memory, full=True, extras=False
             )
             entries = result.entries
         changes = [Change(e.name, "failed", e.error.splitlines()[0]) for e in entries if not e.ok]

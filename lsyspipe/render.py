@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import io
 import math
-from collections.abc import Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from html import escape
 from pathlib import Path
@@ -29,15 +29,19 @@ import numpy as np
 
 from .errors import RenderError
 from .files import write_atomic
-from .geometry import Geometry, Polygon
+from .geometry import Bounds, Geometry, Polygon
 from .model import Style
 
 __all__ = [
     "SUBPIXELS",
+    "painted",
+    "panel_pixels",
     "png_bytes",
     "png_drawing",
     "rgb",
     "svg_document",
+    "svg_drawn",
+    "svg_growth",
     "svg_strip",
     "write_png",
     "write_svg",
@@ -73,8 +77,9 @@ class _Frame:
         return np.rint(out * SUBPIXELS).astype(np.int64)
 
 
-def _frame(geometry: Geometry, style: Style) -> _Frame:
-    bounds = geometry.bounds()
+def _frame(geometry: Geometry, style: Style, bounds: Bounds | None = None) -> _Frame:
+    """The frame ``geometry`` fits, or ``bounds`` if given (frames that must all agree)."""
+    bounds = bounds or geometry.bounds()
     size = style.size
     widest = max((width for _, _, width in _strokes(geometry, style)), default=0.0)
     # A stroke wider than a quarter of the picture is drawn, but widens the frame no more.
@@ -114,38 +119,138 @@ def svg_document(geometry: Geometry, style: Style, title: str = "", empty_note: 
     )
 
 
-def svg_strip(geometries: Sequence[Geometry], style: Style, labels: Sequence[str]) -> str:
-    """The drawings side by side, each fitted to a square panel of ``style.size`` pixels and
-    captioned by its label: the construction step by step."""
+def svg_strip(
+    geometries: Sequence[Geometry],
+    style: Style,
+    labels: Sequence[str],
+    bounds: Bounds | None = None,
+) -> str:
+    """The drawings side by side, each fitted to a square panel of ``style.size`` pixels
+    (or all to ``bounds``) and captioned by its label: the construction step by step."""
     panel = style.size
-    caption = max(12, panel // 10)
-    width, height = panel * len(geometries), panel + caption
-    parts = [
-        '<?xml version="1.0" encoding="UTF-8"?>\n',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-        f'viewBox="0 0 {width} {height}">\n',
-        f'<rect width="100%" height="100%" fill="{escape(style.background)}"/>\n',
-    ]
+    width, height = panel * len(geometries), panel + _caption(panel)
+    parts = [_svg_open(width, height), _background(style)]
     for i, (geometry, label) in enumerate(zip(geometries, labels, strict=True)):
-        frame = _frame(geometry, style)
-        x = i * panel + (panel - frame.width) // 2
-        y = (panel - frame.height) // 2
-        parts += [
-            f'<svg x="{x}" y="{y}" width="{frame.width}" height="{frame.height}" '
-            f'viewBox="0 0 {frame.width * SUBPIXELS} {frame.height * SUBPIXELS}">\n',
-            _content(geometry, style, frame, "nothing to draw"),
-            "</svg>\n",
-            f'<text x="{i * panel + panel // 2}" y="{panel + caption * 3 // 4}" '
-            f'text-anchor="middle" font-family="sans-serif" font-size="{caption * 2 // 3}" '
-            f'fill="{escape(style.stroke)}">{escape(label)}</text>\n',
-        ]
+        parts.append(_panel(geometry, style, label, i * panel, bounds))
     parts.append("</svg>\n")
     return "".join(parts)
 
 
+def svg_growth(
+    geometries: Sequence[Geometry],
+    style: Style,
+    labels: Sequence[str],
+    times: Sequence[float],
+    period: float,
+    bounds: Bounds | None = None,
+) -> str:
+    """An animated SVG (SMIL, no script) of one panel as :func:`svg_strip` draws it: panel
+    ``i`` is shown from ``times[i]`` to ``times[i + 1]`` seconds (the last to the end of the
+    ``period``), and the whole repeats."""
+    panel = style.size
+    parts = [_svg_open(panel, panel + _caption(panel)), _background(style)]
+    ends = [*times[1:], period]
+    for geometry, label, start, end in zip(geometries, labels, times, ends, strict=True):
+        parts.append(_shown(_panel(geometry, style, label, 0, bounds), start, end, period))
+    parts.append("</svg>\n")
+    return "".join(parts)
+
+
+def svg_drawn(
+    whole: Geometry, parts: Sequence[Geometry], style: Style, times: Sequence[float], period: float
+) -> str:
+    """An animated SVG (SMIL, no script) of ``whole`` drawn part by part: part ``i`` appears
+    at ``times[i]`` seconds and stays to the end of the ``period``; the whole repeats."""
+    frame = _frame(whole, style)
+    w, h = frame.width, frame.height
+    out = [
+        '<?xml version="1.0" encoding="UTF-8"?>\n',
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" '
+        f'viewBox="0 0 {w * SUBPIXELS} {h * SUBPIXELS}">\n',
+        _background(style),
+    ]
+    for part, start in zip(parts, times, strict=True):
+        out.append(_shown(_marks(part, style, frame), start, period, period))
+    out.append("</svg>\n")
+    return "".join(out)
+
+
+def _svg_open(width: int, height: int) -> str:
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
+        f'viewBox="0 0 {width} {height}">\n'
+    )
+
+
+def _caption(panel: int) -> int:
+    """The height of a panel's caption, in pixels."""
+    return max(12, panel // 10)
+
+
+def _caption_font(panel: int, label: str) -> int:
+    """The caption's font size: a long one is set smaller to fit its panel (a letter is
+    about 0.6 of its size wide)."""
+    return min(_caption(panel) * 2 // 3, int(panel / 0.6 / max(1, len(label) + 2)))
+
+
+def _background(style: Style) -> str:
+    return f'<rect width="100%" height="100%" fill="{escape(style.background)}"/>\n'
+
+
+def _panel(geometry: Geometry, style: Style, label: str, left: int, bounds: Bounds | None) -> str:
+    """One square panel of a strip, ``left`` pixels from the left: the drawing, its caption."""
+    panel, caption = style.size, _caption(style.size)
+    font = _caption_font(panel, label)
+    frame = _frame(geometry, style, bounds)
+    x = left + (panel - frame.width) // 2
+    y = (panel - frame.height) // 2
+    return "".join(
+        [
+            f'<svg x="{x}" y="{y}" width="{frame.width}" height="{frame.height}" '
+            f'viewBox="0 0 {frame.width * SUBPIXELS} {frame.height * SUBPIXELS}">\n',
+            _content(geometry, style, frame, "nothing to draw"),
+            "</svg>\n",
+            f'<text x="{left + panel // 2}" y="{panel + caption * 3 // 4}" '
+            f'text-anchor="middle" font-family="sans-serif" font-size="{font}" '
+            f'fill="{escape(style.stroke)}">{escape(label)}</text>\n',
+        ]
+    )
+
+
+def _shown(layer: str, start: float, end: float, period: float) -> str:
+    """``layer`` visible from ``start`` to ``end`` seconds of every ``period``."""
+    if start <= 0 and end >= period:
+        return layer
+    if start <= 0:
+        values, times = "visible;hidden", f"0;{end / period:.6f}"
+    elif end >= period:
+        values, times = "hidden;visible", f"0;{start / period:.6f}"
+    else:
+        values, times = "hidden;visible;hidden", f"0;{start / period:.6f};{end / period:.6f}"
+    return (
+        f'<g visibility="{values.split(";")[0]}">'
+        f'<animate attributeName="visibility" values="{values}" keyTimes="{times}" '
+        f'dur="{period:g}s" calcMode="discrete" repeatCount="indefinite"/>\n{layer}</g>\n'
+    )
+
+
 def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -> str:
     """The background, lines, leaves (or a note that nothing is drawn) of one frame."""
-    parts = [f'<rect width="100%" height="100%" fill="{escape(style.background)}"/>\n']
+    parts = [_background(style), _marks(geometry, style, frame)]
+    if geometry.is_empty:
+        note = empty_note or "nothing to draw"
+        parts.append(
+            f'<text x="50%" y="50%" text-anchor="middle" font-family="sans-serif" '
+            f'font-size="{frame.width * SUBPIXELS // 20}" fill="{escape(style.stroke)}">'
+            f"{escape(note)}</text>\n"
+        )
+    return "".join(parts)
+
+
+def _marks(geometry: Geometry, style: Style, frame: _Frame) -> str:
+    """The lines, polygons and leaves of a drawing, on no background."""
+    parts = []
     for lines, color, width in _strokes(geometry, style):
         parts.append(
             f'<path fill="none" stroke="{escape(color)}" '
@@ -161,13 +266,6 @@ def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -
         parts.append(
             f'<path fill="{escape(style.leaf_color)}" stroke="none" '
             f'd="{_circles(geometry.leaves, frame, style.leaf_size)}"/>\n'
-        )
-    if geometry.is_empty:
-        note = empty_note or "nothing to draw"
-        parts.append(
-            f'<text x="50%" y="50%" text-anchor="middle" font-family="sans-serif" '
-            f'font-size="{frame.width * SUBPIXELS // 20}" fill="{escape(style.stroke)}">'
-            f"{escape(note)}</text>\n"
         )
     return "".join(parts)
 
@@ -259,13 +357,83 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
     import cairocffi as cairo  # what cairosvg draws with; imported only for a PNG
 
     frame = _frame(geometry, style)
-    surface = cairo.ImageSurface(cairo.FORMAT_ARGB32, frame.width, frame.height)
+    surface, context = _canvas(cairo, frame.width, frame.height, style)
+    _paint(cairo, context, geometry, style, frame)
+    out = io.BytesIO()
+    surface.write_to_png(out)
+    return out.getvalue()
+
+
+def painted(whole: Geometry, parts: Iterable[Geometry], style: Style) -> Iterator[np.ndarray]:
+    """The picture of ``whole`` as it is drawn: after each of ``parts`` (pieces of it, in
+    order) is painted over the ones before, the pixels so far, ``(height, width, 3)`` RGB.
+    One canvas throughout, so the work is the drawing's once, not once a frame."""
+    import cairocffi as cairo
+
+    frame = _frame(whole, style)
+    surface, context = _canvas(cairo, frame.width, frame.height, style)
+    for part in parts:
+        _paint(cairo, context, part, style, frame)
+        surface.flush()
+        yield _pixels(surface, frame.width)
+
+
+def panel_pixels(
+    geometry: Geometry, style: Style, label: str, bounds: Bounds | None = None
+) -> np.ndarray:
+    """One panel of :func:`svg_strip` (the drawing fitted to its square, the caption under
+    it) as ``(height, width, 3)`` RGB pixels, drawn straight with cairo: what cairosvg makes
+    of the panel, without writing and parsing its text."""
+    import cairocffi as cairo
+
+    panel = style.size
+    frame = _frame(geometry, style, bounds)
+    surface, context = _canvas(cairo, panel, panel + _caption(panel), style)
+    x, y = (panel - frame.width) // 2, (panel - frame.height) // 2
+    context.translate(x * SUBPIXELS, y * SUBPIXELS)  # in SVG units, as the canvas is
+    _paint(cairo, context, geometry, style, frame)
+    context.identity_matrix()  # the text in pixels
+    if geometry.is_empty:
+        _centred(context, "nothing to draw", panel / 2, panel / 2, frame.width // 20, style)
+    caption = _caption(panel)
+    _centred(
+        context, label, panel / 2, panel + caption * 3 // 4, _caption_font(panel, label), style
+    )
+    surface.flush()
+    return _pixels(surface, panel)
+
+
+def _centred(context: Any, text: str, x: float, y: float, size: float, style: Style) -> None:
+    """``text`` centred on ``x`` on the baseline ``y``, as SVG's ``text-anchor="middle"``."""
+    context.select_font_face("sans-serif")
+    context.set_font_size(size)
+    context.set_source_rgb(*rgb(style.stroke))
+    context.move_to(x - context.text_extents(text)[4] / 2, y)  # half its advance
+    context.show_text(text)
+
+
+def _pixels(surface: Any, width: int) -> np.ndarray:
+    """A cairo surface's pixels as ``(height, width, 3)`` RGB (cairo's are BGRA words)."""
+    stride = surface.get_stride() // 4
+    pixels = np.frombuffer(surface.get_data(), np.uint8).reshape(-1, stride, 4)
+    return pixels[:, :width, 2::-1].copy()
+
+
+def _canvas(cairo: Any, width: int, height: int, style: Style) -> tuple[Any, Any]:
+    """A cairo surface of ``width`` by ``height`` pixels painted with the background, and
+    its context in SVG units."""
+    surface = cairo.ImageSurface(cairo.FORMAT_ARGB32, width, height)
     context = cairo.Context(surface)
-    context.scale(1 / SUBPIXELS, 1 / SUBPIXELS)  # as the SVG's viewBox does
     context.set_source_rgb(*rgb(style.background))
     context.paint()
+    context.scale(1 / SUBPIXELS, 1 / SUBPIXELS)  # as the SVG's viewBox does
     context.set_line_cap(cairo.LINE_CAP_ROUND)
     context.set_line_join(cairo.LINE_JOIN_ROUND)
+    return surface, context
+
+
+def _paint(cairo: Any, context: Any, geometry: Geometry, style: Style, frame: _Frame) -> None:
+    """Lines, then polygons, then leaves, as :func:`_marks` writes them."""
     for lines, color, width in _strokes(geometry, style):
         context.set_line_width(width * SUBPIXELS)
         context.set_source_rgb(*rgb(color))
@@ -287,9 +455,6 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
                 context.new_sub_path()
                 context.arc(x, y, radius, 0, 2 * math.pi)
             context.fill()
-    out = io.BytesIO()
-    surface.write_to_png(out)
-    return out.getvalue()
 
 
 def _stroke_path(cairo: Any, context: Any, geometry: Geometry, frame: _Frame) -> None:

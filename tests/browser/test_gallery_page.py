@@ -72,7 +72,7 @@ def test_every_image_decodes_and_every_spec_has_its_card_and_row(browser, built)
     artifacts.mkdir(parents=True, exist_ok=True)
     page = inspect(browser, out / "index.html", artifacts / "gallery.png")
     assert page["broken"] == []
-    assert len(page["images"]) == 3 * len(names)
+    assert len(page["images"]) == 4 * len(names)  # picture, strip, growth, plot
     assert sorted(page["cards"]) == [f"spec-{n}" for n in names]
     assert sorted(page["rows"]) == names
     assert page["errors"] == []

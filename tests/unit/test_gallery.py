@@ -37,6 +37,7 @@ def test_gallery_writes_every_file_per_spec_and_an_index(few_specs, tmp_path):
             f"{name}.png",
             f"{name}-strip.png",
             f"{name}-plot.png",
+            f"{name}-growth.gif",
             "metrics.json",
         }
     manifest = json.loads((out / gallery.MANIFEST).read_text())

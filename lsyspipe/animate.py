@@ -1,0 +1,340 @@
+"""Animations of the construction: the iterations one after another, or one iteration drawn
+in the turtle's order.
+
+Two modes. ``iterations`` shows iterations 0..n, one frame each, every frame the same size
+and captioned (``n = 3 · 64 segments · L = 1.78``); where the step shrinks by the spec's
+``scale`` every frame is fitted to the same bounds, so the figure stays in place and is
+refined, as in the gallery's strip; otherwise each iteration fills the frame. ``drawing``
+draws iteration n progressively, the segments in the order the turtle draws them (branches
+as it reaches them), spread evenly over the frames; a leaf or polygon appears with the
+segment that reaches its point.
+
+Three formats: GIF and APNG through Pillow, on one shared palette, each frame storing only the
+region that changed (Pillow crops to it), and an animated SVG (SMIL, no script) that browsers
+play and that stays sharp at any size. The same spec gives the same bytes on every run.
+
+The cost is known before any work: the frames and their pixels are refused over
+:data:`MAX_FRAMES` and :data:`MAX_PIXELS`; drawing the iteration has its own budget.
+"""
+
+from __future__ import annotations
+
+import io
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+
+from . import budget, compose, render
+from .errors import LsysError
+from .geometry import Bounds, Geometry
+from .model import Spec, Style
+
+__all__ = [
+    "DEFAULT_FPS",
+    "DEFAULT_SECONDS",
+    "DEFAULT_SIZE",
+    "FORMATS",
+    "HOLD_SECONDS",
+    "MAX_FRAMES",
+    "MAX_PIXELS",
+    "MODES",
+    "SUFFIXES",
+    "Animation",
+    "animate",
+    "growth_gif",
+    "plan",
+]
+
+MODES = ("iterations", "drawing")
+FORMATS = ("gif", "apng", "svg")
+#: The file name's ending for each format (an APNG is a PNG that moves).
+SUFFIXES = {"gif": ".gif", "apng": ".png", "svg": ".svg"}
+#: Pixels on the longer side of a frame, unless asked otherwise.
+DEFAULT_SIZE = 400
+#: Frames a second: one iteration a second; a drawing at a film's pace.
+DEFAULT_FPS = {"iterations": 1.0, "drawing": 15.0}
+#: The longest a drawing takes to draw, unless asked otherwise.
+DEFAULT_SECONDS = 6.0
+#: How long the last frame stays before the animation begins again.
+HOLD_SECONDS = 2.0
+#: The most frames an animation may have.
+MAX_FRAMES = 1_000
+#: The most pixels all its frames may hold together, held as RGB at 3 bytes a pixel (a frame
+#: of 400 x 440 is 176,000).
+MAX_PIXELS = 100_000_000
+#: The fastest a frame may change: browsers slow a GIF whose frames last under 20 ms.
+MAX_FPS = 50.0
+#: The longest a drawing may take.
+MAX_SECONDS = 120.0
+
+
+@dataclass(frozen=True)
+class Animation:
+    """What :func:`animate` made: the file's bytes, and its frames and seconds."""
+
+    data: bytes
+    frames: int
+    seconds: float
+    suffix: str
+
+
+@dataclass(frozen=True)
+class Plan:
+    """An animation's frames, known before any drawing: how many, how long each lasts."""
+
+    mode: str
+    fmt: str
+    n: int
+    size: int
+    frames: int
+    frame_seconds: float
+
+
+def plan(
+    spec: Spec,
+    n: int,
+    mode: str = "iterations",
+    fmt: str = "gif",
+    fps: float | None = None,
+    seconds: float | None = None,
+    size: int = DEFAULT_SIZE,
+) -> Plan:
+    """The frames of the animation asked for, or the reason it is refused: an unknown mode
+    or format, a rate or a length out of range, more frames or pixels than the budget."""
+    if mode not in MODES:
+        raise LsysError(f"unknown mode {mode!r} (modes: {', '.join(MODES)})")
+    if fmt not in FORMATS:
+        raise LsysError(f"unknown format {fmt!r} (formats: {', '.join(FORMATS)})")
+    rate = DEFAULT_FPS[mode] if fps is None else fps
+    if not (math.isfinite(rate) and 0 < rate <= MAX_FPS):
+        raise LsysError(f"--fps {rate:g}: frames a second are more than 0, at most {MAX_FPS:g}")
+    if seconds is not None and mode != "drawing":
+        raise LsysError(
+            "--seconds is how long --mode drawing takes to draw; the iterations mode shows "
+            "one iteration a frame (set --fps)"
+        )
+    length = DEFAULT_SECONDS if seconds is None else seconds
+    if not (math.isfinite(length) and 0 < length <= MAX_SECONDS):
+        raise LsysError(
+            f"--seconds {length:g}: an animation takes more than 0, at most {MAX_SECONDS:g} seconds"
+        )
+    frames = n + 1 if mode == "iterations" else max(1, round(rate * length))
+    if frames > MAX_FRAMES:
+        what = (
+            f"n = {n} is {frames:,} iterations"
+            if mode == "iterations"
+            else (f"{rate:g} frames a second for {length:g} s is {frames:,} frames")
+        )
+        raise LsysError(f"{what}, over the budget of {MAX_FRAMES:,} frames")
+    pixels = frames * size * _panel_height(size)
+    if pixels > MAX_PIXELS:
+        raise LsysError(
+            f"{frames:,} frames of {size} pixels is {pixels:,} pixels, over the budget of "
+            f"{MAX_PIXELS:,}; lower --size{'' if mode == 'iterations' else ', --fps or --seconds'}"
+        )
+    frame_seconds = 1 / rate if mode == "iterations" else length / frames
+    return Plan(mode, fmt, n, size, frames, frame_seconds)
+
+
+def animate(
+    spec: Spec,
+    n: int,
+    mode: str = "iterations",
+    fmt: str = "gif",
+    fps: float | None = None,
+    seconds: float | None = None,
+    size: int = DEFAULT_SIZE,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+) -> Animation:
+    """``spec`` growing to iteration ``n`` (``iterations``) or iteration ``n`` being drawn
+    (``drawing``), as a GIF, an APNG or an animated SVG; refused before any work where
+    :func:`plan` or the drawing's budget refuses it."""
+    chosen = plan(spec, n, mode, fmt, fps, seconds, size)
+    style = _style(spec.style, size)
+    if mode == "iterations":
+        drawings = [g for _, g in compose.drawings(spec, n, max_memory=max_memory)]
+        return _growth(spec, drawings, style, chosen)
+    whole = compose.drawing(spec, n, max_memory=max_memory)[1]
+    return _drawn(whole, style, chosen)
+
+
+def growth_gif(spec: Spec, drawings: Sequence[Geometry], size: int) -> bytes:
+    """The ``iterations`` GIF of drawings already made (iterations 0, 1, ...): the gallery's."""
+    chosen = plan(spec, len(drawings) - 1, "iterations", "gif", size=size)
+    return _growth(spec, drawings, _style(spec.style, size), chosen).data
+
+
+def _style(style: Style, size: int) -> Style:
+    """``style`` at ``size`` pixels, lines and leaves scaled with it."""
+    factor = size / style.size
+    return replace(
+        style,
+        size=size,
+        stroke_width=max(0.6, style.stroke_width * factor),
+        leaf_size=max(1.0, style.leaf_size * factor),
+    )
+
+
+def _panel_height(size: int) -> int:
+    return size + max(12, size // 10)  # the caption under the drawing, as in the strip
+
+
+def _growth(spec: Spec, drawings: Sequence[Geometry], style: Style, chosen: Plan) -> Animation:
+    labels = [_label(n, g) for n, g in enumerate(drawings)]
+    bounds = _union(drawings) if spec.scale.value != 1 else None
+    times = [i * chosen.frame_seconds for i in range(len(drawings))]
+    period = len(drawings) * chosen.frame_seconds + HOLD_SECONDS
+    if chosen.fmt == "svg":
+        svg = render.svg_growth(drawings, style, labels, times, period, bounds)
+        return Animation(svg.encode("utf-8"), len(drawings), period, ".svg")
+    frames = [
+        render.panel_pixels(g, style, label, bounds)
+        for g, label in zip(drawings, labels, strict=True)
+    ]
+    durations = [chosen.frame_seconds] * len(frames)
+    durations[-1] += HOLD_SECONDS
+    return _raster(frames, durations, chosen.fmt)
+
+
+def _label(n: int, geometry: Geometry) -> str:
+    count = geometry.segment_count
+    plural = "" if count == 1 else "s"
+    return f"n = {n} · {count:,} segment{plural} · L = {geometry.length():.4g}"
+
+
+def _union(drawings: Sequence[Geometry]) -> Bounds | None:
+    boxes = [b for b in (g.bounds() for g in drawings) if b is not None]
+    if not boxes:
+        return None
+    return Bounds(
+        min(b.xmin for b in boxes),
+        min(b.ymin for b in boxes),
+        max(b.xmax for b in boxes),
+        max(b.ymax for b in boxes),
+    )
+
+
+def _drawn(whole: Geometry, style: Style, chosen: Plan) -> Animation:
+    parts = _parts(whole, chosen.frames)
+    times = [i * chosen.frame_seconds for i in range(len(parts))]
+    period = len(parts) * chosen.frame_seconds + HOLD_SECONDS
+    if chosen.fmt == "svg":
+        svg = render.svg_drawn(whole, parts, style, times, period)
+        return Animation(svg.encode("utf-8"), len(parts), period, ".svg")
+    frames = list(render.painted(whole, parts, style))
+    durations = [chosen.frame_seconds] * len(frames)
+    durations[-1] += HOLD_SECONDS
+    return _raster(frames, durations, chosen.fmt)
+
+
+def _parts(whole: Geometry, frames: int) -> list[Geometry]:
+    """``whole`` cut into at most ``frames`` pieces of about as many segments each, in the
+    turtle's order; a leaf or a polygon goes with the segment that reaches its point (or
+    with the first piece where no segment does)."""
+    count = whole.segment_count
+    pieces = max(1, min(frames, count))
+    cuts = [count * i // pieces for i in range(pieces + 1)]
+    leaf_at = _arrival(whole, whole.leaves)
+    polygon_at = _arrival(whole, np.array([p.points[-1] for p in whole.polygons]).reshape(-1, 2))
+    parts = []
+    for low, high in itertools.pairwise(cuts):
+        if count:
+            leaves = whole.leaves[(leaf_at >= low) & (leaf_at < high)]
+            chosen = [
+                p for p, at in zip(whole.polygons, polygon_at, strict=True) if low <= at < high
+            ]
+        else:  # nothing but leaves or polygons: all at once
+            leaves, chosen = whole.leaves, list(whole.polygons)
+        parts.append(
+            Geometry(
+                whole.vertices,
+                whole.draws[low:high],
+                leaves,
+                widths=None if whole.widths is None else whole.widths[low:high],
+                colors=None if whole.colors is None else whole.colors[low:high],
+                polygons=tuple(chosen),
+            )
+        )
+    return parts
+
+
+def _arrival(whole: Geometry, points: np.ndarray) -> np.ndarray:
+    """For each point, the index of the first segment whose end is that point (the segment
+    count where none is): when the turtle's drawing reaches it."""
+    count = whole.segment_count
+    if not len(points):
+        return np.zeros(0, dtype=np.int64)
+    if not count:
+        return np.zeros(len(points), dtype=np.int64)
+    ends = whole.ends
+    keys = np.concatenate([ends, points])
+    _, inverse = np.unique(keys, axis=0, return_inverse=True)
+    inverse = inverse.ravel()
+    first = np.full(inverse.max() + 1, count, dtype=np.int64)
+    np.minimum.at(first, inverse[:count], np.arange(count))
+    at = first[inverse[count:]]
+    return np.where(at < count, at, count - 1)  # an unreached point: with the last piece
+
+
+def _raster(frames: list[np.ndarray], durations: list[float], fmt: str) -> Animation:
+    """GIF or APNG bytes of RGB frames, on one palette (:class:`_Palette`)."""
+    from PIL import Image
+
+    palette = _Palette(np.concatenate([frames[0], frames[-1]], axis=0))
+    images = []
+    for frame in frames:
+        image = Image.fromarray(palette.indices(frame), "P")
+        image.putpalette(palette.colours.ravel().tolist())
+        images.append(image)
+    # A GIF counts hundredths of a second: each frame ends at its time rounded to one, so
+    # the whole lasts what was asked (no frame shorter than the 20 ms browsers keep to).
+    ends = [round(t * 100) * 10 for t in itertools.accumulate(durations)]
+    milliseconds = [max(20, b - a) for a, b in itertools.pairwise([0, *ends])]
+    out = io.BytesIO()
+    options: dict[str, Any] = {"save_all": True, "append_images": images[1:], "loop": 0}
+    if fmt == "gif":
+        images[0].save(out, format="GIF", duration=milliseconds, optimize=False, **options)
+    else:
+        images[0].save(out, format="PNG", duration=milliseconds, default_image=False, **options)
+    seconds = sum(milliseconds) / 1000
+    return Animation(out.getvalue(), len(frames), seconds, SUFFIXES[fmt])
+
+
+class _Palette:
+    """The 256 colours most used in a sample of the frames (ties by value), each exact, so
+    the background and the strokes stay their colours; any other colour (the shades of
+    edges) takes the nearest. Pillow's own mapping to a palette rounds each colour to five
+    bits first, which turns a white background off-white."""
+
+    def __init__(self, sample: np.ndarray) -> None:
+        colours, counts = np.unique(_packed(sample), return_counts=True)
+        chosen = colours[np.lexsort((colours, -counts))[:256]]
+        chosen = np.concatenate([chosen, np.repeat(chosen[-1:], 256 - len(chosen))])
+        self.colours = np.stack([chosen >> 16, (chosen >> 8) & 255, chosen & 255], axis=1)
+        self.colours = self.colours.astype(np.uint8)
+        self._found = np.full(1 << 24, -1, dtype=np.int16)  # each colour's index, once known
+
+    def indices(self, frame: np.ndarray) -> np.ndarray:
+        """The frame as palette indices, ``(height, width)`` bytes."""
+        packed = _packed(frame)
+        known = self._found[packed]
+        if (known < 0).any():
+            new = np.unique(packed[known < 0])
+            channels = np.stack([new >> 16, (new >> 8) & 255, new & 255], axis=1)
+            palette = self.colours.astype(np.int32)
+            for low in range(0, len(new), 4096):  # nearest by squared distance, in blocks
+                block = channels[low : low + 4096].astype(np.int32)
+                distances = ((block[:, None, :] - palette[None]) ** 2).sum(axis=2)
+                self._found[new[low : low + 4096]] = distances.argmin(axis=1)
+            known = self._found[packed]
+        indices: np.ndarray = known.astype(np.uint8)
+        return indices
+
+
+def _packed(pixels: np.ndarray) -> np.ndarray:
+    """RGB pixels as one 24-bit integer each."""
+    return pixels.astype(np.uint32) @ np.array([1 << 16, 1 << 8, 1], dtype=np.uint32)

@@ -19,6 +19,7 @@ The cost is known before any work: the frames and their pixels are refused over
 
 from __future__ import annotations
 
+import base64
 import io
 import itertools
 import math
@@ -80,6 +81,14 @@ class Animation:
     frames: int
     seconds: float
     suffix: str
+
+    def _repr_html_(self) -> str:
+        """What a notebook shows: the animation, playing."""
+        if self.suffix == ".svg":
+            return self.data.decode("utf-8").split("?>", 1)[-1]  # inline, without its prolog
+        kind = "gif" if self.suffix == ".gif" else "png"
+        encoded = base64.b64encode(self.data).decode("ascii")
+        return f'<img src="data:image/{kind};base64,{encoded}" alt="an animation">'
 
 
 @dataclass(frozen=True)

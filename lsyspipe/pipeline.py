@@ -23,6 +23,7 @@ from .spec import find_spec_files, load_spec, schema
 
 if TYPE_CHECKING:  # the types of the stages' results
     from . import fractint, gallery, measure, regress, rewrite, verify
+    from .animate import Animation
     from .geometry import Geometry
 
 __all__ = [
@@ -31,10 +32,14 @@ __all__ = [
     "FORMATS",
     "Drawing",
     "Rendered",
+    "Strip",
     "Validation",
+    "animate",
+    "animation",
     "build_gallery",
     "check_gallery",
     "counts",
+    "displays",
     "draw",
     "expand",
     "export",
@@ -44,6 +49,7 @@ __all__ = [
     "measure_spec",
     "render",
     "show",
+    "strip",
     "validate",
     "verify_paths",
 ]
@@ -191,6 +197,52 @@ def show(spec: Spec | str | Path, n: int | None = None) -> Drawing:
 
 
 @dataclass(frozen=True)
+class Strip:
+    """The construction step by step: iterations 0..n side by side, each captioned, as the
+    gallery's strip draws them; a notebook displays it."""
+
+    svg: str
+
+    def _repr_svg_(self) -> str:
+        return self.svg
+
+
+def strip(spec: Spec | str | Path, n: int | None = None, panel: int = 200) -> Strip:
+    """Iterations 0..``n`` (default the spec's iterations, at most 5) of ``spec`` (or the spec
+    file at that path) side by side, each in a square of ``panel`` pixels."""
+    from . import compose
+    from .render import svg_strip
+
+    if not isinstance(spec, Spec):
+        spec = load(spec)
+    last = min(spec.iterations, 5) if n is None else n
+    drawings = [g for _, g in compose.drawings(spec, last)]
+    style = replace(spec.style, size=_checked_size(panel))
+    return Strip(svg_strip(drawings, style, [f"n = {k}" for k in range(last + 1)]))
+
+
+def displays(shell: object) -> None:
+    """Teach an IPython shell (a Jupyter kernel) to display a :class:`~lsyspipe.model.Spec`
+    as its drawing at its iterations and a :class:`~lsyspipe.geometry.Geometry` in the
+    default style, as SVG (PNG past :data:`MAX_SVG_SEGMENTS` segments). ``import lsyspipe``
+    in a notebook does this; the data model itself knows nothing of drawing."""
+    from .geometry import Geometry
+    from .model import Style
+
+    def spec_drawing(spec: Spec) -> Drawing:
+        return show(spec)
+
+    def geometry_drawing(geometry: Geometry) -> Drawing:
+        bare = Spec(name="geometry", axiom="", style=Style())
+        return Drawing(bare, 0, geometry)
+
+    formatters = shell.display_formatter.formatters  # type: ignore[attr-defined]
+    for kind, drawing in ((Spec, spec_drawing), (Geometry, geometry_drawing)):
+        formatters["image/svg+xml"].for_type(kind, lambda x, d=drawing: d(x)._repr_svg_())
+        formatters["image/png"].for_type(kind, lambda x, d=drawing: d(x)._repr_png_())
+
+
+@dataclass(frozen=True)
 class Rendered(Drawing):
     """What :func:`render` drew and wrote; it displays in a notebook as its drawing does."""
 
@@ -329,6 +381,28 @@ def check_gallery(
 
 
 #: What ``export`` can write a spec as.
+def animation(
+    spec: Spec,
+    n: int | None = None,
+    mode: str = "iterations",
+    fmt: str = "gif",
+    fps: float | None = None,
+    seconds: float | None = None,
+    size: int | None = None,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+) -> Animation:
+    """``spec`` growing to iteration ``n`` (default its ``iterations``), or iteration ``n``
+    being drawn (``mode="drawing"``), as a GIF, an APNG or an animated SVG (see
+    :mod:`lsyspipe.animate`); a notebook plays it."""
+    from . import animate as animation_stage
+
+    if n is None:
+        budget.check_iterations(spec, max_memory=max_memory)
+    depth = spec.iterations if n is None else n
+    frame_size = animation_stage.DEFAULT_SIZE if size is None else _checked_size(size)
+    return animation_stage.animate(spec, depth, mode, fmt, fps, seconds, frame_size, max_memory)
+
+
 def animate(
     spec: Spec,
     n: int | None = None,
@@ -340,16 +414,10 @@ def animate(
     size: int | None = None,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
 ) -> Path:
-    """``spec`` growing to iteration ``n`` (default its ``iterations``), or iteration ``n``
-    being drawn (``mode="drawing"``), written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png``
-    for an APNG, ``.svg``); see :mod:`lsyspipe.animate`."""
-    from . import animate as animation
-
-    if n is None:
-        budget.check_iterations(spec, max_memory=max_memory)
+    """:func:`animation` written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png`` for an
+    APNG, ``.svg``)."""
+    made = animation(spec, n, mode, fmt, fps, seconds, size, max_memory)
     depth = spec.iterations if n is None else n
-    frame_size = animation.DEFAULT_SIZE if size is None else _checked_size(size)
-    made = animation.animate(spec, depth, mode, fmt, fps, seconds, frame_size, max_memory)
     path = Path(out_dir) / spec.name / f"{spec.name}-n{depth}-{mode}{made.suffix}"
     return write_atomic(path, made.data)
 

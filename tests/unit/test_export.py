@@ -1,10 +1,14 @@
 """A spec exported as a Python turtle program draws what lsyspipe draws: the program is run
 with a stand-in ``turtle`` module on its path that records every move."""
 
+import atexit
+import importlib.util
 import json
 import os
+import shutil
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -147,3 +151,58 @@ def test_the_cli_writes_the_program_to_a_file_or_to_stdout(capsys, tmp_path):
     assert cli.main(["export", str(SPECS / "koch-curve.yaml"), "-n", "2"]) == 0
     assert capsys.readouterr().out == out.read_text()
     assert "import turtle" in out.read_text() and "lsyspipe import" not in out.read_text()
+
+
+REAL_TURTLE = """
+import runpy, sys, turtle
+turtle.done = lambda: None  # the program waits for its window to be closed; here it goes on
+runpy.run_path(sys.argv[1], run_name="__main__")
+canvas = turtle.getcanvas()
+lines = [i for i in canvas.find_all() if canvas.type(i) == "line"]
+print(sum(len(canvas.coords(i)) // 2 for i in lines))  # the points the lines pass through
+"""
+
+
+def _display() -> dict[str, str] | None:
+    """An environment with an X display for Tk: the one there is, else a virtual one
+    (Xvfb) started for the test session; None where there is neither."""
+    if os.environ.get("DISPLAY"):
+        return dict(os.environ)
+    if shutil.which("Xvfb") is None:
+        return None
+    number = 90 + os.getpid() % 1000  # one display per test process
+    server = subprocess.Popen(
+        ["Xvfb", f":{number}", "-screen", "0", "800x600x24", "-nolisten", "tcp"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+    atexit.register(server.kill)
+    for _ in range(100):  # up within a second or two
+        if os.path.exists(f"/tmp/.X11-unix/X{number}"):
+            return {**os.environ, "DISPLAY": f":{number}"}
+        time.sleep(0.05)
+    server.kill()
+    return None
+
+
+@pytest.mark.slow
+def test_the_exported_program_runs_under_the_real_turtle(tmp_path):
+    if importlib.util.find_spec("tkinter") is None:
+        pytest.skip("this Python has no tkinter, so no real turtle to run the program with")
+    environment = _display()
+    if environment is None:
+        pytest.skip("no X display and no Xvfb to make one (apt-get install xvfb)")
+    program = tmp_path / "koch.py"
+    assert cli.main(["export", str(SPECS / "koch-curve.yaml"), "-n", "3", "-o", str(program)]) == 0
+    runner = tmp_path / "runner.py"
+    runner.write_text(REAL_TURTLE)
+    done = subprocess.run(
+        [sys.executable, str(runner), str(program)],
+        env=environment,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    assert int(done.stdout.split()[-1]) >= 4**3 + 1  # Tk's canvas holds the 64 segments' line

@@ -27,3 +27,29 @@ def test_what_render_returns_displays_as_its_drawing(tmp_path):
     rendered = pipeline.render(spec, 2, tmp_path, formats=("svg",))
     assert rendered._repr_svg_() == pipeline.show(spec, 2)._repr_svg_()
     assert [p.suffix for p in rendered.paths] == [".svg"]
+
+
+def test_in_a_notebook_a_spec_and_a_geometry_display_as_their_drawings():
+    from IPython.core.interactiveshell import InteractiveShell
+
+    shell = InteractiveShell.instance()
+    pipeline.displays(shell)
+    spec = pipeline.load(SPECS / "koch-snowflake.yaml")
+    shown, _ = shell.display_formatter.format(spec)
+    assert "Koch snowflake, n = 4" in shown["image/svg+xml"]
+    assert shown["image/png"].startswith(b"\x89PNG")
+    shown, _ = shell.display_formatter.format(pipeline.draw(spec, 1))
+    assert shown["image/svg+xml"].count("<path") == 1  # the 12 segments: one closed run
+    big, _ = shell.display_formatter.format(pipeline.draw(spec, 8))  # 196,608 segments
+    assert "image/svg+xml" not in big and big["image/png"].startswith(b"\x89PNG")
+
+
+def test_the_strip_and_an_animation_display_in_a_notebook():
+    strip = pipeline.strip(SPECS / "koch-snowflake.yaml", n=3)
+    svg = strip._repr_svg_()
+    assert [f"n = {n}" in svg for n in range(5)] == [True] * 4 + [False]
+    spec = pipeline.load(SPECS / "koch-snowflake.yaml")
+    gif = pipeline.animation(spec, 2)._repr_html_()
+    assert gif.startswith('<img src="data:image/gif;base64,R0lGOD')  # "GIF8" in base64
+    svg = pipeline.animation(spec, 2, mode="drawing", fmt="svg")._repr_html_()
+    assert svg.lstrip().startswith("<svg") and "<animate" in svg

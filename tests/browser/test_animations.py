@@ -23,13 +23,13 @@ def screenshots(browser, path, wait):  # noqa: F811
 
 @pytest.mark.parametrize(
     ("spec", "options", "wait"),
-    [
-        ("koch-snowflake", {"mode": "iterations", "fmt": "gif"}, 1.5),
-        ("koch-snowflake", {"mode": "iterations", "fmt": "apng"}, 1.5),
-        ("heighway-dragon", {"n": 10, "mode": "drawing", "fmt": "svg", "seconds": 4}, 1.0),
-        ("heighway-dragon", {"n": 10, "mode": "drawing", "fmt": "gif", "seconds": 4}, 1.0),
+    [  # lsyspipe animate specs/koch-snowflake.yaml, and --mode drawing of the dragon
+        ("koch-snowflake", {}, 1.5),
+        ("koch-snowflake", {"fmt": "apng"}, 1.5),
+        ("heighway-dragon", {"mode": "drawing"}, 1.0),
+        ("heighway-dragon", {"mode": "drawing", "fmt": "svg"}, 1.0),
     ],
-    ids=["iterations-gif", "iterations-apng", "drawing-svg", "drawing-gif"],
+    ids=["iterations-gif", "iterations-apng", "drawing-gif", "drawing-svg"],
 )
 def test_an_animation_plays_in_chromium(browser, tmp_path, spec, options, wait):  # noqa: F811
     path = pipeline.animate(pipeline.load(SPECS / f"{spec}.yaml"), out_dir=tmp_path, **options)

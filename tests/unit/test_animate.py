@@ -117,6 +117,12 @@ def test_a_six_second_drawing_of_the_dragon_at_12_is_under_2_mb():
     frames, durations = frames_of(made.data)
     assert len(made.data) < 2_000_000
     assert len(frames) == 90 and sum(durations) == 6000 + 1000 * animate.HOLD_SECONDS
+    with Image.open(io.BytesIO(made.data)) as image:  # each frame stores what changed
+        whole = image.size[0] * image.size[1]
+        for k in range(1, image.n_frames):
+            image.seek(k)
+            left, top, right, bottom = image.tile[0][1]
+            assert (right - left) * (bottom - top) < whole / 4
 
 
 def test_the_animated_svg_shows_each_part_from_its_time_and_repeats():

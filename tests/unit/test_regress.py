@@ -81,3 +81,23 @@ def test_image_comparison_tolerates_small_differences_only():
 def test_checking_without_a_baseline_says_what_to_do(tmp_path):
     with pytest.raises(LsysError, match="run 'lsyspipe gallery' first"):
         regress.check([SPECS], tmp_path / "nothing")
+
+
+def test_the_check_makes_no_plot_and_no_animation_which_it_never_compares(baseline, monkeypatch):
+    specs, out = baseline
+    made = []
+    build = gallery.build
+
+    def spied(*args, **kwargs):
+        result = build(*args, **kwargs)
+        staging = Path(args[1])
+        made.extend(p.name for p in staging.rglob("*") if p.is_file())
+        return result
+
+    monkeypatch.setattr(gallery, "build", spied)
+    report = regress.check([specs], out, jobs=2, full=True)
+    assert report.ok and report.compared == 3
+    names = ("koch-snowflake", "heighway-dragon", "fractal-plant")
+    assert {f"{n}.png" for n in names} | {f"{n}-strip.png" for n in names} <= set(made)
+    assert not [m for m in made if m.endswith(("-plot.png", "-growth.gif"))]
+    assert all((out / n / f"{n}-growth.gif").is_file() for n in names)  # the baseline's

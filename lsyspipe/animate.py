@@ -24,7 +24,7 @@ import io
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -163,7 +163,7 @@ def animate(
     (``drawing``), as a GIF, an APNG or an animated SVG; refused before any work where
     :func:`plan` or the drawing's budget refuses it."""
     chosen = plan(spec, n, mode, fmt, fps, seconds, size)
-    style = _style(spec.style, size)
+    style = spec.style.at(size)
     if mode == "iterations":
         drawings = [g for _, g in compose.drawings(spec, n, max_memory=max_memory)]
         return _growth(spec, drawings, style, chosen)
@@ -174,18 +174,7 @@ def animate(
 def growth_gif(spec: Spec, drawings: Sequence[Geometry], size: int) -> bytes:
     """The ``iterations`` GIF of drawings already made (iterations 0, 1, ...): the gallery's."""
     chosen = plan(spec, len(drawings) - 1, "iterations", "gif", size=size)
-    return _growth(spec, drawings, _style(spec.style, size), chosen).data
-
-
-def _style(style: Style, size: int) -> Style:
-    """``style`` at ``size`` pixels, lines and leaves scaled with it."""
-    factor = size / style.size
-    return replace(
-        style,
-        size=size,
-        stroke_width=max(0.6, style.stroke_width * factor),
-        leaf_size=max(1.0, style.leaf_size * factor),
-    )
+    return _growth(spec, drawings, spec.style.at(size), chosen).data
 
 
 def _panel_height(size: int) -> int:

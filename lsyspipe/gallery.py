@@ -30,7 +30,7 @@ from typing import TYPE_CHECKING, Any
 from . import __version__, budget, digests, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, read_input, write_atomic
-from .model import Spec, Style
+from .model import Spec
 from .spec import MAX_FILE_BYTES, find_spec_files, load_spec
 
 if TYPE_CHECKING:
@@ -404,7 +404,7 @@ def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True)
     drawings = [geometry for _, geometry in drawn]
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
     drawing = drawings[depth]
-    style = _gallery_style(spec)
+    style = spec.style.at(IMAGE_SIZE)
     note = spec.empty_note
     title = f"{spec.display_title}, n = {depth}"
     write_atomic(folder / f"{spec.name}.svg", svg_document(drawing, style, title, note))
@@ -423,18 +423,6 @@ def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True)
         )
     write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     return metrics
-
-
-def _gallery_style(spec: Spec) -> Style:
-    """The spec's style at the gallery's size, lines and leaves scaled with it."""
-    style = spec.style
-    factor = IMAGE_SIZE / style.size
-    return replace(
-        style,
-        size=IMAGE_SIZE,
-        stroke_width=max(0.6, style.stroke_width * factor),
-        leaf_size=max(1.0, style.leaf_size * factor),
-    )
 
 
 def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str, Any]:

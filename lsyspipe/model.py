@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 import types
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from .actions import Action
@@ -57,6 +57,17 @@ class Style:
     def colors(self) -> tuple[str, ...]:
         """The colours a drawing's colour indices count through (the stroke alone by default)."""
         return self.palette or (self.stroke,)
+
+    def at(self, size: int) -> Style:
+        """This style for a picture of ``size`` pixels, its lines and leaves scaled with it
+        (never thinner than 0.6 of a pixel, nor leaves under 1)."""
+        factor = size / self.size
+        return replace(
+            self,
+            size=size,
+            stroke_width=max(0.6, self.stroke_width * factor),
+            leaf_size=max(1.0, self.leaf_size * factor),
+        )
 
 
 @dataclass(frozen=True)

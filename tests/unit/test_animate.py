@@ -43,7 +43,7 @@ def test_each_frame_of_the_iterations_is_that_iterations_picture(fmt):
     made = animate.animate(spec, 4, "iterations", fmt, size=200)
     frames, durations = frames_of(made.data)
     drawings = [g for _, g in compose.drawings(spec, 4)]
-    style = animate._style(spec.style, 200)
+    style = spec.style.at(200)
     bounds = animate._union(drawings)  # the snowflake shrinks its step: one frame for all
     assert len(frames) == made.frames == 5
     for n, (frame, geometry) in enumerate(zip(frames, drawings, strict=True)):
@@ -81,7 +81,7 @@ def test_the_drawing_is_cut_evenly_in_the_turtles_order_and_its_last_frame_is_th
     made = animate.animate(spec, 8, "drawing", "gif", fps=5, seconds=6, size=300)
     frames, durations = frames_of(made.data)
     assert len(frames) == 30 and sum(durations) == 6000 + 1000 * animate.HOLD_SECONDS
-    picture = Image.open(io.BytesIO(render.png_drawing(whole, animate._style(spec.style, 300))))
+    picture = Image.open(io.BytesIO(render.png_drawing(whole, spec.style.at(300))))
     assert rms(frames[-1], np.asarray(picture.convert("RGB"))) <= RMS_TOLERANCE
     ink = [int((f < 200).any(axis=2).sum()) for f in frames]
     assert ink == sorted(ink) and ink[0] < ink[-1] / 10  # it grows, from a start

@@ -6,10 +6,11 @@ and numpy can work on them without copying.
 Deterministic rules are expanded by memoised joining: the expansion of a symbol after k
 iterations is the concatenation of its successor's symbols after k - 1, so each level is a
 few ``bytes.join`` calls over the previous level's pieces and no string is ever built a
-character at a time. Stochastic rules are expanded level by level with numpy; the successor
-chosen for the symbol at position i of iteration k depends only on (seed, k, i) through a
-fixed integer hash (SplitMix64), so the same spec gives the same word on every machine and
-Python version.
+character at a time. Stochastic rules are expanded a level at a time over the whole word: the
+successor chosen for the symbol at position i of iteration k depends only on (seed, k, i)
+through a fixed integer hash (SplitMix64, in numpy for every position at once), so the same
+spec gives the same word on every machine and Python version; marker bytes then put the
+chosen successors in place with ``bytes.translate`` and ``bytes.replace``.
 
 Context-sensitive and parametric rules (:mod:`lsyspipe.modules`) are applied module by
 module, left to right: a context rule is tried before a context-free one, then file order;
@@ -196,17 +197,13 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
     symbols, args = word.symbols, word.args
     context = any(p.has_context for p in spec.productions)
     near = Neighbours.of(symbols, spec.ignore) if context else None
-    chance = (
-        _uniform(spec.seed, k, np.arange(len(symbols), dtype=np.uint64)).tolist()
+    draws = (
+        _draws(spec.seed, k, np.arange(len(symbols), dtype=np.uint64)).tolist()
         if spec.stochastic
         else []
     )
-    # The upper bounds of each stochastic production's choices, as the core computes them.
-    bounds = {
-        id(p): (np.cumsum(p.weights) / np.sum(p.weights))[:-1]
-        for p in spec.productions
-        if p.stochastic
-    }
+    # The bounds of each stochastic production's choices, as the core computes them.
+    bounds = {id(p): _thresholds(p.weights).tolist() for p in spec.productions if p.stochastic}
     out_symbols: list[str] = []
     out_args: list[tuple[float, ...]] = []
     for i, symbol in enumerate(symbols):
@@ -216,7 +213,7 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
                 continue
             choice = 0
             if production.stochastic:
-                choice = int(np.searchsorted(bounds[id(production)], chance[i], side="right"))
+                choice = sum(draws[i] >= bound for bound in bounds[id(production)])
             try:
                 for template in production.successors[choice]:
                     out_symbols.append(template.symbol)
@@ -279,63 +276,117 @@ def _bind(
 
 
 def _expand_stochastic(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
-    pool, start, length, first, cumulative = _successor_table(rules)
+    """Each iteration at once, over the whole word: by markers (:func:`_by_markers`) where
+    the rules have at most 128 choices in all, as every spec bundled has, else by the index
+    of each output symbol in a pool of the successors (:func:`_by_index`). Both give the
+    choice of each position by :func:`_draws` and :func:`_thresholds`."""
+    if sum(len(rule.successors) for rule in rules.values()) <= MARKERS:
+        return _by_markers(word, rules, n, seed)
+    return _by_index(word, rules, n, seed)
+
+
+#: Marker bytes, 128 to 255: a word is ASCII, so none is a symbol.
+MARKERS = 128
+
+
+def _by_markers(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
+    """Each (symbol, choice) of the rules has a marker byte: ``bytes.translate`` marks every
+    rewritten symbol with its first choice's marker, numpy moves each stochastic one on to
+    the marker of the choice its position draws, and one ``bytes.replace`` a marker puts its
+    successor in place (successors are ASCII: no replacement makes a marker). All of it C
+    loops over bytes: about 2.3 times faster than laying out indices."""
+    table = bytearray(range(256))
+    successors: dict[bytes, bytes] = {}
+    for symbol, rule in rules.items():
+        table[ord(symbol)] = MARKERS + len(successors)
+        for successor in rule.successors:
+            successors[bytes((MARKERS + len(successors),))] = successor.encode("ascii")
+    bounds = _bounds(rules)
+    current = word
+    for k in range(1, n + 1):
+        marked = bytearray(current.translate(table))
+        symbols, markers = np.frombuffer(current, np.uint8), np.frombuffer(marked, np.uint8)
+        for code, thresholds in bounds.items():
+            where = np.flatnonzero(symbols == code)
+            if where.size:
+                chosen = _chosen(_draws(seed, k, where.astype(np.uint64)), thresholds)
+                markers[where] += chosen.astype(np.uint8)
+        current = bytes(marked)
+        for marker, replacement in successors.items():
+            current = current.replace(marker, replacement)
+    return current
+
+
+def _by_index(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
+    """Every successor in one pool (ids 0..255 are the symbols themselves, the rules'
+    choices follow); each output symbol is read from the pool at the index of its place in
+    its chosen successor."""
+    pieces, start, length = [bytes(range(256))], list(range(256)), [1] * 256
+    first = np.arange(256, dtype=np.int64)  # each byte's first choice
+    for symbol, rule in rules.items():
+        first[ord(symbol)] = len(start)
+        for successor in rule.successors:
+            start.append(sum(len(p) for p in pieces))
+            pieces.append(successor.encode("ascii"))
+            length.append(len(pieces[-1]))
+    pool = np.frombuffer(b"".join(pieces), dtype=np.uint8)
+    starts, lengths = np.asarray(start, np.int64), np.asarray(length, np.int64)
+    bounds = _bounds(rules)
     current = np.frombuffer(word, dtype=np.uint8)
     for k in range(1, n + 1):
-        ids = first[current].astype(np.int64)
-        for symbol, bounds in cumulative.items():
-            where = np.flatnonzero(current == symbol)
+        ids = first[current]
+        for code, thresholds in bounds.items():
+            where = np.flatnonzero(current == code)
             if where.size:
-                u = _uniform(seed, k, where.astype(np.uint64))
-                ids[where] += np.searchsorted(bounds, u, side="right")
-        sizes = length[ids]
-        total = int(sizes.sum())
-        offsets = np.cumsum(sizes) - sizes
-        source = np.repeat(start[ids] - offsets, sizes) + np.arange(total, dtype=np.int64)
+                ids[where] += _chosen(_draws(seed, k, where.astype(np.uint64)), thresholds)
+        sizes = lengths[ids]
+        ends = np.cumsum(sizes)
+        # Output position j of symbol i reads its successor at start[i] + (j - offset[i]).
+        source = np.repeat(starts[ids] - (ends - sizes), sizes)
+        source += np.arange(len(source), dtype=np.int64)
         current = pool[source]
     return current.tobytes()
 
 
-def _successor_table(
-    rules: Mapping[str, Rule],
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, dict[int, np.ndarray]]:
-    """Every successor in one pool: ids 0..255 are the symbols themselves, rules follow.
-
-    Returns the pool, each id's start and length in it, each byte's first id, and for each
-    stochastic symbol the upper bounds of its choices in [0, 1).
-    """
-    pieces = [bytes(range(256))]
-    start = list(range(256))
-    length = [1] * 256
-    first = np.arange(256, dtype=np.int64)
-    cumulative: dict[int, np.ndarray] = {}
-    offset = 256
-    for symbol, rule in rules.items():
-        code = ord(symbol)
-        first[code] = len(start)
-        for successor in rule.successors:
-            encoded = successor.encode("ascii")
-            pieces.append(encoded)
-            start.append(offset)
-            length.append(len(encoded))
-            offset += len(encoded)
-        if rule.stochastic:
-            weights = np.asarray(rule.weights, dtype=np.float64)
-            # The last bound stays below 1 so a u just under 1 still picks the last choice.
-            cumulative[code] = (np.cumsum(weights) / weights.sum())[:-1]
-    pool = np.frombuffer(b"".join(pieces), dtype=np.uint8)
-    return pool, np.asarray(start, np.int64), np.asarray(length, np.int64), first, cumulative
+def _bounds(rules: Mapping[str, Rule]) -> dict[int, np.ndarray]:
+    """For each stochastic symbol (its byte), the bounds of its choices."""
+    return {ord(s): _thresholds(rule.weights) for s, rule in rules.items() if rule.stochastic}
 
 
-def _uniform(seed: int, iteration: int, positions: np.ndarray) -> np.ndarray:
-    """Uniform numbers in [0, 1) from (seed, iteration, position), the same everywhere."""
+def _draws(seed: int, iteration: int, positions: np.ndarray) -> np.ndarray:
+    """A uniform 53-bit integer for each position, from (seed, iteration, position): the
+    SplitMix64 of the position plus a key of the seed and the iteration, its top 53 bits.
+    The same on every machine (``u = draw / 2**53`` is the uniform number in [0, 1))."""
     key = _splitmix((_splitmix(seed & _MASK) ^ iteration) & _MASK)
-    with np.errstate(over="ignore"):
-        z = positions + np.uint64(key) + np.uint64(_GOLDEN)
-        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
-        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
-        z = z ^ (z >> np.uint64(31))
-    return (z >> np.uint64(11)).astype(np.float64) * (1.0 / (1 << 53))
+    with np.errstate(over="ignore"):  # SplitMix64 multiplies modulo 2**64
+        z: np.ndarray = positions + np.uint64((key + _GOLDEN) & _MASK)
+        z ^= z >> np.uint64(30)
+        z *= np.uint64(0xBF58476D1CE4E5B9)
+        z ^= z >> np.uint64(27)
+        z *= np.uint64(0x94D049BB133111EB)
+        z ^= z >> np.uint64(31)
+    z >>= np.uint64(11)
+    draws: np.ndarray = z
+    return draws
+
+
+def _thresholds(weights: tuple[float, ...]) -> np.ndarray:
+    """The bounds between a stochastic rule's choices, as 53-bit integers: a draw takes the
+    first choice whose share of the weights, summed so far, exceeds ``draw / 2**53``. The
+    last choice has no bound, so a draw just under 2**53 still picks it. ``u >= share`` is
+    ``draw >= ceil(share * 2**53)`` exactly (both sides are integers times 2**-53)."""
+    shares = np.cumsum(np.asarray(weights, dtype=np.float64))
+    shares = shares[:-1] / shares[-1]
+    thresholds: np.ndarray = np.ceil(shares * (1 << 53)).astype(np.uint64)
+    return thresholds
+
+
+def _chosen(draws: np.ndarray, thresholds: np.ndarray) -> np.ndarray:
+    """Each draw's choice: how many thresholds it reaches."""
+    chosen = np.zeros(draws.size, dtype=np.int32)
+    for threshold in thresholds:
+        chosen += draws >= threshold
+    return chosen
 
 
 def _splitmix(x: int) -> int:

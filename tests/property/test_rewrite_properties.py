@@ -3,10 +3,11 @@ from collections import Counter
 from hypothesis import given
 from hypothesis import strategies as st
 
+from lsyspipe import rewrite
 from lsyspipe.growth import symbol_counts, word_length
 from lsyspipe.rewrite import expand, expand_word
 
-from ..reference import expand_naive
+from ..reference import expand_naive, expand_stochastic_naive
 from ..strategies import rule_sets, specs, words
 
 
@@ -42,3 +43,14 @@ def test_stochastic_word_length_is_within_the_growth_bound(spec, n):
 @given(specs(stochastic=True), st.integers(0, 4))
 def test_same_seed_same_word(spec, n):
     assert expand(spec, n) == expand(spec, n)
+
+
+@given(specs(stochastic=True), st.integers(0, 4))
+def test_stochastic_words_follow_the_documented_choice_rule_by_markers_and_by_index(spec, n):
+    """Both ways of laying out a stochastic word give the reference's word, symbol by
+    symbol: the marker bytes (at most 128 choices in all) and the pool's indices."""
+    axiom = expand(spec, 0)
+    rules = {s: (r.successors, r.weights) for s, r in spec.rules.items()}
+    expected = expand_stochastic_naive(axiom.decode(), rules, n, spec.seed)
+    for way in (rewrite._by_markers, rewrite._by_index):
+        assert way(axiom, spec.rules, n, spec.seed).decode() == expected

@@ -2,6 +2,7 @@ from dataclasses import replace
 
 import pytest
 
+from lsyspipe import rewrite
 from lsyspipe.budget import check_budget
 from lsyspipe.errors import ExpansionLimitError, ExpressionError, SpecValidationError
 from lsyspipe.rewrite import expand, expand_chunks, expand_word, iterate
@@ -65,6 +66,18 @@ def test_stochastic_words_follow_the_documented_choice_rule():
         assert expand(spec, 5).decode() == expand_stochastic_naive(
             "F", {"F": (rule.successors, rule.weights)}, 5, seed
         )
+
+
+def test_a_spec_of_more_choices_than_marker_bytes_follows_the_same_rule():
+    choices = "".join(
+        f"    - {{successor: 'F{'+' * (i % 7)}F', weight: {1 + i % 5}}}\n" for i in range(200)
+    )
+    spec = loads(f"name: many\naxiom: F\nseed: 9\nrules:\n  F:\n{choices}")
+    rule = spec.rules["F"]
+    assert len(rule.successors) == 200 > rewrite.MARKERS  # laid out by the pool's indices
+    assert expand(spec, 3).decode() == expand_stochastic_naive(
+        "F", {"F": (rule.successors, rule.weights)}, 3, 9
+    )
 
 
 def test_stochastic_word_is_pinned_across_machines_and_versions():

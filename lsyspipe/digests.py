@@ -16,7 +16,7 @@ import functools
 import hashlib
 import json
 import platform
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from importlib import metadata, resources
 
 __all__ = ["DISTRIBUTIONS", "code_digest", "spec_digest", "toolchain"]
@@ -69,11 +69,8 @@ def _cairo_version() -> str:
     """libcairo's version, asked of the library itself: with ctypes, where it loads under
     its usual names (importing cairocffi for it would take a third of a second)."""
     import ctypes
-    import ctypes.util
 
-    for name in ("libcairo.so.2", "libcairo.2.dylib", ctypes.util.find_library("cairo")):
-        if not name:
-            continue
+    for name in _cairo_names():
         try:
             library = ctypes.CDLL(name)
         except OSError:
@@ -83,6 +80,17 @@ def _cairo_version() -> str:
     import cairocffi  # where ctypes does not find it, cairocffi's own search
 
     return str(cairocffi.cairo_version_string())
+
+
+def _cairo_names() -> Iterator[str]:
+    """libcairo's usual file names, then what ``find_library`` finds, which runs ldconfig
+    (a process) and so is asked only where those fail."""
+    yield from ("libcairo.so.2", "libcairo.2.dylib")
+    import ctypes.util
+
+    found = ctypes.util.find_library("cairo")
+    if found:
+        yield found
 
 
 def spec_digest(spec: bytes, code: str, tools: Mapping[str, str]) -> str:

@@ -513,6 +513,9 @@ def run_case(
 #: (spec, n) of the whole-process expansions, each writing its word to a file.
 PROCESS_EXPANSIONS = [("heighway-dragon", 24), ("koch-curve", 13), ("fractal-plant", 12)]
 #: The loop's targets: (stage, case, the least ratio of the baseline's time to lsyspipe's).
+#: The row of what --check never makes (each card's plot and animation) in a cold build.
+SHARE_STAGE = "plots' and animations' share of a cold build"
+
 LOOP_TARGETS = [
     ("gallery --check, nothing changed", "25 specs", 10.0),
     ("gallery --check, one spec changed", "25 specs", 5.0),
@@ -558,8 +561,9 @@ def process_seconds(
 
 def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None]) -> list[Row]:
     """The everyday loop, each row a ratio measured side by side in this run: the gallery's
-    check against a cold build, the plots' share of a cold build, validate against importing
-    its libraries, and whole-process expansion against the character loop and lindenmayer."""
+    check against a cold build, the plots' and animations' share of a cold build, validate
+    against importing its libraries, and whole-process expansion against the character loop
+    and lindenmayer."""
     lsyspipe = [sys.executable, "-m", "lsyspipe"]
     specs = out / "specs"
     shutil.copytree(SPECS, specs)
@@ -581,7 +585,7 @@ def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], Non
         row.note = f"against a cold gallery --full of the same specs ({cold:.2f} s)"
         rows.append(row)
 
-    log("loop: the plots' share of a cold build")
+    log("loop: the plots' and animations' share of a cold build")
     from lsyspipe import gallery
 
     def build(plots: bool) -> None:
@@ -591,10 +595,10 @@ def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], Non
 
     with_plots, without = paired(lambda: build(True), few, lambda: build(False), few)
     share = max(0.0, 1 - without.seconds / with_plots.seconds)
-    row = Row("25 specs", "plots' share of a cold build", with_plots.seconds, with_plots.runs)
+    row = Row("25 specs", SHARE_STAGE, with_plots.seconds, with_plots.runs)
     row.baseline_seconds, row.baseline_runs = without.seconds, without.runs
     row.extra["share"] = share
-    row.note = f"plots are {share:.0%} of it (target at most 25%); baseline: no plots"
+    row.note = f"they are {share:.0%} of it (target at most 25%); baseline: neither"
     rows.append(row)
 
     log("loop: validate one spec")
@@ -652,12 +656,10 @@ def loop_checks(rows: list[Row]) -> list[str]:
             lines.append(
                 f"{stage} {case}: {ratio:.2f}x lindenmayer (target {least:.2f}x) {verdict}"
             )
-    share = next((r for r in rows if r.stage == "plots' share of a cold build"), None)
+    share = next((r for r in rows if r.stage == SHARE_STAGE), None)
     if share is not None:
         verdict = "ok" if share.extra["share"] <= 0.25 else "BELOW TARGET"
-        lines.append(
-            f"plots' share of a cold build: {share.extra['share']:.0%} (target 25%) {verdict}"
-        )
+        lines.append(f"{SHARE_STAGE}: {share.extra['share']:.0%} (target 25%) {verdict}")
     return lines
 
 

@@ -17,7 +17,7 @@ import os
 import signal
 import sys
 import traceback
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -262,8 +262,7 @@ def _expand(arguments: argparse.Namespace) -> int:
         n = spec.iterations if arguments.n is None else arguments.n
         print(json.dumps(pipeline.counts(spec, n, arguments.max_symbols)))
     else:
-        word = pipeline.expand(spec, arguments.n, arguments.max_symbols)
-        _write_word(word if isinstance(word, bytes) else word.text().encode("ascii"))
+        _write_word(pipeline.word_pieces(spec, arguments.n, arguments.max_symbols))
     return 0
 
 
@@ -271,14 +270,16 @@ def _expand(arguments: argparse.Namespace) -> int:
 WRITE_PIECE = 1 << 20
 
 
-def _write_word(word: bytes) -> None:
-    """The word and a newline to standard output as bytes, in pieces, never copied whole
-    (a closed pipe ends the command quietly, see :func:`main`)."""
+def _write_word(pieces: Iterable[bytes]) -> None:
+    """The word and a newline to standard output as bytes, a piece at a time (none over
+    :data:`WRITE_PIECE`), never copied whole (a closed pipe ends the command quietly, see
+    :func:`main`)."""
     sys.stdout.flush()
     out = sys.stdout.buffer
-    view = memoryview(word)
-    for start in range(0, len(view), WRITE_PIECE):
-        out.write(view[start : start + WRITE_PIECE])
+    for piece in pieces:
+        view = memoryview(piece)
+        for start in range(0, len(view), WRITE_PIECE):
+            out.write(view[start : start + WRITE_PIECE])
     out.write(b"\n")
     out.flush()
 

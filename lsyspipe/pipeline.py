@@ -8,7 +8,7 @@
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -52,6 +52,7 @@ __all__ = [
     "strip",
     "validate",
     "verify_paths",
+    "word_pieces",
 ]
 
 DEFAULT_SPECS = Path("specs")
@@ -116,6 +117,25 @@ def expand(
     if n is None:
         budget.check_iterations(spec, max_symbols, drawing=False)
     return rewrite.expand(spec, spec.iterations if n is None else n, max_symbols)
+
+
+def word_pieces(
+    spec: Spec, n: int | None = None, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
+) -> Iterator[bytes]:
+    """The word after ``n`` iterations (default the spec's ``iterations``) as consecutive
+    pieces of text, for writing: a deterministic context-free word as its derivation's
+    memoised subtrees, never joined (no copy of the whole word is made); any other word
+    whole, its modules written out."""
+    from . import rewrite
+
+    if spec.stochastic or spec.general:
+        word = expand(spec, n, max_symbols)
+        yield word if isinstance(word, bytes) else word.text().encode("ascii")
+        return
+    if n is None:
+        budget.check_iterations(spec, max_symbols, drawing=False)
+    depth = spec.iterations if n is None else n
+    yield from rewrite.expand_chunks(spec, depth, max_symbols=max_symbols, join=False)
 
 
 def counts(spec: Spec, n: int, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:

@@ -109,9 +109,12 @@ def expand_chunks(
     n: int,
     chunk: int = DEFAULT_CHUNK,
     max_symbols: int = DEFAULT_MAX_SYMBOLS,
+    join: bool = True,
 ) -> Iterator[bytes]:
     """The word of a deterministic ``spec`` after ``n`` iterations, in consecutive pieces of
-    about ``chunk`` symbols (at most twice that), never holding the whole word.
+    about ``chunk`` symbols (at most twice that), never holding the whole word; without
+    ``join``, the subtrees' words as they are found (at most ``chunk`` each, many of them
+    the same object), for a writer that copies nothing.
 
     The word is the derivation tree's leaves in order: a symbol after k iterations is its
     successor's symbols after k - 1. The walk goes down that tree until a subtree's word is
@@ -148,6 +151,9 @@ def expand_chunks(
             piece = joined.get((symbol, depth), b"")
             if not piece:
                 piece = joined[(symbol, depth)] = expand_word(bytes((symbol,)), text_rules, depth)
+        if not join:
+            yield piece
+            continue
         pending.append(piece)
         held += len(piece)
         if held >= chunk:

@@ -460,3 +460,22 @@ def test_each_command_imports_only_what_it_uses(argv, unloaded):
         [sys.executable, "-c", program, *argv], cwd=ROOT, capture_output=True, text=True, check=True
     )
     assert done.stdout.splitlines()[-1] == "[]"
+
+
+@pytest.mark.slow
+def test_expand_streams_a_word_larger_than_what_it_holds():
+    """koch-curve at n = 13 is 156,587,348 symbols; written piece by piece from the
+    derivation's memoised subtrees, the process never holds a copy of it."""
+    measure = (
+        "import resource, subprocess, sys\n"
+        "subprocess.run([sys.executable, '-m', 'lsyspipe', 'expand', sys.argv[1], '-n', '13'],"
+        " stdout=subprocess.DEVNULL, check=True)\n"
+        "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", measure, str(SPECS / "koch-curve.yaml")],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    assert int(done.stdout) * 1024 < 156_587_348 / 2  # peak resident bytes, under half of it

@@ -20,6 +20,7 @@ The cost is known before any work: the frames and their pixels are refused over
 from __future__ import annotations
 
 import base64
+import functools
 import io
 import itertools
 import math
@@ -93,12 +94,10 @@ class Animation:
 
 @dataclass(frozen=True)
 class Plan:
-    """An animation's frames, known before any drawing: how many, how long each lasts."""
+    """An animation's frames, known before any drawing: its format, how many frames, how
+    long each lasts."""
 
-    mode: str
     fmt: str
-    n: int
-    size: int
     frames: int
     frame_seconds: float
 
@@ -139,14 +138,13 @@ def plan(
             else (f"{rate:g} frames a second for {length:g} s is {frames:,} frames")
         )
         raise LsysError(f"{what}, over the budget of {MAX_FRAMES:,} frames")
-    pixels = frames * size * _panel_height(size)
+    pixels = frames * size * (size + render.caption_height(size))  # a frame at the most
     if pixels > MAX_PIXELS:
         raise LsysError(
             f"{frames:,} frames of {size} pixels is {pixels:,} pixels, over the budget of "
             f"{MAX_PIXELS:,}; lower --size{'' if mode == 'iterations' else ', --fps or --seconds'}"
         )
-    frame_seconds = 1 / rate if mode == "iterations" else length / frames
-    return Plan(mode, fmt, n, size, frames, frame_seconds)
+    return Plan(fmt, frames, 1 / rate if mode == "iterations" else length / frames)
 
 
 def animate(
@@ -177,10 +175,6 @@ def growth_gif(spec: Spec, drawings: Sequence[Geometry], size: int) -> bytes:
     return _growth(spec, drawings, spec.style.at(size), chosen).data
 
 
-def _panel_height(size: int) -> int:
-    return size + max(12, size // 10)  # the caption under the drawing, as in the strip
-
-
 def _growth(spec: Spec, drawings: Sequence[Geometry], style: Style, chosen: Plan) -> Animation:
     labels = [_label(n, g) for n, g in enumerate(drawings)]
     bounds = _union(drawings) if spec.scale.value != 1 else None
@@ -193,9 +187,7 @@ def _growth(spec: Spec, drawings: Sequence[Geometry], style: Style, chosen: Plan
         render.panel_pixels(g, style, label, bounds)
         for g, label in zip(drawings, labels, strict=True)
     ]
-    durations = [chosen.frame_seconds] * len(frames)
-    durations[-1] += HOLD_SECONDS
-    return _raster(frames, durations, chosen.fmt)
+    return _raster(frames, chosen)
 
 
 def _label(n: int, geometry: Geometry) -> str:
@@ -205,15 +197,9 @@ def _label(n: int, geometry: Geometry) -> str:
 
 
 def _union(drawings: Sequence[Geometry]) -> Bounds | None:
+    """The bounds of every drawing together (None if none draws anything)."""
     boxes = [b for b in (g.bounds() for g in drawings) if b is not None]
-    if not boxes:
-        return None
-    return Bounds(
-        min(b.xmin for b in boxes),
-        min(b.ymin for b in boxes),
-        max(b.xmax for b in boxes),
-        max(b.ymax for b in boxes),
-    )
+    return functools.reduce(Bounds.union, boxes) if boxes else None
 
 
 def _drawn(whole: Geometry, style: Style, chosen: Plan) -> Animation:
@@ -223,16 +209,13 @@ def _drawn(whole: Geometry, style: Style, chosen: Plan) -> Animation:
     if chosen.fmt == "svg":
         svg = render.svg_drawn(whole, parts, style, times, period)
         return Animation(svg.encode("utf-8"), len(parts), period, ".svg")
-    frames = list(render.painted(whole, parts, style))
-    durations = [chosen.frame_seconds] * len(frames)
-    durations[-1] += HOLD_SECONDS
-    return _raster(frames, durations, chosen.fmt)
+    return _raster(list(render.painted(whole, parts, style)), chosen)
 
 
 def _parts(whole: Geometry, frames: int) -> list[Geometry]:
     """``whole`` cut into at most ``frames`` pieces of about as many segments each, in the
     turtle's order; a leaf or a polygon goes with the segment that reaches its point (or
-    with the first piece where no segment does)."""
+    with the last piece where no segment does)."""
     count = whole.segment_count
     pieces = max(1, min(frames, count))
     cuts = [count * i // pieces for i in range(pieces + 1)]
@@ -261,8 +244,8 @@ def _parts(whole: Geometry, frames: int) -> list[Geometry]:
 
 
 def _arrival(whole: Geometry, points: np.ndarray) -> np.ndarray:
-    """For each point, the index of the first segment whose end is that point (the segment
-    count where none is): when the turtle's drawing reaches it."""
+    """For each point, the index of the first segment whose end is that point (the last
+    segment where none is): when the turtle's drawing reaches it."""
     count = whole.segment_count
     if not len(points):
         return np.zeros(0, dtype=np.int64)
@@ -278,8 +261,9 @@ def _arrival(whole: Geometry, points: np.ndarray) -> np.ndarray:
     return np.where(at < count, at, count - 1)  # an unreached point: with the last piece
 
 
-def _raster(frames: list[np.ndarray], durations: list[float], fmt: str) -> Animation:
-    """GIF or APNG bytes of RGB frames, on one palette (:class:`_Palette`)."""
+def _raster(frames: list[np.ndarray], chosen: Plan) -> Animation:
+    """GIF or APNG bytes of RGB frames, on one palette (:class:`_Palette`), the last frame
+    held :data:`HOLD_SECONDS` longer."""
     from PIL import Image
 
     palette = _Palette(np.concatenate([frames[0], frames[-1]], axis=0))
@@ -290,16 +274,18 @@ def _raster(frames: list[np.ndarray], durations: list[float], fmt: str) -> Anima
         images.append(image)
     # A GIF counts hundredths of a second: each frame ends at its time rounded to one, so
     # the whole lasts what was asked (no frame shorter than the 20 ms browsers keep to).
+    durations = [chosen.frame_seconds] * len(frames)
+    durations[-1] += HOLD_SECONDS
     ends = [round(t * 100) * 10 for t in itertools.accumulate(durations)]
     milliseconds = [max(20, b - a) for a, b in itertools.pairwise([0, *ends])]
     out = io.BytesIO()
     options: dict[str, Any] = {"save_all": True, "append_images": images[1:], "loop": 0}
-    if fmt == "gif":
+    if chosen.fmt == "gif":
         images[0].save(out, format="GIF", duration=milliseconds, optimize=False, **options)
     else:
         images[0].save(out, format="PNG", duration=milliseconds, default_image=False, **options)
     seconds = sum(milliseconds) / 1000
-    return Animation(out.getvalue(), len(frames), seconds, SUFFIXES[fmt])
+    return Animation(out.getvalue(), len(frames), seconds, SUFFIXES[chosen.fmt])
 
 
 class _Palette:

@@ -52,6 +52,15 @@ class Bounds:
         """The longer side: the scale that tolerances are taken relative to."""
         return max(self.width, self.height)
 
+    def union(self, other: Bounds) -> Bounds:
+        """The smallest box holding both."""
+        return Bounds(
+            min(self.xmin, other.xmin),
+            min(self.ymin, other.ymin),
+            max(self.xmax, other.xmax),
+            max(self.ymax, other.ymax),
+        )
+
 
 @dataclass(frozen=True, eq=False)
 class Polygon:

@@ -34,6 +34,7 @@ from .model import Style
 
 __all__ = [
     "SUBPIXELS",
+    "caption_height",
     "painted",
     "panel_pixels",
     "png_bytes",
@@ -128,7 +129,7 @@ def svg_strip(
     """The drawings side by side, each fitted to a square panel of ``style.size`` pixels
     (or all to ``bounds``) and captioned by its label: the construction step by step."""
     panel = style.size
-    width, height = panel * len(geometries), panel + _caption(panel)
+    width, height = panel * len(geometries), panel + caption_height(panel)
     parts = [_svg_open(width, height), _background(style)]
     for i, (geometry, label) in enumerate(zip(geometries, labels, strict=True)):
         parts.append(_panel(geometry, style, label, i * panel, bounds))
@@ -148,7 +149,7 @@ def svg_growth(
     ``i`` is shown from ``times[i]`` to ``times[i + 1]`` seconds (the last to the end of the
     ``period``), and the whole repeats."""
     panel = style.size
-    parts = [_svg_open(panel, panel + _caption(panel)), _background(style)]
+    parts = [_svg_open(panel, panel + caption_height(panel)), _background(style)]
     ends = [*times[1:], period]
     for geometry, label, start, end in zip(geometries, labels, times, ends, strict=True):
         parts.append(_shown(_panel(geometry, style, label, 0, bounds), start, end, period))
@@ -183,15 +184,15 @@ def _svg_open(width: int, height: int) -> str:
     )
 
 
-def _caption(panel: int) -> int:
-    """The height of a panel's caption, in pixels."""
+def caption_height(panel: int) -> int:
+    """The height of the caption under a strip's panel of ``panel`` pixels."""
     return max(12, panel // 10)
 
 
 def _caption_font(panel: int, label: str) -> int:
     """The caption's font size: a long one is set smaller to fit its panel (a letter is
     about 0.6 of its size wide)."""
-    return min(_caption(panel) * 2 // 3, int(panel / 0.6 / max(1, len(label) + 2)))
+    return min(caption_height(panel) * 2 // 3, int(panel / 0.6 / max(1, len(label) + 2)))
 
 
 def _background(style: Style) -> str:
@@ -200,7 +201,7 @@ def _background(style: Style) -> str:
 
 def _panel(geometry: Geometry, style: Style, label: str, left: int, bounds: Bounds | None) -> str:
     """One square panel of a strip, ``left`` pixels from the left: the drawing, its caption."""
-    panel, caption = style.size, _caption(style.size)
+    panel, caption = style.size, caption_height(style.size)
     font = _caption_font(panel, label)
     frame = _frame(geometry, style, bounds)
     x = left + (panel - frame.width) // 2
@@ -388,14 +389,14 @@ def panel_pixels(
 
     panel = style.size
     frame = _frame(geometry, style, bounds)
-    surface, context = _canvas(cairo, panel, panel + _caption(panel), style)
+    surface, context = _canvas(cairo, panel, panel + caption_height(panel), style)
     x, y = (panel - frame.width) // 2, (panel - frame.height) // 2
     context.translate(x * SUBPIXELS, y * SUBPIXELS)  # in SVG units, as the canvas is
     _paint(cairo, context, geometry, style, frame)
     context.identity_matrix()  # the text in pixels
     if geometry.is_empty:
         _centred(context, "nothing to draw", panel / 2, panel / 2, frame.width // 20, style)
-    caption = _caption(panel)
+    caption = caption_height(panel)
     _centred(
         context, label, panel / 2, panel + caption * 3 // 4, _caption_font(panel, label), style
     )

@@ -183,7 +183,7 @@ MAX_SVG_SEGMENTS = 50_000
 @dataclass(frozen=True)
 class Drawing:
     """A spec drawn at iteration ``n``, as a notebook (Jupyter) displays it: an SVG, or a
-    PNG for a drawing of more than :data:`MAX_SVG_SEGMENTS` segments."""
+    PNG instead for a drawing of more than :data:`MAX_SVG_SEGMENTS` segments."""
 
     spec: Spec
     n: int
@@ -198,9 +198,11 @@ class Drawing:
         note = self.spec.empty_note
         return svg_document(self.geometry, self.spec.style, title=title, empty_note=note)
 
-    def _repr_png_(self) -> bytes:
+    def _repr_png_(self) -> bytes | None:
         from .render import png_drawing
 
+        if self.geometry.segment_count <= MAX_SVG_SEGMENTS:
+            return None  # shown as the SVG: one picture, not two
         note = self.spec.empty_note
         return png_drawing(self.geometry, self.spec.style, note)
 
@@ -249,17 +251,22 @@ def displays(shell: object) -> None:
     from .geometry import Geometry
     from .model import Style
 
-    def spec_drawing(spec: Spec) -> Drawing:
-        return show(spec)
+    last: list[tuple[object, Drawing]] = []  # the object shown last: drawn once, not per format
 
-    def geometry_drawing(geometry: Geometry) -> Drawing:
-        bare = Spec(name="geometry", axiom="", style=Style())
-        return Drawing(bare, 0, geometry)
+    def drawn(shown: Spec | Geometry) -> Drawing:
+        if not last or last[0][0] is not shown:
+            if isinstance(shown, Spec):
+                last[:] = [(shown, show(shown))]
+            else:
+                last[:] = [
+                    (shown, Drawing(Spec(name="geometry", axiom="", style=Style()), 0, shown))
+                ]
+        return last[0][1]
 
     formatters = shell.display_formatter.formatters  # type: ignore[attr-defined]
-    for kind, drawing in ((Spec, spec_drawing), (Geometry, geometry_drawing)):
-        formatters["image/svg+xml"].for_type(kind, lambda x, d=drawing: d(x)._repr_svg_())
-        formatters["image/png"].for_type(kind, lambda x, d=drawing: d(x)._repr_png_())
+    for kind in (Spec, Geometry):
+        formatters["image/svg+xml"].for_type(kind, lambda x: drawn(x)._repr_svg_())
+        formatters["image/png"].for_type(kind, lambda x: drawn(x)._repr_png_())
 
 
 @dataclass(frozen=True)

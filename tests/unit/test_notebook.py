@@ -7,12 +7,12 @@ from lsyspipe import pipeline
 from ..conftest import SPECS
 
 
-def test_show_gives_a_drawing_a_notebook_displays_as_svg_and_png():
+def test_show_gives_a_drawing_a_notebook_displays_as_one_svg():
     drawing = lsyspipe.show(SPECS / "koch-snowflake.yaml")
     assert drawing.n == 4 and drawing.geometry.segment_count == 768
     svg = drawing._repr_svg_()
     assert svg.startswith("<?xml") and "Koch snowflake, n = 4" in svg
-    assert drawing._repr_png_().startswith(b"\x89PNG")
+    assert drawing._repr_png_() is None  # one picture in the notebook, not two
 
 
 def test_a_drawing_too_large_for_an_svg_is_shown_as_a_png():
@@ -29,15 +29,17 @@ def test_what_render_returns_displays_as_its_drawing(tmp_path):
     assert [p.suffix for p in rendered.paths] == [".svg"]
 
 
-def test_in_a_notebook_a_spec_and_a_geometry_display_as_their_drawings():
+def test_in_a_notebook_a_spec_and_a_geometry_display_as_their_drawings(monkeypatch):
     from IPython.core.interactiveshell import InteractiveShell
 
     shell = InteractiveShell.instance()
     pipeline.displays(shell)
     spec = pipeline.load(SPECS / "koch-snowflake.yaml")
+    drawn, show = [], pipeline.show
+    monkeypatch.setattr(pipeline, "show", lambda *a: drawn.append(a) or show(*a))
     shown, _ = shell.display_formatter.format(spec)
-    assert "Koch snowflake, n = 4" in shown["image/svg+xml"]
-    assert shown["image/png"].startswith(b"\x89PNG")
+    assert len(drawn) == 1  # drawn once for all the formats asked
+    assert "Koch snowflake, n = 4" in shown["image/svg+xml"] and "image/png" not in shown
     shown, _ = shell.display_formatter.format(pipeline.draw(spec, 1))
     assert shown["image/svg+xml"].count("<path") == 1  # the 12 segments: one closed run
     big, _ = shell.display_formatter.format(pipeline.draw(spec, 8))  # 196,608 segments

@@ -24,9 +24,8 @@ from dataclasses import dataclass, field, replace
 from functools import cache
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-import jsonschema
 import yaml
 
 from .actions import DEFAULT_ACTIONS, Action
@@ -44,6 +43,9 @@ from .modules import (
     parse_successor,
 )
 from .numbers import Number, parse_expression, parse_number
+
+if TYPE_CHECKING:
+    import jsonschema
 
 __all__ = [
     "MAX_FILE_BYTES",
@@ -78,6 +80,10 @@ def schema() -> dict[str, Any]:
 
 @cache
 def _validator() -> jsonschema.Draft202012Validator:
+    """The schema's validator, made when a spec is first checked: a command that loads no
+    spec (``gallery --check`` deciding what changed) never imports jsonschema."""
+    import jsonschema
+
     return jsonschema.Draft202012Validator(schema())
 
 

@@ -300,25 +300,28 @@ class _Palette:
         chosen = np.concatenate([chosen, np.repeat(chosen[-1:], 256 - len(chosen))])
         self.colours = np.stack([chosen >> 16, (chosen >> 8) & 255, chosen & 255], axis=1)
         self.colours = self.colours.astype(np.uint8)
-        self._found = np.full(1 << 24, -1, dtype=np.int16)  # each colour's index, once known
+        # Each colour's index plus one, once known; zeros cost nothing until touched.
+        self._found = np.zeros(1 << 24, dtype=np.int16)
 
     def indices(self, frame: np.ndarray) -> np.ndarray:
         """The frame as palette indices, ``(height, width)`` bytes."""
         packed = _packed(frame)
         known = self._found[packed]
-        if (known < 0).any():
-            new = np.unique(packed[known < 0])
+        if not known.all():
+            new = np.unique(packed[known == 0])
             channels = np.stack([new >> 16, (new >> 8) & 255, new & 255], axis=1)
             palette = self.colours.astype(np.int32)
             for low in range(0, len(new), 4096):  # nearest by squared distance, in blocks
                 block = channels[low : low + 4096].astype(np.int32)
                 distances = ((block[:, None, :] - palette[None]) ** 2).sum(axis=2)
-                self._found[new[low : low + 4096]] = distances.argmin(axis=1)
+                self._found[new[low : low + 4096]] = distances.argmin(axis=1) + 1
             known = self._found[packed]
-        indices: np.ndarray = known.astype(np.uint8)
+        indices: np.ndarray = (known - 1).astype(np.uint8)
         return indices
 
 
 def _packed(pixels: np.ndarray) -> np.ndarray:
     """RGB pixels as one 24-bit integer each."""
-    return pixels.astype(np.uint32) @ np.array([1 << 16, 1 << 8, 1], dtype=np.uint32)
+    wide = pixels.astype(np.uint32)
+    packed: np.ndarray = (wide[..., 0] << 16) | (wide[..., 1] << 8) | wide[..., 2]
+    return packed

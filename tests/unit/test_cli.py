@@ -446,19 +446,25 @@ def test_expand_writes_the_word_as_bytes_with_a_newline(tmp_path):
         (["validate", "specs/koch-curve.yaml"], ["numpy", "matplotlib", "cairocffi", "PIL"]),
         (["expand", "specs/koch-curve.yaml", "-n", "2"], ["matplotlib", "cairocffi", "PIL"]),
         (["render", "--help"], ["numpy", "yaml", "jsonschema", "matplotlib", "cairocffi"]),
-        (["gallery", "--check"], ["numpy", "jinja2", "cairocffi", "PIL"]),  # nothing changed
+        # Nothing changed: a gallery made here, with this machine's toolchain (the committed
+        # one records the versions it was made with, which a fresh install may not have).
+        (["gallery", "specs", "-o", "outputs", "--check"], ["numpy", "jinja2", "cairocffi", "PIL"]),
     ],
     ids=["validate", "expand", "help", "check"],
 )
-def test_each_command_imports_only_what_it_uses(argv, unloaded):
+def test_each_command_imports_only_what_it_uses(argv, unloaded, built_gallery):
+    cwd = ROOT
+    if "--check" in argv:
+        cwd = built_gallery(("koch-curve", "algae"))[0].parent
     program = (
         "import sys\nfrom lsyspipe import cli\ntry:\n    cli.main(sys.argv[1:])\n"
         "except SystemExit:\n    pass\n"
         f"print(sorted(m for m in {unloaded!r} if m in sys.modules))"
     )
     done = subprocess.run(
-        [sys.executable, "-c", program, *argv], cwd=ROOT, capture_output=True, text=True, check=True
+        [sys.executable, "-c", program, *argv], cwd=cwd, capture_output=True, text=True, check=True
     )
+    assert "unchanged" in done.stdout or "--check" not in argv  # it did compare nothing afresh
     assert done.stdout.splitlines()[-1] == "[]"
 
 

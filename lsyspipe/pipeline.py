@@ -84,6 +84,21 @@ def load(path: str | Path) -> Spec:
     return load_spec(path)
 
 
+def _depth(
+    spec: Spec,
+    n: int | None,
+    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    drawing: bool = True,
+) -> int:
+    """``n``, or the spec's ``iterations`` where it is None, refused (located in the spec)
+    where those are over the budget for drawing them (expanding them, without ``drawing``)."""
+    if n is not None:
+        return n
+    budget.check_iterations(spec, max_symbols, max_memory, drawing=drawing)
+    return spec.iterations
+
+
 def validate(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
     max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
@@ -114,9 +129,7 @@ def expand(
     ``max_symbols``."""
     from . import rewrite
 
-    if n is None:
-        budget.check_iterations(spec, max_symbols, drawing=False)
-    return rewrite.expand(spec, spec.iterations if n is None else n, max_symbols)
+    return rewrite.expand(spec, _depth(spec, n, max_symbols, drawing=False), max_symbols)
 
 
 def word_pieces(
@@ -128,13 +141,11 @@ def word_pieces(
     whole, its modules written out."""
     from . import rewrite
 
+    depth = _depth(spec, n, max_symbols, drawing=False)
     if spec.stochastic or spec.general:
-        word = expand(spec, n, max_symbols)
+        word = rewrite.expand(spec, depth, max_symbols)
         yield word if isinstance(word, bytes) else word.text().encode("ascii")
         return
-    if n is None:
-        budget.check_iterations(spec, max_symbols, drawing=False)
-    depth = spec.iterations if n is None else n
     yield from rewrite.expand_chunks(spec, depth, max_symbols=max_symbols, join=False)
 
 
@@ -212,9 +223,7 @@ def show(spec: Spec | str | Path, n: int | None = None) -> Drawing:
     display in a notebook: ``lsyspipe.show("specs/koch-snowflake.yaml")``."""
     if not isinstance(spec, Spec):
         spec = load(spec)
-    if n is None:
-        budget.check_iterations(spec)
-    depth = spec.iterations if n is None else n
+    depth = _depth(spec, n)
     return Drawing(spec, depth, draw(spec, depth))
 
 
@@ -302,9 +311,7 @@ def render(
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
     if size is not None:
         spec = replace(spec, style=replace(spec.style, size=_checked_size(size)))
-    if n is None:
-        budget.check_iterations(spec, max_symbols, max_memory)
-    depth = spec.iterations if n is None else n
+    depth = _depth(spec, n, max_symbols, max_memory)
     geometry = draw(spec, depth, max_symbols, max_memory)
     note = spec.empty_note
     stem = Path(out_dir) / spec.name / f"{spec.name}-n{depth}"
@@ -407,7 +414,6 @@ def check_gallery(
     return regress.check(paths, baseline, jobs, progress, max_memory, full)
 
 
-#: What ``export`` can write a spec as.
 def animation(
     spec: Spec,
     n: int | None = None,
@@ -423,9 +429,7 @@ def animation(
     :mod:`lsyspipe.animate`); a notebook plays it."""
     from . import animate as animation_stage
 
-    if n is None:
-        budget.check_iterations(spec, max_memory=max_memory)
-    depth = spec.iterations if n is None else n
+    depth = _depth(spec, n, max_memory=max_memory)
     frame_size = animation_stage.DEFAULT_SIZE if size is None else _checked_size(size)
     return animation_stage.animate(spec, depth, mode, fmt, fps, seconds, frame_size, max_memory)
 
@@ -443,12 +447,13 @@ def animate(
 ) -> Path:
     """:func:`animation` written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png`` for an
     APNG, ``.svg``)."""
-    made = animation(spec, n, mode, fmt, fps, seconds, size, max_memory)
-    depth = spec.iterations if n is None else n
+    depth = _depth(spec, n, max_memory=max_memory)
+    made = animation(spec, depth, mode, fmt, fps, seconds, size, max_memory)
     path = Path(out_dir) / spec.name / f"{spec.name}-n{depth}-{mode}{made.suffix}"
     return write_atomic(path, made.data)
 
 
+#: What ``export`` can write a spec as.
 EXPORTS = ("python-turtle",)
 
 

@@ -107,12 +107,9 @@ def svg_document(geometry: Geometry, style: Style, title: str = "", empty_note: 
     An empty drawing gives a blank image that says ``empty_note`` (or that it draws nothing).
     """
     frame = _frame(geometry, style)
-    w, h = frame.width, frame.height
     return "".join(
         [
-            '<?xml version="1.0" encoding="UTF-8"?>\n',
-            f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" '
-            f'viewBox="0 0 {w * SUBPIXELS} {h * SUBPIXELS}">\n',
+            _svg_open(frame.width, frame.height, SUBPIXELS),
             f"<title>{escape(title)}</title>\n" if title else "",
             _content(geometry, style, frame, empty_note),
             "</svg>\n",
@@ -163,24 +160,19 @@ def svg_drawn(
     """An animated SVG (SMIL, no script) of ``whole`` drawn part by part: part ``i`` appears
     at ``times[i]`` seconds and stays to the end of the ``period``; the whole repeats."""
     frame = _frame(whole, style)
-    w, h = frame.width, frame.height
-    out = [
-        '<?xml version="1.0" encoding="UTF-8"?>\n',
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" '
-        f'viewBox="0 0 {w * SUBPIXELS} {h * SUBPIXELS}">\n',
-        _background(style),
-    ]
+    out = [_svg_open(frame.width, frame.height, SUBPIXELS), _background(style)]
     for part, start in zip(parts, times, strict=True):
         out.append(_shown(_marks(part, style, frame), start, period, period))
     out.append("</svg>\n")
     return "".join(out)
 
 
-def _svg_open(width: int, height: int) -> str:
+def _svg_open(width: int, height: int, units: int = 1) -> str:
+    """The start of an SVG of ``width`` by ``height`` pixels, ``units`` to a pixel inside."""
     return (
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-        f'viewBox="0 0 {width} {height}">\n'
+        f'viewBox="0 0 {width * units} {height * units}">\n'
     )
 
 
@@ -387,16 +379,15 @@ def panel_pixels(
     of the panel, without writing and parsing its text."""
     import cairocffi as cairo
 
-    panel = style.size
+    panel, caption = style.size, caption_height(style.size)
     frame = _frame(geometry, style, bounds)
-    surface, context = _canvas(cairo, panel, panel + caption_height(panel), style)
+    surface, context = _canvas(cairo, panel, panel + caption, style)
     x, y = (panel - frame.width) // 2, (panel - frame.height) // 2
     context.translate(x * SUBPIXELS, y * SUBPIXELS)  # in SVG units, as the canvas is
     _paint(cairo, context, geometry, style, frame)
     context.identity_matrix()  # the text in pixels
     if geometry.is_empty:
         _centred(context, "nothing to draw", panel / 2, panel / 2, frame.width // 20, style)
-    caption = caption_height(panel)
     _centred(
         context, label, panel / 2, panel + caption * 3 // 4, _caption_font(panel, label), style
     )

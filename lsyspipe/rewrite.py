@@ -327,16 +327,14 @@ def _by_index(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> byte
     """Every successor in one pool (ids 0..255 are the symbols themselves, the rules'
     choices follow); each output symbol is read from the pool at the index of its place in
     its chosen successor."""
-    pieces, start, length = [bytes(range(256))], list(range(256)), [1] * 256
+    pieces = [bytes(range(256))]
     first = np.arange(256, dtype=np.int64)  # each byte's first choice
     for symbol, rule in rules.items():
-        first[ord(symbol)] = len(start)
-        for successor in rule.successors:
-            start.append(sum(len(p) for p in pieces))
-            pieces.append(successor.encode("ascii"))
-            length.append(len(pieces[-1]))
+        first[ord(symbol)] = 256 + len(pieces) - 1
+        pieces += [successor.encode("ascii") for successor in rule.successors]
+    lengths = np.asarray([1] * 256 + [len(p) for p in pieces[1:]], np.int64)
+    starts = np.cumsum(lengths) - lengths  # the symbols' own bytes come first, in order
     pool = np.frombuffer(b"".join(pieces), dtype=np.uint8)
-    starts, lengths = np.asarray(start, np.int64), np.asarray(length, np.int64)
     bounds = _bounds(rules)
     current = np.frombuffer(word, dtype=np.uint8)
     for k in range(1, n + 1):

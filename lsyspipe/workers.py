@@ -2,11 +2,13 @@
 
 A gallery renders its specs in worker processes, and what kills one spec (a signal from a
 native library, memory exhausted, a time budget spent) is that spec's failure, never the
-whole build's: its worker is replaced and the others go on. Workers are forked from a clean
-``forkserver``, so their state never depends on what the caller did before (fonts loaded,
-caches filled); each has a memory cap (``RLIMIT_AS``), each task a time budget, and a worker
-dies with its caller (it watches a pipe that only the caller's death closes), so a killed
-build leaves no worker behind.
+whole build's: its worker is replaced and the others go on. A worker's state never depends
+on what the caller did before (fonts loaded, caches filled): it is forked from the caller
+itself only while the caller is as clean as a fresh process would be (one thread, none of
+:data:`NATIVE` loaded, as the command line is), and otherwise from a clean ``forkserver``,
+which costs a Python start and the imports again. Each has a memory cap (``RLIMIT_AS``),
+each task a time budget, and a worker dies with its caller (it watches a pipe that only the
+caller's death closes), so a killed build leaves no worker behind.
 """
 
 from __future__ import annotations
@@ -17,18 +19,22 @@ import multiprocessing.connection
 import os
 import resource
 import signal
+import sys
 import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["DEFAULT_MEMORY", "DEFAULT_SECONDS", "Failure", "run_isolated"]
+__all__ = ["DEFAULT_MEMORY", "DEFAULT_SECONDS", "NATIVE", "Failure", "run_isolated"]
 
 #: Address space a worker may map: room for numpy, cairo and a large drawing.
 DEFAULT_MEMORY = 4 << 30
 #: Seconds one task may take.
 DEFAULT_SECONDS = 300.0
+#: The libraries that hold native state a task could depend on (fonts, caches, a drawing
+#: surface): a caller that has loaded one is not forked, its workers come from a server.
+NATIVE = ("cairocffi", "cairosvg", "PIL", "matplotlib", "numpy")
 
 
 @dataclass(frozen=True)
@@ -49,16 +55,15 @@ def run_isolated(
     result)`` as they finish, a :class:`Failure` as the result of a task whose worker died
     or overran ``seconds`` (that worker is replaced by a fresh one). Exceptions are the
     function's to catch: one that escapes is a failure too."""
-    context = multiprocessing.get_context("forkserver")
-    # The server imports the function's module once; each worker is forked from it ready.
-    context.set_forkserver_preload([function.__module__])
+    context = _context(function)
     waiting = list(enumerate(tasks))[::-1]
     idle: list[_Worker] = []
     busy: dict[Any, tuple[_Worker, int, float]] = {}  # a worker's pipe: it, its task, start
     try:
         while waiting or busy:
             while waiting and len(busy) < jobs:
-                worker = idle.pop() if idle else _Worker.start(context, function, memory)
+                others = [*idle, *(w for w, _, _ in busy.values())]
+                worker = idle.pop() if idle else _Worker.start(context, function, memory, others)
                 index, task = waiting.pop()
                 worker.pipe.send(task)
                 busy[worker.pipe] = (worker, index, time.monotonic())
@@ -82,6 +87,18 @@ def run_isolated(
             worker.stop()
 
 
+def _context(function: Callable[..., Any]) -> Any:
+    """Fork from the caller where it is clean: a fork costs a millisecond, a server's start
+    a Python start and the function's module imported (a tenth of a second, the most of a
+    check of one spec)."""
+    if threading.active_count() == 1 and not any(name in sys.modules for name in NATIVE):
+        return multiprocessing.get_context("fork")
+    context = multiprocessing.get_context("forkserver")
+    # The server imports the function's module once; each worker is forked from it ready.
+    context.set_forkserver_preload([function.__module__])
+    return context
+
+
 @dataclass
 class _Worker:
     process: Any
@@ -89,13 +106,29 @@ class _Worker:
     life: Any  # never written: the worker sees it close when the caller dies
 
     @classmethod
-    def start(cls, context: Any, function: Callable[..., Any], memory: int) -> _Worker:
+    def start(
+        cls, context: Any, function: Callable[..., Any], memory: int, others: Sequence[_Worker]
+    ) -> _Worker:
+        """A worker running ``function``. A forked one closes its copies of the caller's
+        ends of its own pipes and of the ``others``': a worker holding a life pipe's writing
+        end would outlive the caller."""
         mine, theirs = context.Pipe()
         life_theirs, life = context.Pipe(duplex=False)
+        forked = context.get_start_method() == "fork"
+        ours = [(mine, life), *((w.pipe, w.life) for w in others)]
+        inherited = [c for pair in ours for c in pair] if forked else []
+        for stream in (sys.stdout, sys.stderr) if forked else ():
+            with contextlib.suppress(AttributeError, OSError, ValueError):
+                stream.flush()  # or a forked worker would write again what is buffered
         process = context.Process(
-            target=_serve, args=(function, theirs, life_theirs, memory), daemon=True
+            target=_serve, args=(function, theirs, life_theirs, memory, inherited), daemon=True
         )
-        process.start()
+        # A signal that came before the worker set its handlers would run the caller's there.
+        blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPPING)
+        try:
+            process.start()
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         theirs.close()
         life_theirs.close()
         return cls(process, mine, life)
@@ -127,6 +160,10 @@ def _death(code: int | None) -> str:
     return f"its worker exited with status {code} without a result"
 
 
+#: The signals that stop a build (see :func:`lsyspipe.cli.main`).
+_STOPPING = {signal.SIGINT, signal.SIGTERM}
+
+
 @dataclass(frozen=True)
 class _Result:
     value: Any
@@ -137,11 +174,17 @@ class _Escaped:
     text: str
 
 
-def _serve(function: Callable[..., Any], pipe: Any, life: Any, memory: int) -> None:
+def _serve(
+    function: Callable[..., Any], pipe: Any, life: Any, memory: int, inherited: Sequence[Any]
+) -> None:
     """In the worker: die with the caller, cap memory, then run the tasks sent, one by one."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not a forked caller's handler
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOPPING)
+    for connection in inherited:
+        connection.close()
     threading.Thread(target=_exit_when_closed, args=(life,), daemon=True).start()
     resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
-    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop
     while True:
         try:
             task = pipe.recv()

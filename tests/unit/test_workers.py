@@ -1,12 +1,19 @@
-"""Isolated workers: whatever kills a task is that task's failure, never the caller's."""
+"""Isolated workers: whatever kills a task is that task's failure, never the caller's.
 
+Each test runs twice: with workers forked from a server (what this process, with numpy
+loaded, gets) and forked from a clean caller (a fresh Python that has loaded none of
+the native libraries runs the tasks)."""
+
+import json
 import os
 import signal
+import subprocess
+import sys
 import time
 
 import pytest
 
-from lsyspipe.workers import Failure, run_isolated
+from lsyspipe.workers import NATIVE, Failure, run_isolated
 
 
 def crash(kind):
@@ -18,45 +25,85 @@ def crash(kind):
         time.sleep(60)
     if kind == "bug":
         raise ZeroDivisionError("a bug")
+    if kind == "parent":
+        return os.getppid()
     return kind
 
 
-def results(tasks, **budgets):
+def in_this_process(tasks, **budgets):
+    """The results of the tasks, run from this process with numpy loaded: by a server."""
+    import numpy  # noqa: F401
+
     return dict(run_isolated(crash, [(t,) for t in tasks], jobs=2, **budgets))
 
 
-def test_a_task_killed_by_a_signal_is_its_own_failure_and_the_others_finish():
+def in_a_clean_caller(tasks, **budgets):
+    """The results of the tasks, run by a fresh Python that loads none of the native
+    libraries: its workers are forked from it."""
+    script = (
+        "import json, sys\n"
+        "from lsyspipe.workers import Failure, run_isolated\n"
+        "from tests.unit.test_workers import crash\n"
+        f"got = run_isolated(crash, {[(t,) for t in tasks]!r}, jobs=2, **{budgets!r})\n"
+        "out = {i: [isinstance(r, Failure), getattr(r, 'reason', r)] for i, r in got}\n"
+        "print(json.dumps(out))\n"
+        f"assert not any(name in sys.modules for name in {NATIVE!r})\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    return {
+        int(index): Failure(value) if failed else value
+        for index, (failed, value) in json.loads(done.stdout).items()
+    }
+
+
+@pytest.fixture(params=["server", "fork"])
+def results(request):
+    return in_this_process if request.param == "server" else in_a_clean_caller
+
+
+def test_a_clean_caller_forks_its_workers_and_another_has_them_forked_by_a_server():
+    assert in_this_process(["parent"])[0] != os.getpid()
+    script = (
+        "import os\n"
+        "from lsyspipe.workers import run_isolated\n"
+        "from tests.unit.test_workers import crash\n"
+        "print(dict(run_isolated(crash, [('parent',)], jobs=1))[0] == os.getpid())\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert done.stdout.strip() == "True", done.stderr
+
+
+def test_a_task_killed_by_a_signal_is_its_own_failure_and_the_others_finish(results):
     got = results(["segfault", "fine", "also fine"])
     assert (got[1], got[2]) == ("fine", "also fine")
     assert isinstance(got[0], Failure) and "SIGSEGV" in got[0].reason
 
 
-def test_a_task_over_the_memory_cap_fails_alone():
+def test_a_task_over_the_memory_cap_fails_alone(results):
     got = results(["memory", "fine"], memory=2 << 30)
     assert isinstance(got[0], Failure) and "memory cap" in got[0].reason
     assert got[1] == "fine"
 
 
-def test_a_task_over_its_time_budget_is_stopped():
+def test_a_task_over_its_time_budget_is_stopped(results):
     started = time.monotonic()
     got = results(["sleep", "fine"], seconds=1.0)
     assert isinstance(got[0], Failure) and "time budget" in got[0].reason
     assert got[1] == "fine" and time.monotonic() - started < 30
 
 
-def test_an_exception_that_escapes_the_task_is_reported_as_a_bug():
+def test_an_exception_that_escapes_the_task_is_reported_as_a_bug(results):
     got = results(["bug"])
     assert isinstance(got[0], Failure) and "ZeroDivisionError: a bug" in got[0].reason
 
 
 @pytest.mark.slow
-def test_workers_die_with_a_caller_killed_outright(tmp_path):
+@pytest.mark.parametrize("server", [True, False], ids=["server", "fork"])
+def test_workers_die_with_a_caller_killed_outright(server):
     """SIGKILL of the caller leaves no worker (nor the server they are forked from)."""
-    import subprocess
-    import sys
-
     script = (
-        "from lsyspipe.workers import run_isolated\n"
+        ("import numpy\n" if server else "") + "from lsyspipe.workers import run_isolated\n"
         "from tests.unit.test_workers import crash\n"
         "list(run_isolated(crash, [('sleep',), ('sleep',)], jobs=2))\n"
     )
@@ -67,10 +114,11 @@ def test_workers_die_with_a_caller_killed_outright(tmp_path):
         found = subprocess.run(["pgrep", "-g", str(group)], capture_output=True, text=True)
         return [int(p) for p in found.stdout.split()]
 
+    expected = 4 if server else 3  # the caller, the server, two workers
     deadline = time.monotonic() + 30
-    while len(members()) < 4 and time.monotonic() < deadline:  # caller, server, 2 workers
+    while len(members()) < expected and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert len(members()) >= 4
+    assert len(members()) >= expected
     os.kill(caller.pid, signal.SIGKILL)
     caller.wait()
     while members() and time.monotonic() < deadline:

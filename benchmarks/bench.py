@@ -598,7 +598,7 @@ def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], Non
     row = Row("25 specs", SHARE_STAGE, with_plots.seconds, with_plots.runs)
     row.baseline_seconds, row.baseline_runs = without.seconds, without.runs
     row.extra["share"] = share
-    row.note = f"they are {share:.0%} of it (target at most 25%); baseline: neither"
+    row.note = f"they are {share:.0%} of it (target at most 25%); baseline: neither, nor the page"
     rows.append(row)
 
     log("loop: validate one spec")

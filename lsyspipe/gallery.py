@@ -39,7 +39,7 @@ if TYPE_CHECKING:
     from . import chart, measure
     from .geometry import Geometry
 
-__all__ = ["DIFF_FOLDER", "MANIFEST", "SPEC_FILES", "Entry", "GalleryResult", "build"]
+__all__ = ["COMPARED", "DIFF_FOLDER", "MANIFEST", "SPEC_FILES", "Entry", "GalleryResult", "build"]
 
 MANIFEST = "gallery.json"
 #: A previous gallery's manifest or metrics are read only up to this size.
@@ -57,6 +57,9 @@ SPEC_FILES = (
 )
 #: Of those, the pictures made from what ``gallery --check`` compares, which it never makes.
 UNCOMPARED = ("{name}-plot.png", "{name}-growth.gif")
+#: Of those, the pictures ``gallery --check`` compares (with the geometry's fingerprint):
+#: all that a check's build makes.
+COMPARED = ("{name}.png", "{name}-strip.png")
 #: Longest side of the gallery's pictures, in pixels: enough for the page, small in git.
 IMAGE_SIZE = 480
 STRIP_PANEL = 150
@@ -76,6 +79,7 @@ class Entry:
     file: str
     metrics: dict[str, Any] | None = None
     error: str = ""
+    compared: Any = None  # what ``build``'s ``compare`` found of its fresh files
 
     @property
     def ok(self) -> bool:
@@ -114,6 +118,7 @@ def build(
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
     full: bool = False,
     extras: bool = True,
+    compare: Callable[[Path], Any] | None = None,
 ) -> GalleryResult:
     """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
 
@@ -122,8 +127,10 @@ def build(
     ``full``. ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery
     already. A build in which a spec failed leaves a previous gallery in place (the result
     says so) unless ``replace_failed``. Each spec has ``seconds`` to render; without
-    ``extras``, the pictures of :data:`UNCOMPARED` are not made (what ``gallery --check``
-    builds).
+    ``extras``, the pictures of :data:`UNCOMPARED` and the page that shows them are not made
+    (what ``gallery --check`` builds). ``compare(folder)``, where given, makes it a check's
+    build: only the pictures of :data:`COMPARED` and the fingerprint are made, and
+    ``compare`` is run on them in the worker; what it returns is the entry's ``compared``.
     """
     out = Path(out_dir)
     files = _files_to_build(paths, out)
@@ -135,14 +142,14 @@ def build(
         try:
             reused = _reuse(files, made_from, previous, out, staging, extras)
             fresh = [f for f in files if f.stem not in reused]
-            rendered = _render_all(
-                fresh, staging, jobs or os.cpu_count() or 1, progress, seconds, max_memory, extras
-            )
+            jobs = jobs or os.cpu_count() or 1
+            task = (max_memory, extras, compare)
+            rendered = _render_all(fresh, staging, jobs, progress, seconds, task)
             entries = [entry for _, entry in _paired(files, rendered, reused)]
             if progress:
                 for done, name in enumerate(sorted(reused), start=len(fresh) + 1):
                     progress(reused[name], done, len(files))
-            _write_index(staging, entries, made_from)
+            _write_index(staging, entries, made_from, page=extras)
             kept = any(not e.ok for e in entries) and not replace_failed and out.exists()
             foreign: list[str] = []
             if kept:
@@ -356,14 +363,14 @@ def _render_all(
     jobs: int,
     progress: Progress | None,
     seconds: float,
-    max_memory: int,
-    extras: bool = True,
+    task: tuple[Any, ...],
 ) -> list[Entry]:
-    """Render ``files`` into ``staging`` in isolated workers, in the files' order."""
+    """Render ``files`` into ``staging`` in isolated workers, in the files' order; ``task``
+    is the rest of :func:`_render_one`'s arguments."""
     if not files:
         return []
     entries: dict[int, Entry] = {}
-    tasks = [(str(file), str(staging), max_memory, extras) for file in files]
+    tasks = [(str(file), str(staging), *task) for file in files]
     jobs = min(jobs, len(files))
     for done, (index, outcome) in enumerate(
         workers.run_isolated(_render_one, tasks, jobs, seconds), start=1
@@ -379,48 +386,66 @@ def _render_all(
     return [entries[i] for i in range(len(files))]
 
 
-def _render_one(file: str, staging: str, max_memory: int, extras: bool = True) -> Entry:
+def _render_one(
+    file: str,
+    staging: str,
+    max_memory: int,
+    extras: bool = True,
+    compare: Callable[[Path], Any] | None = None,
+) -> Entry:
     """Worker: everything the gallery shows of one spec. Runs in a pool process."""
     try:
         spec = load_spec(file)
     except LsysError as error:
         return Entry(Path(file).stem, file, error=str(error))
+    folder = Path(staging) / spec.name
     try:
-        metrics = _render_spec(spec, Path(staging) / spec.name, max_memory, extras)
+        metrics = _render_spec(spec, folder, max_memory, extras, compared_only=bool(compare))
     except LsysError as error:
         return Entry(spec.name, file, error=str(error))
-    return Entry(spec.name, file, metrics)
+    return Entry(spec.name, file, metrics, compared=compare(folder) if compare else None)
 
 
-def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True) -> dict[str, Any]:
+def _render_spec(
+    spec: Spec, folder: Path, max_memory: int, extras: bool = True, compared_only: bool = False
+) -> dict[str, Any]:
     """Every file of one spec's entry (the plot and the animation only with ``extras``);
-    its metrics."""
-    from . import animate, compose, measure
+    its metrics. With ``compared_only``, what a check compares and nothing else: the
+    pictures of :data:`COMPARED`, and metrics that are the fingerprint."""
+    from . import compose
+    from .geometry import fingerprint
     from .render import png_bytes, png_drawing, svg_document, svg_strip
 
     depth = spec.iterations
     budget.check_iterations(spec, max_memory=max_memory)
     drawn = list(compose.drawings(spec, depth + 1, max_memory=max_memory))
     drawings = [geometry for _, geometry in drawn]
-    rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
     drawing = drawings[depth]
     style = spec.style.at(IMAGE_SIZE)
     note = spec.empty_note
-    title = f"{spec.display_title}, n = {depth}"
-    write_atomic(folder / f"{spec.name}.svg", svg_document(drawing, style, title, note))
+    if not compared_only:
+        title = f"{spec.display_title}, n = {depth}"
+        write_atomic(folder / f"{spec.name}.svg", svg_document(drawing, style, title, note))
     write_atomic(folder / f"{spec.name}.png", png_drawing(drawing, style, note))
     shown = list(range(min(depth, STRIP_DEPTH) + 1))
     strip = svg_strip(
         [drawings[n] for n in shown], replace(style, size=STRIP_PANEL), [f"n = {n}" for n in shown]
     )
     write_atomic(folder / f"{spec.name}-strip.png", png_bytes(strip))
-    metrics = _metrics(spec, rows, drawing)
-    if extras:
-        write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
-        grown = drawings[: min(depth, animate.MAX_FRAMES - 1) + 1]
-        write_atomic(
-            folder / f"{spec.name}-growth.gif", animate.growth_gif(spec, grown, GROWTH_SIZE)
-        )
+    if compared_only:
+        metrics = {"name": spec.name, "fingerprint": fingerprint(drawing)}
+    else:
+        from . import measure
+
+        rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
+        metrics = _metrics(spec, rows, drawing)
+        if extras:
+            from . import animate
+
+            write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
+            grown = drawings[: min(depth, animate.MAX_FRAMES - 1) + 1]
+            growth = animate.growth_gif(spec, grown, GROWTH_SIZE)
+            write_atomic(folder / f"{spec.name}-growth.gif", growth)
     write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     return metrics
 
@@ -575,8 +600,11 @@ def _swap_into_place(staging: Path, out: Path) -> None:
         raise OutputError(out, os_reason(error)) from None
 
 
-def _write_index(folder: Path, entries: Sequence[Entry], made_from: dict[str, str]) -> None:
-    """The manifest (fingerprints, failures, what each entry was made from) and the page."""
+def _write_index(
+    folder: Path, entries: Sequence[Entry], made_from: dict[str, str], page: bool = True
+) -> None:
+    """The manifest (fingerprints, failures, what each entry was made from) and, with
+    ``page``, the page."""
     manifest = {
         "lsyspipe": __version__,
         "specs": {e.name: e.metrics["fingerprint"] for e in entries if e.metrics},
@@ -586,7 +614,8 @@ def _write_index(folder: Path, entries: Sequence[Entry], made_from: dict[str, st
         "toolchain": digests.toolchain(),
     }
     write_atomic(folder / MANIFEST, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
-    write_atomic(folder / "index.html", index_html(entries))
+    if page:
+        write_atomic(folder / "index.html", index_html(entries))
 
 
 def index_html(entries: Sequence[Entry]) -> str:

@@ -13,6 +13,7 @@ folder a ``report.html``; nothing else in the baseline is touched.
 
 from __future__ import annotations
 
+import functools
 import io
 import json
 import shutil
@@ -35,7 +36,6 @@ __all__ = ["DIFF_FOLDER", "RMS_TOLERANCE", "Change", "CheckReport", "check", "co
 
 RMS_TOLERANCE = 2.0
 DIFF_FOLDER = gallery.DIFF_FOLDER
-_COMPARED = ("{name}.png", "{name}-strip.png")
 
 
 @dataclass(frozen=True)
@@ -95,10 +95,16 @@ def check(
         changed = [f for f in files if f.stem not in same]
         entries: tuple[gallery.Entry, ...] = ()
         if changed:
-            result = gallery.build(
-                changed, fresh_dir, jobs, progress, max_memory=max_memory, full=True, extras=False
-            )
-            entries = result.entries
+            entries = gallery.build(
+                changed,
+                fresh_dir,
+                jobs,
+                progress,
+                max_memory=max_memory,
+                full=True,
+                extras=False,
+                compare=functools.partial(_compare_pictures, base),  # in the workers
+            ).entries
         changes = [Change(e.name, "failed", e.error.splitlines()[0]) for e in entries if not e.ok]
         after = {e.name: e.metrics["fingerprint"] for e in entries if e.metrics}
         after.update({name: before[name] for name in same})
@@ -106,8 +112,9 @@ def check(
             changes.append(Change(name, "missing", "in the baseline but not rendered afresh"))
         for name in sorted(set(after) - set(before)):
             changes.append(Change(name, "new", "rendered afresh but not in the baseline"))
+        pictures = {e.name: e.compared for e in entries if e.metrics}
         for name in sorted(set(before) & set(after) - same):
-            reasons = _differences(name, before[name] != after[name], base, fresh_dir)
+            reasons = _differences(before[name] != after[name], pictures[name])
             if reasons:
                 changes.append(Change(name, "changed", "; ".join(reasons)))
     if changes:
@@ -129,27 +136,59 @@ def _unchanged(files: list[Path], base: Path, before: dict[str, str], full: bool
         if f.stem in before
         and f.stem in made_from
         and previous.get(f.stem) == made_from[f.stem]
-        and all((base / f.stem / p.format(name=f.stem)).is_file() for p in _COMPARED)
+        and all((base / f.stem / p.format(name=f.stem)).is_file() for p in gallery.COMPARED)
     }
 
 
-def _differences(name: str, moved: bool, base: Path, fresh_dir: Path) -> list[str]:
-    """How the fresh entry of ``name`` differs from the baseline's (its geometry ``moved``,
-    its pictures beyond the tolerance); a picture of the difference where the main one does."""
-    reasons = ["geometry fingerprint differs"] if moved else []
-    for pattern in _COMPARED:
+@dataclass(frozen=True)
+class _Pictures:
+    """How a fresh entry's pictures differ from the baseline's: the RMS of each (None where
+    the sizes differ; missing where the baseline has none), or why the baseline's could not
+    be read."""
+
+    rms: dict[str, float | None]
+    missing: tuple[str, ...] = ()
+    damaged: str = ""
+
+
+def _compare_pictures(base: Path, folder: Path) -> _Pictures:
+    """In the fresh entry's worker, which has the libraries loaded already: its pictures in
+    ``folder`` against those of ``base``; a picture of the difference in the baseline's
+    :data:`DIFF_FOLDER` where the main one differs beyond the tolerance."""
+    name = folder.name
+    rms: dict[str, float | None] = {}
+    missing = []
+    for pattern in gallery.COMPARED:
         file = pattern.format(name=name)
-        old, new = base / name / file, fresh_dir / name / file
+        old, new = base / name / file, folder / file
         if not old.exists():
-            reasons.append(f"{file} is missing from the baseline")
+            missing.append(file)
             continue
-        rms = _compare_with_baseline(old, new.read_bytes())
-        if rms is None or rms > RMS_TOLERANCE:
+        try:
+            rms[file] = _compare_with_baseline(old, new.read_bytes())
+        except LsysError as error:
+            return _Pictures({}, damaged=str(error))
+        if file == f"{name}.png" and not _within_tolerance(rms[file]):
+            picture = diff_image(old.read_bytes(), new.read_bytes())
+            write_atomic(base / DIFF_FOLDER / f"{name}.png", picture)
+    return _Pictures(rms, tuple(missing))
+
+
+def _within_tolerance(rms: float | None) -> bool:
+    return rms is not None and rms <= RMS_TOLERANCE
+
+
+def _differences(moved: bool, pictures: _Pictures) -> list[str]:
+    """How a fresh entry differs from the baseline's: its geometry ``moved``, its
+    ``pictures`` beyond the tolerance."""
+    if pictures.damaged:
+        raise LsysError(pictures.damaged)
+    reasons = ["geometry fingerprint differs"] if moved else []
+    reasons += [f"{file} is missing from the baseline" for file in pictures.missing]
+    for file, rms in pictures.rms.items():
+        if not _within_tolerance(rms):
             shown = "a different size" if rms is None else f"RMS {rms:.2f}"
             reasons.append(f"{file} differs ({shown} > {RMS_TOLERANCE})")
-            if file == f"{name}.png":
-                picture = diff_image(old.read_bytes(), new.read_bytes())
-                write_atomic(base / DIFF_FOLDER / f"{name}.png", picture)
     return reasons
 
 

@@ -85,7 +85,7 @@ def test_an_interrupted_gallery_leaves_the_previous_one_intact(
     few_specs, out = built_gallery(FEW)
     before = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
 
-    def interrupted(*_):
+    def interrupted(*_, **__):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(gallery, "_write_index", interrupted)

@@ -1,5 +1,7 @@
+import json
 import shutil
 from pathlib import Path
+from unittest.mock import ANY
 
 import pytest
 
@@ -83,7 +85,8 @@ def test_checking_without_a_baseline_says_what_to_do(tmp_path):
         regress.check([SPECS], tmp_path / "nothing")
 
 
-def test_the_check_makes_no_plot_and_no_animation_which_it_never_compares(baseline, monkeypatch):
+def test_the_check_makes_only_what_it_compares(baseline, monkeypatch):
+    """The pictures it compares and the fingerprint: no SVG, plot, animation or page."""
     specs, out = baseline
     made = []
     build = gallery.build
@@ -91,13 +94,17 @@ def test_the_check_makes_no_plot_and_no_animation_which_it_never_compares(baseli
     def spied(*args, **kwargs):
         result = build(*args, **kwargs)
         staging = Path(args[1])
-        made.extend(p.name for p in staging.rglob("*") if p.is_file())
+        made.extend(str(p.relative_to(staging)) for p in staging.rglob("*") if p.is_file())
+        metrics.update({p.parent.name: p.read_text() for p in staging.rglob("metrics.json")})
         return result
 
+    metrics = {}
     monkeypatch.setattr(gallery, "build", spied)
     report = regress.check([specs], out, jobs=2, full=True)
     assert report.ok and report.compared == 3
     names = ("koch-snowflake", "heighway-dragon", "fractal-plant")
-    assert {f"{n}.png" for n in names} | {f"{n}-strip.png" for n in names} <= set(made)
-    assert not [m for m in made if m.endswith(("-plot.png", "-growth.gif"))]
+    compared = {f"{n}/{p.format(name=n)}" for n in names for p in gallery.COMPARED}
+    assert set(made) == compared | {f"{n}/metrics.json" for n in names} | {gallery.MANIFEST}
+    for name in names:
+        assert json.loads(metrics[name]) == {"name": name, "fingerprint": ANY}
     assert all((out / n / f"{n}-growth.gif").is_file() for n in names)  # the baseline's

@@ -297,30 +297,42 @@ MARKERS = 128
 
 def _by_markers(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
     """Each (symbol, choice) of the rules has a marker byte: ``bytes.translate`` marks every
-    rewritten symbol with its first choice's marker, numpy moves each stochastic one on to
-    the marker of the choice its position draws, and one ``bytes.replace`` a marker puts its
+    rewritten symbol with its first choice's marker, numpy sets each stochastic one to the
+    marker of the choice its position draws, and one ``bytes.replace`` a marker puts its
     successor in place (successors are ASCII: no replacement makes a marker). All of it C
-    loops over bytes: about 2.3 times faster than laying out indices."""
+    loops over bytes, about 2.3 times faster than laying out indices, and it runs over
+    pieces of :data:`PIECE` symbols: what each makes stays in the processor's cache, and
+    the memory it takes is the last piece's again (a word of megabytes run whole took a
+    thousand page faults)."""
     table = bytearray(range(256))
-    successors: dict[bytes, bytes] = {}
+    first: dict[int, int] = {}  # a rewritten symbol's byte: its first choice's marker
+    successors: list[tuple[bytes, bytes]] = []  # (marker, successor)
     for symbol, rule in rules.items():
-        table[ord(symbol)] = MARKERS + len(successors)
+        first[ord(symbol)] = table[ord(symbol)] = MARKERS + len(successors)
         for successor in rule.successors:
-            successors[bytes((MARKERS + len(successors),))] = successor.encode("ascii")
+            successors.append((bytes((MARKERS + len(successors),)), successor.encode("ascii")))
     bounds = _bounds(rules)
     current = word
     for k in range(1, n + 1):
-        marked = bytearray(current.translate(table))
-        symbols, markers = np.frombuffer(current, np.uint8), np.frombuffer(marked, np.uint8)
-        for code, thresholds in bounds.items():
-            where = np.flatnonzero(symbols == code)
-            if where.size:
-                chosen = _chosen(_draws(seed, k, where.astype(np.uint64)), thresholds)
-                markers[where] += chosen.astype(np.uint8)
-        current = bytes(marked)
-        for marker, replacement in successors.items():
-            current = current.replace(marker, replacement)
+        pieces = []
+        for start in range(0, len(current), PIECE):
+            piece = current[start : start + PIECE]
+            marked = bytearray(piece.translate(table))
+            symbols, markers = np.frombuffer(piece, np.uint8), np.frombuffer(marked, np.uint8)
+            for code, thresholds in bounds.items():
+                where = np.flatnonzero(symbols == code)
+                if where.size:  # a position is where's (not negative) plus the piece's start
+                    draws = _draws(seed, k, where.view(np.uint64) + np.uint64(start))
+                    markers[where] = _chosen(draws, thresholds, first[code])
+            for marker, replacement in successors:
+                marked = marked.replace(marker, replacement)
+            pieces.append(marked)
+        current = b"".join(pieces)
     return current
+
+
+#: Symbols of a word rewritten at once by :func:`_by_markers`.
+PIECE = 1 << 15
 
 
 def _by_index(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
@@ -342,7 +354,7 @@ def _by_index(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> byte
         for code, thresholds in bounds.items():
             where = np.flatnonzero(current == code)
             if where.size:
-                ids[where] += _chosen(_draws(seed, k, where.astype(np.uint64)), thresholds)
+                ids[where] += _chosen(_draws(seed, k, where.view(np.uint64)), thresholds)
         sizes = lengths[ids]
         ends = np.cumsum(sizes)
         # Output position j of symbol i reads its successor at start[i] + (j - offset[i]).
@@ -362,16 +374,16 @@ def _draws(seed: int, iteration: int, positions: np.ndarray) -> np.ndarray:
     SplitMix64 of the position plus a key of the seed and the iteration, its top 53 bits.
     The same on every machine (``u = draw / 2**53`` is the uniform number in [0, 1))."""
     key = _splitmix((_splitmix(seed & _MASK) ^ iteration) & _MASK)
+    z: np.ndarray = positions + np.uint64((key + _GOLDEN) & _MASK)
+    shifted = np.empty_like(z)  # one buffer for the three shifts
     with np.errstate(over="ignore"):  # SplitMix64 multiplies modulo 2**64
-        z: np.ndarray = positions + np.uint64((key + _GOLDEN) & _MASK)
-        z ^= z >> np.uint64(30)
+        z ^= np.right_shift(z, np.uint64(30), out=shifted)
         z *= np.uint64(0xBF58476D1CE4E5B9)
-        z ^= z >> np.uint64(27)
+        z ^= np.right_shift(z, np.uint64(27), out=shifted)
         z *= np.uint64(0x94D049BB133111EB)
-        z ^= z >> np.uint64(31)
+        z ^= np.right_shift(z, np.uint64(31), out=shifted)
     z >>= np.uint64(11)
-    draws: np.ndarray = z
-    return draws
+    return z
 
 
 def _thresholds(weights: tuple[float, ...]) -> np.ndarray:
@@ -385,9 +397,11 @@ def _thresholds(weights: tuple[float, ...]) -> np.ndarray:
     return thresholds
 
 
-def _chosen(draws: np.ndarray, thresholds: np.ndarray) -> np.ndarray:
-    """Each draw's choice: how many thresholds it reaches."""
-    chosen = np.zeros(draws.size, dtype=np.int32)
+def _chosen(draws: np.ndarray, thresholds: np.ndarray, first: int = 0) -> np.ndarray:
+    """Each draw's choice: ``first`` plus how many thresholds it reaches (as bytes where
+    ``first`` and the choices fit in one, as markers do)."""
+    dtype = np.uint8 if first + len(thresholds) < 256 else np.int64
+    chosen: np.ndarray = np.full(draws.size, first, dtype=dtype)
     for threshold in thresholds:
         chosen += draws >= threshold
     return chosen

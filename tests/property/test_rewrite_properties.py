@@ -1,5 +1,6 @@
 from collections import Counter
 
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -45,12 +46,15 @@ def test_same_seed_same_word(spec, n):
     assert expand(spec, n) == expand(spec, n)
 
 
-@given(specs(stochastic=True), st.integers(0, 4))
-def test_stochastic_words_follow_the_documented_choice_rule_by_markers_and_by_index(spec, n):
+@given(specs(stochastic=True), st.integers(0, 4), st.integers(1, 40))
+def test_stochastic_words_follow_the_documented_choice_rule_by_markers_and_by_index(spec, n, piece):
     """Both ways of laying out a stochastic word give the reference's word, symbol by
-    symbol: the marker bytes (at most 128 choices in all) and the pool's indices."""
+    symbol: the marker bytes (at most 128 choices in all), whatever the size of the pieces
+    they rewrite at once, and the pool's indices."""
     axiom = expand(spec, 0)
     rules = {s: (r.successors, r.weights) for s, r in spec.rules.items()}
     expected = expand_stochastic_naive(axiom.decode(), rules, n, spec.seed)
-    for way in (rewrite._by_markers, rewrite._by_index):
-        assert way(axiom, spec.rules, n, spec.seed).decode() == expected
+    assert rewrite._by_index(axiom, spec.rules, n, spec.seed).decode() == expected
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(rewrite, "PIECE", piece)
+        assert rewrite._by_markers(axiom, spec.rules, n, spec.seed).decode() == expected

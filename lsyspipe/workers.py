@@ -22,7 +22,7 @@ import signal
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,27 +46,41 @@ class Failure:
 
 def run_isolated(
     function: Callable[..., Any],
-    tasks: Sequence[tuple[Any, ...]],
+    tasks: Iterable[tuple[Any, ...]],
     jobs: int,
     seconds: float = DEFAULT_SECONDS,
     memory: int = DEFAULT_MEMORY,
 ) -> Iterator[tuple[int, Any]]:
     """``function(*task)`` for each task in ``jobs`` worker processes; yields ``(index,
-    result)`` as they finish, a :class:`Failure` as the result of a task whose worker died
-    or overran ``seconds`` (that worker is replaced by a fresh one). Exceptions are the
-    function's to catch: one that escapes is a failure too."""
-    context = _context(function)
-    waiting = list(enumerate(tasks))[::-1]
+    result)`` as they finish (``index`` counts the tasks from 0 in the order taken), a
+    :class:`Failure` as the result of a task whose worker died or overran ``seconds`` (that
+    worker is replaced by a fresh one). Tasks are taken from ``tasks`` one ahead of the
+    workers: the first once its worker has started, each other once the one before was
+    sent, so that making them (in this process) overlaps the workers' start and work.
+    Exceptions are the function's to catch: one that escapes is a failure too."""
+    waiting = enumerate(tasks)
+    upcoming: tuple[int, tuple[Any, ...]] | None = None
+    exhausted = False
     idle: list[_Worker] = []
     busy: dict[Any, tuple[_Worker, int, float]] = {}  # a worker's pipe: it, its task, start
     try:
-        while waiting or busy:
-            while waiting and len(busy) < jobs:
+        while True:
+            while not exhausted and len(busy) < jobs:
                 others = [*idle, *(w for w, _, _ in busy.values())]
-                worker = idle.pop() if idle else _Worker.start(context, function, memory, others)
-                index, task = waiting.pop()
+                worker = idle.pop() if idle else _Worker.start(function, memory, others)
+                if upcoming is None:
+                    upcoming = next(waiting, None)
+                if upcoming is None:  # there were no tasks at all
+                    exhausted = True
+                    idle.append(worker)
+                    break
+                index, task = upcoming
                 worker.pipe.send(task)
                 busy[worker.pipe] = (worker, index, time.monotonic())
+                upcoming = next(waiting, None)
+                exhausted = upcoming is None
+            if not busy:
+                break
             now = time.monotonic()
             deadline = min(started + seconds for _, _, started in busy.values())
             for pipe in multiprocessing.connection.wait(list(busy), max(0.0, deadline - now)):
@@ -88,9 +102,10 @@ def run_isolated(
 
 
 def _context(function: Callable[..., Any]) -> Any:
-    """Fork from the caller where it is clean: a fork costs a millisecond, a server's start
-    a Python start and the function's module imported (a tenth of a second, the most of a
-    check of one spec)."""
+    """Fork from the caller where it is clean now (a progress bar may have started a thread
+    since the last worker): a fork costs a millisecond, a server's start a Python start and
+    the function's module imported (a tenth of a second, the most of a check of one
+    spec)."""
     if threading.active_count() == 1 and not any(name in sys.modules for name in NATIVE):
         return multiprocessing.get_context("fork")
     context = multiprocessing.get_context("forkserver")
@@ -106,12 +121,11 @@ class _Worker:
     life: Any  # never written: the worker sees it close when the caller dies
 
     @classmethod
-    def start(
-        cls, context: Any, function: Callable[..., Any], memory: int, others: Sequence[_Worker]
-    ) -> _Worker:
+    def start(cls, function: Callable[..., Any], memory: int, others: Sequence[_Worker]) -> _Worker:
         """A worker running ``function``. A forked one closes its copies of the caller's
         ends of its own pipes and of the ``others``': a worker holding a life pipe's writing
         end would outlive the caller."""
+        context = _context(function)
         mine, theirs = context.Pipe()
         life_theirs, life = context.Pipe(duplex=False)
         forked = context.get_start_method() == "fork"

@@ -27,6 +27,9 @@ def crash(kind):
         raise ZeroDivisionError("a bug")
     if kind == "parent":
         return os.getppid()
+    if kind == "sleep-briefly":
+        time.sleep(0.2)
+        return "slept"
     return kind
 
 
@@ -62,16 +65,24 @@ def results(request):
     return in_this_process if request.param == "server" else in_a_clean_caller
 
 
-def test_a_clean_caller_forks_its_workers_and_another_has_them_forked_by_a_server():
-    assert in_this_process(["parent"])[0] != os.getpid()
+A_SECOND_THREAD = (
+    "import threading\nthreading.Thread(target=time.sleep, args=(5,), daemon=True).start()\n"
+)
+
+
+@pytest.mark.parametrize(
+    ("before", "forked"),
+    [("", True), ("import numpy\n", False), (A_SECOND_THREAD, False)],
+    ids=["clean", "numpy-loaded", "a-second-thread"],
+)
+def test_a_clean_caller_forks_its_workers_and_another_has_them_forked_by_a_server(before, forked):
     script = (
-        "import os\n"
-        "from lsyspipe.workers import run_isolated\n"
+        "import os, time\n" + before + "from lsyspipe.workers import run_isolated\n"
         "from tests.unit.test_workers import crash\n"
         "print(dict(run_isolated(crash, [('parent',)], jobs=1))[0] == os.getpid())\n"
     )
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
-    assert done.stdout.strip() == "True", done.stderr
+    assert done.stdout.strip() == str(forked), done.stderr
 
 
 def test_a_task_killed_by_a_signal_is_its_own_failure_and_the_others_finish(results):
@@ -124,3 +135,26 @@ def test_workers_die_with_a_caller_killed_outright(server):
     while members() and time.monotonic() < deadline:
         time.sleep(0.1)
     assert members() == []
+
+
+def test_the_first_task_is_made_once_its_worker_has_started_and_the_others_one_ahead():
+    """So the caller's work of making a task overlaps the workers' start and work."""
+    import multiprocessing
+
+    events = []
+
+    def tasks():
+        for kind in ("fine", "sleep-briefly", "third"):
+            events.append(f"made {kind} with {len(multiprocessing.active_children())} worker")
+            yield (kind,)
+
+    for index, result in run_isolated(crash, tasks(), jobs=1):
+        events.append(f"got {index}: {result}")
+    assert events == [
+        "made fine with 1 worker",
+        "made sleep-briefly with 1 worker",  # while the worker runs the first
+        "got 0: fine",
+        "made third with 1 worker",
+        "got 1: slept",
+        "got 2: third",
+    ]

@@ -31,7 +31,7 @@ from . import __version__, budget, digests, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, read_input, write_atomic
 from .model import Spec
-from .spec import MAX_FILE_BYTES, find_spec_files, load_spec
+from .spec import MAX_FILE_BYTES, find_spec_files, load_spec_text, loads
 
 if TYPE_CHECKING:
     import jinja2
@@ -366,37 +366,58 @@ def _render_all(
     task: tuple[Any, ...],
 ) -> list[Entry]:
     """Render ``files`` into ``staging`` in isolated workers, in the files' order; ``task``
-    is the rest of :func:`_render_one`'s arguments."""
+    is the rest of :func:`_render_one`'s arguments. Each spec is loaded here, as a worker
+    is ready for it: one that does not load is its error without a worker, and the workers,
+    sent the text that loaded, never import the schema's library (loading the first while
+    they start costs the build nothing)."""
     if not files:
         return []
     entries: dict[int, Entry] = {}
-    tasks = [(str(file), str(staging), *task) for file in files]
-    jobs = min(jobs, len(files))
-    for done, (index, outcome) in enumerate(
-        workers.run_isolated(_render_one, tasks, jobs, seconds), start=1
-    ):
-        file = files[index]
-        if isinstance(outcome, workers.Failure):
-            entry = Entry(file.stem, str(file), error=f"{file}: {outcome.reason}")
-        else:
-            entry = outcome
-        entries[index] = entry
+    done = 0
+
+    def finished(index: int, entry: Entry) -> None:
+        nonlocal done
+        entries[index], done = entry, done + 1
         if progress:
             progress(entry, done, len(files))
+
+    sent: list[int] = []  # the files' indices, in the order their tasks were taken
+
+    def loaded() -> Iterator[tuple[Any, ...]]:
+        for index, file in enumerate(files):
+            try:
+                _, text = load_spec_text(file)
+            except LsysError as error:
+                finished(index, Entry(file.stem, str(file), error=str(error)))
+                continue
+            sent.append(index)
+            yield (str(file), text, str(staging), *task)
+
+    for taken, outcome in workers.run_isolated(
+        _render_one, loaded(), min(jobs, len(files)), seconds
+    ):
+        index = sent[taken]
+        file = files[index]
+        if isinstance(outcome, workers.Failure):
+            finished(index, Entry(file.stem, str(file), error=f"{file}: {outcome.reason}"))
+        else:
+            finished(index, outcome)
     return [entries[i] for i in range(len(files))]
 
 
 def _render_one(
     file: str,
+    text: str,
     staging: str,
     max_memory: int,
     extras: bool = True,
     compare: Callable[[Path], Any] | None = None,
 ) -> Entry:
-    """Worker: everything the gallery shows of one spec. Runs in a pool process."""
+    """Worker: everything the gallery shows of one spec, from the ``text`` its caller
+    loaded it from. Runs in a pool process."""
     try:
-        spec = load_spec(file)
-    except LsysError as error:
+        spec = loads(text, file=file, stem=Path(file).stem, schema_checked=True)
+    except LsysError as error:  # its caller loaded it: this would be a bug
         return Entry(Path(file).stem, file, error=str(error))
     folder = Path(staging) / spec.name
     try:

@@ -89,6 +89,11 @@ def _validator() -> jsonschema.Draft202012Validator:
 
 def load_spec(path: str | Path) -> Spec:
     """Read, check and build the spec in ``path``; its stem must equal its ``name``."""
+    return load_spec_text(path)[0]
+
+
+def load_spec_text(path: str | Path) -> tuple[Spec, str]:
+    """:func:`load_spec`, and the text the spec was built from."""
     path = Path(path)
     shown = str(path)
     try:
@@ -101,11 +106,16 @@ def load_spec(path: str | Path) -> Spec:
         raise SpecSyntaxError(
             [Problem(shown, 1, 1, (), f"not UTF-8 text (byte {error.start})")]
         ) from None
-    return loads(text, file=shown, stem=path.stem)
+    return loads(text, file=shown, stem=path.stem), text
 
 
-def loads(text: str, file: str = "<string>", stem: str | None = None) -> Spec:
-    """Check and build a spec from YAML ``text``; ``stem``, if given, must equal ``name``."""
+def loads(
+    text: str, file: str = "<string>", stem: str | None = None, schema_checked: bool = False
+) -> Spec:
+    """Check and build a spec from YAML ``text``; ``stem``, if given, must equal ``name``.
+    ``schema_checked`` says that this very text was loaded before, so that the schema need
+    not be asked again (a gallery's worker, whose caller loaded the spec, never imports
+    jsonschema)."""
     size = len(text.encode("utf-8", "surrogatepass"))
     if size > MAX_FILE_BYTES:
         raise SpecSyntaxError([Problem(file, 1, 1, (), _too_large(size))])
@@ -115,7 +125,7 @@ def loads(text: str, file: str = "<string>", stem: str | None = None) -> Spec:
     # A value already refused by the YAML pass (a tag) is not reported again by the schema.
     schema_problems = (
         [p for p in _schema_problems(document) if p.field not in document.refused]
-        if data is not None or not document.problems
+        if (data is not None or not document.problems) and not schema_checked
         else []
     )
     problems += schema_problems

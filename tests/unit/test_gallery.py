@@ -240,3 +240,18 @@ def test_a_damaged_manifest_or_metrics_file_means_render_again_never_a_crash(bui
     assert result.rendered == ("algae",)
     (out / gallery.MANIFEST).write_bytes(b"\xff\xfe")
     assert len(gallery.build([specs], out, jobs=2).rendered) == 3
+
+
+def test_a_gallery_worker_draws_from_the_text_its_caller_loaded_without_jsonschema(tmp_path):
+    """The caller loads each spec (jsonschema and all); its worker builds it from the text
+    without asking the schema again, so the workers never import jsonschema."""
+    script = (
+        "import sys\n"
+        "from lsyspipe import gallery\n"
+        f"path = {str(SPECS / 'koch-curve.yaml')!r}\n"
+        f"entry = gallery._render_one(path, open(path).read(), {str(tmp_path)!r}, 4 << 30)\n"
+        "assert entry.ok, entry.error\n"
+        "assert 'jsonschema' not in sys.modules\n"
+    )
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr

@@ -6,7 +6,7 @@ from lsyspipe import pipeline
 from lsyspipe.errors import SpecSyntaxError, SpecValidationError
 from lsyspipe.spec import MAX_FILE_BYTES, load_spec, loads, schema
 
-from ..conftest import BAD, ROOT
+from ..conftest import BAD, ROOT, SPECS
 
 KOCH = """\
 name: koch
@@ -107,3 +107,12 @@ def test_alias_bomb_is_refused_before_it_is_walked():
 def test_date_like_title_stays_text():
     spec = loads("name: d\ntitle: 2024-01-01\naxiom: F\nrules: {}")
     assert spec.title == "2024-01-01"
+
+
+@pytest.mark.parametrize("path", sorted(SPECS.glob("*.yaml")), ids=lambda p: p.stem)
+def test_a_text_loaded_before_builds_the_same_spec_without_the_schema(path):
+    """What a gallery's worker does with the text its caller loaded."""
+    from lsyspipe.spec import load_spec_text
+
+    spec, text = load_spec_text(path)
+    assert loads(text, file=str(path), stem=path.stem, schema_checked=True) == spec

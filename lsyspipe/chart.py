@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from . import libcairo
 from .render import rgb
 
 __all__ = ["Panel", "Series", "log_ticks", "png"]
@@ -59,7 +60,7 @@ class Panel:
 
 def png(*panels: Panel, width: int = 640, height: int = 260) -> bytes:
     """The panels side by side in one PNG of ``width`` x ``height`` pixels."""
-    import cairocffi as cairo  # what lsyspipe draws its pictures with
+    cairo = libcairo.cairocffi()  # what lsyspipe draws its pictures with
 
     surface = cairo.ImageSurface(cairo.FORMAT_RGB24, width, height)
     context = cairo.Context(surface)

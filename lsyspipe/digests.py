@@ -16,8 +16,10 @@ import functools
 import hashlib
 import json
 import platform
-from collections.abc import Iterator, Mapping
+from collections.abc import Mapping
 from importlib import metadata, resources
+
+from . import libcairo
 
 __all__ = ["DISTRIBUTIONS", "code_digest", "spec_digest", "toolchain"]
 
@@ -70,27 +72,15 @@ def _cairo_version() -> str:
     its usual names (importing cairocffi for it would take a third of a second)."""
     import ctypes
 
-    for name in _cairo_names():
+    for name in libcairo.names():
         try:
             library = ctypes.CDLL(name)
         except OSError:
             continue
         library.cairo_version_string.restype = ctypes.c_char_p
         return str(library.cairo_version_string().decode("ascii"))
-    import cairocffi  # where ctypes does not find it, cairocffi's own search
-
-    return str(cairocffi.cairo_version_string())
-
-
-def _cairo_names() -> Iterator[str]:
-    """libcairo's usual file names, then what ``find_library`` finds, which runs ldconfig
-    (a process) and so is asked only where those fail."""
-    yield from ("libcairo.so.2", "libcairo.2.dylib")
-    import ctypes.util
-
-    found = ctypes.util.find_library("cairo")
-    if found:
-        yield found
+    # where ctypes does not find it, cairocffi's own search
+    return str(libcairo.cairocffi().cairo_version_string())
 
 
 def spec_digest(spec: bytes, code: str, tools: Mapping[str, str]) -> str:

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from . import libcairo
 from .errors import RenderError
 from .files import write_atomic
 from .geometry import Bounds, Geometry, Polygon
@@ -332,6 +333,7 @@ def _circles(points: np.ndarray, frame: _Frame, radius: float) -> str:
 
 def png_bytes(svg: str) -> bytes:
     """Rasterise SVG text with cairosvg at the SVG's own pixel size."""
+    libcairo.cairocffi()  # before cairosvg imports it, the quick way
     import cairosvg  # heavy: imported only when a PNG is asked for
 
     try:
@@ -347,7 +349,7 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
     an RMS of 0.1)."""
     if geometry.is_empty:  # the picture is a note: text, which cairosvg lays out
         return png_bytes(svg_document(geometry, style, empty_note=empty_note))
-    import cairocffi as cairo  # what cairosvg draws with; imported only for a PNG
+    cairo = libcairo.cairocffi()  # what cairosvg draws with; imported only for a PNG
 
     frame = _frame(geometry, style)
     surface, context = _canvas(cairo, frame.width, frame.height, style)
@@ -361,7 +363,7 @@ def painted(whole: Geometry, parts: Iterable[Geometry], style: Style) -> Iterato
     """The picture of ``whole`` as it is drawn: after each of ``parts`` (pieces of it, in
     order) is painted over the ones before, the pixels so far, ``(height, width, 3)`` RGB.
     One canvas throughout, so the work is the drawing's once, not once a frame."""
-    import cairocffi as cairo
+    cairo = libcairo.cairocffi()
 
     frame = _frame(whole, style)
     surface, context = _canvas(cairo, frame.width, frame.height, style)
@@ -377,7 +379,7 @@ def panel_pixels(
     """One panel of :func:`svg_strip` (the drawing fitted to its square, the caption under
     it) as ``(height, width, 3)`` RGB pixels, drawn straight with cairo: what cairosvg makes
     of the panel, without writing and parsing its text."""
-    import cairocffi as cairo
+    cairo = libcairo.cairocffi()
 
     panel, caption = style.size, caption_height(style.size)
     frame = _frame(geometry, style, bounds)

@@ -322,7 +322,7 @@ def _by_markers(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> by
             for code, thresholds in bounds.items():
                 where = np.flatnonzero(symbols == code)
                 if where.size:  # a position is where's (not negative) plus the piece's start
-                    draws = _draws(seed, k, where.view(np.uint64) + np.uint64(start))
+                    draws = _draws(seed, k, where.view(np.uint64), start)
                     markers[where] = _chosen(draws, thresholds, first[code])
             for marker, replacement in successors:
                 marked = marked.replace(marker, replacement)
@@ -369,19 +369,20 @@ def _bounds(rules: Mapping[str, Rule]) -> dict[int, np.ndarray]:
     return {ord(s): _thresholds(rule.weights) for s, rule in rules.items() if rule.stochastic}
 
 
-def _draws(seed: int, iteration: int, positions: np.ndarray) -> np.ndarray:
-    """A uniform 53-bit integer for each position, from (seed, iteration, position): the
-    SplitMix64 of the position plus a key of the seed and the iteration, its top 53 bits.
-    The same on every machine (``u = draw / 2**53`` is the uniform number in [0, 1))."""
+def _draws(seed: int, iteration: int, positions: np.ndarray, offset: int = 0) -> np.ndarray:
+    """A uniform 53-bit integer for each position (plus ``offset``), from (seed, iteration,
+    position): the SplitMix64 of the position plus a key of the seed and the iteration, its
+    top 53 bits. The same on every machine (``u = draw / 2**53`` is the uniform number in
+    [0, 1)). Arrays of unsigned integers wrap modulo 2**64 without a warning, as SplitMix64
+    multiplies."""
     key = _splitmix((_splitmix(seed & _MASK) ^ iteration) & _MASK)
-    z: np.ndarray = positions + np.uint64((key + _GOLDEN) & _MASK)
+    z: np.ndarray = positions + np.uint64((key + _GOLDEN + offset) & _MASK)
     shifted = np.empty_like(z)  # one buffer for the three shifts
-    with np.errstate(over="ignore"):  # SplitMix64 multiplies modulo 2**64
-        z ^= np.right_shift(z, np.uint64(30), out=shifted)
-        z *= np.uint64(0xBF58476D1CE4E5B9)
-        z ^= np.right_shift(z, np.uint64(27), out=shifted)
-        z *= np.uint64(0x94D049BB133111EB)
-        z ^= np.right_shift(z, np.uint64(31), out=shifted)
+    z ^= np.right_shift(z, np.uint64(30), out=shifted)
+    z *= np.uint64(0xBF58476D1CE4E5B9)
+    z ^= np.right_shift(z, np.uint64(27), out=shifted)
+    z *= np.uint64(0x94D049BB133111EB)
+    z ^= np.right_shift(z, np.uint64(31), out=shifted)
     z >>= np.uint64(11)
     return z
 

@@ -77,11 +77,14 @@ TARGETS = [
     ("expansion", "heighway-dragon", 22, 20.0),
     ("expansion", "koch-curve", 11, 20.0),
     ("expansion", "fractal-plant", 8, 20.0),
+    ("expansion", "stochastic-plant", 11, 8.0),
     ("interpretation", "heighway-dragon", 22, 10.0),
     ("interpretation", "fractal-plant", 10, 5.0),
     ("drawing", "fractal-plant", 10, 5.0),
     ("png", "heighway-dragon", 20, 4.0),
 ]
+#: Of those, the ones whose ratio to lindenmayer has the target too (where node ran).
+AGAINST_LINDENMAYER = {("expansion", "stochastic-plant", 11)}
 LINDENMAYER = "lindenmayer@1.5.4"
 
 
@@ -708,6 +711,12 @@ def checks(rows: list[Row]) -> list[str]:
         lines.append(
             f"{stage} {name} n={n}: {row.ratio:.1f}x the baseline (target {least:g}x) {verdict}"
         )
+        if (stage, name, n) in AGAINST_LINDENMAYER and row.lindenmayer_seconds:
+            ratio = row.lindenmayer_seconds / row.seconds
+            verdict = "ok" if ratio >= least else "BELOW TARGET"
+            lines.append(
+                f"{stage} {name} n={n}: {ratio:.1f}x lindenmayer (target {least:g}x) {verdict}"
+            )
     for row in rows:
         symbols, copy = row.extra.get("symbols", 0), row.extra.get("copy_seconds")
         if row.stage == "expansion" and symbols >= 100_000_000 and copy:

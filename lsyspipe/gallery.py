@@ -142,7 +142,6 @@ def build(
         try:
             reused = _reuse(files, made_from, previous, out, staging, extras)
             fresh = [f for f in files if f.stem not in reused]
-            jobs = jobs or os.cpu_count() or 1
             task = (max_memory, extras, compare)
             rendered = _render_all(fresh, staging, jobs, progress, seconds, task)
             entries = [entry for _, entry in _paired(files, rendered, reused)]
@@ -160,14 +159,13 @@ def build(
         except BaseException:
             shutil.rmtree(staging, ignore_errors=True)
             raise
-    names = {f.stem for f in files}
     return GalleryResult(
         out,
         tuple(entries),
         replaced=not kept,
         kept=tuple(foreign),
         unchanged=tuple(sorted(reused)),
-        removed=tuple(sorted(set(previous) - names)),
+        removed=tuple(sorted(set(previous) - {f.stem for f in files})),
     )
 
 
@@ -360,16 +358,16 @@ def _check_replaceable(out: Path) -> None:
 def _render_all(
     files: Sequence[Path],
     staging: Path,
-    jobs: int,
+    jobs: int | None,
     progress: Progress | None,
     seconds: float,
     task: tuple[Any, ...],
 ) -> list[Entry]:
-    """Render ``files`` into ``staging`` in isolated workers, in the files' order; ``task``
-    is the rest of :func:`_render_one`'s arguments. Each spec is loaded here, as a worker
-    is ready for it: one that does not load is its error without a worker, and the workers,
-    sent the text that loaded, never import the schema's library (loading the first while
-    they start costs the build nothing)."""
+    """Render ``files`` into ``staging`` in at most ``jobs`` isolated workers (default one
+    a processor), in the files' order; ``task`` is the rest of :func:`_render_one`'s
+    arguments. Each spec is loaded here, as a worker is ready for it: one that does not
+    load is its error without a worker, and the workers, sent the text that loaded, never
+    import the schema's library (loading the first while they start costs nothing)."""
     if not files:
         return []
     entries: dict[int, Entry] = {}
@@ -393,9 +391,8 @@ def _render_all(
             sent.append(index)
             yield (str(file), text, str(staging), *task)
 
-    for taken, outcome in workers.run_isolated(
-        _render_one, loaded(), min(jobs, len(files)), seconds
-    ):
+    jobs = min(jobs or os.cpu_count() or 1, len(files))
+    for taken, outcome in workers.run_isolated(_render_one, loaded(), jobs, seconds):
         index = sent[taken]
         file = files[index]
         if isinstance(outcome, workers.Failure):

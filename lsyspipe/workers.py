@@ -104,8 +104,7 @@ def run_isolated(
 def _context(function: Callable[..., Any]) -> Any:
     """Fork from the caller where it is clean now (a progress bar may have started a thread
     since the last worker): a fork costs a millisecond, a server's start a Python start and
-    the function's module imported (a tenth of a second, the most of a check of one
-    spec)."""
+    the function's module imported (a tenth of a second)."""
     if threading.active_count() == 1 and not any(name in sys.modules for name in NATIVE):
         return multiprocessing.get_context("fork")
     context = multiprocessing.get_context("forkserver")

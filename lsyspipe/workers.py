@@ -61,13 +61,13 @@ def run_isolated(
     waiting = enumerate(tasks)
     upcoming: tuple[int, tuple[Any, ...]] | None = None
     exhausted = False
+    alive: list[_Worker] = []  # each worker from its start to its stop, whatever it is doing
     idle: list[_Worker] = []
     busy: dict[Any, tuple[_Worker, int, float]] = {}  # a worker's pipe: it, its task, start
     try:
         while True:
             while not exhausted and len(busy) < jobs:
-                others = [*idle, *(w for w, _, _ in busy.values())]
-                worker = idle.pop() if idle else _Worker.start(function, memory, others)
+                worker = idle.pop() if idle else _Worker.start(function, memory, alive)
                 if upcoming is None:
                     upcoming = next(waiting, None)
                 if upcoming is None:  # there were no tasks at all
@@ -75,8 +75,8 @@ def run_isolated(
                     idle.append(worker)
                     break
                 index, task = upcoming
-                worker.pipe.send(task)
                 busy[worker.pipe] = (worker, index, time.monotonic())
+                worker.pipe.send(task)
                 upcoming = next(waiting, None)
                 exhausted = upcoming is None
             if not busy:
@@ -87,18 +87,30 @@ def run_isolated(
                 worker, index, _ = busy.pop(pipe)
                 outcome = worker.receive()
                 if isinstance(outcome, Failure):
-                    worker.stop()
+                    worker.stop(alive)
                 else:
                     idle.append(worker)
                 yield index, outcome
             for pipe, (worker, index, started) in list(busy.items()):
                 if time.monotonic() - started > seconds:
                     del busy[pipe]
-                    worker.stop()
+                    worker.stop(alive)
                     yield index, Failure(f"took longer than {seconds:g} s (the time budget)")
     finally:
-        for worker in [*idle, *(w for w, _, _ in busy.values())]:
-            worker.stop()
+        _stop_all(alive)
+
+
+def _stop_all(alive: list[_Worker]) -> None:
+    """Stop every worker still alive, a second Ctrl-C held until they are: a worker left
+    running could write into what its caller removes next (a gallery's staging folder)."""
+    held = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPPING)
+    try:
+        for worker in alive:
+            worker.process.kill()
+        while alive:
+            alive[-1].stop(alive)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
 def _context(function: Callable[..., Any]) -> Any:
@@ -120,15 +132,16 @@ class _Worker:
     life: Any  # never written: the worker sees it close when the caller dies
 
     @classmethod
-    def start(cls, function: Callable[..., Any], memory: int, others: Sequence[_Worker]) -> _Worker:
-        """A worker running ``function``. A forked one closes its copies of the caller's
-        ends of its own pipes and of the ``others``': a worker holding a life pipe's writing
-        end would outlive the caller."""
+    def start(cls, function: Callable[..., Any], memory: int, alive: list[_Worker]) -> _Worker:
+        """A worker running ``function``, added to ``alive`` before a stop signal can be
+        handled here (so the caller's cleanup finds it, whenever Ctrl-C comes). A forked
+        one closes its copies of the caller's ends of its own pipes and of the other
+        workers': a worker holding a life pipe's writing end would outlive the caller."""
         context = _context(function)
         mine, theirs = context.Pipe()
         life_theirs, life = context.Pipe(duplex=False)
         forked = context.get_start_method() == "fork"
-        ours = [(mine, life), *((w.pipe, w.life) for w in others)]
+        ours = [(mine, life), *((w.pipe, w.life) for w in alive)]
         inherited = [c for pair in ours for c in pair] if forked else []
         for stream in (sys.stdout, sys.stderr) if forked else ():
             with contextlib.suppress(AttributeError, OSError, ValueError):
@@ -140,11 +153,13 @@ class _Worker:
         blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPPING)
         try:
             process.start()
+            worker = cls(process, mine, life)
+            alive.append(worker)
         finally:
             signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         theirs.close()
         life_theirs.close()
-        return cls(process, mine, life)
+        return worker
 
     def receive(self) -> Any:
         """The result of the task sent, or why there is none (the worker then is dead)."""
@@ -157,11 +172,13 @@ class _Worker:
             return Failure(f"internal error: {message.text}")
         return message.value
 
-    def stop(self) -> None:
+    def stop(self, alive: list[_Worker]) -> None:
+        """Kill the worker, wait for it to be gone, and take it out of ``alive``."""
         self.process.kill()
         self.process.join()
         self.pipe.close()
         self.life.close()
+        alive.remove(self)
 
 
 def _death(code: int | None) -> str:

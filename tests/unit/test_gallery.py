@@ -1,4 +1,5 @@
 import json
+import multiprocessing
 import os
 import shutil
 import signal
@@ -96,6 +97,22 @@ def test_an_interrupted_gallery_leaves_the_previous_one_intact(
     assert after == before
     left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
     assert left == [".lsyspipe-outputs.lock"]  # the lock, empty, kept (removing it would race)
+
+
+def test_a_build_interrupted_between_results_stops_its_workers_before_removing_its_staging(
+    few_specs, tmp_path
+):
+    # Ctrl-C lands in the caller while it reports a finished spec and the other worker is
+    # still drawing: that worker must be gone before the staging folder is removed, or what
+    # it writes afterwards is left behind.
+    def interrupted(entry, done, total):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        gallery.build([few_specs], tmp_path / "out", jobs=2, progress=interrupted)
+    assert multiprocessing.active_children() == []
+    left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert left == [".lsyspipe-out.lock"]
 
 
 def test_a_build_with_failures_keeps_the_previous_gallery_unless_asked(built_gallery):

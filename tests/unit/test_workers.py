@@ -158,3 +158,53 @@ def test_the_first_task_is_made_once_its_worker_has_started_and_the_others_one_a
         "got 1: slept",
         "got 2: third",
     ]
+
+
+def _then_interrupt(monkeypatch, owner, name):
+    """``owner.name`` does its work, then the first time sends this process SIGINT: Ctrl-C
+    coming just then (its handler runs at the next bytecode, or when unblocked)."""
+    original = getattr(owner, name)
+    calls = []
+
+    def interrupted(*args, **kwargs):
+        result = original(*args, **kwargs)
+        calls.append(name)
+        if len(calls) == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+        return result
+
+    monkeypatch.setattr(owner, name, interrupted)
+
+
+@pytest.mark.parametrize(
+    "where", ["a worker started", "a task sent", "a result received", "a task made"]
+)
+def test_an_interrupt_anywhere_in_the_caller_leaves_no_worker_running(monkeypatch, request, where):
+    """Whatever the caller was doing when Ctrl-C came, every worker it started is dead when
+    the interrupt leaves run_isolated: one left drawing would write into a gallery's
+    staging folder after the caller removed it."""
+    import multiprocessing.connection
+    import multiprocessing.process
+
+    import numpy  # noqa: F401  (workers from a server: this process's own start is patched)
+
+    made = []
+
+    def tasks():
+        for kind in ("sleep-briefly", "sleep-briefly", "sleep-briefly"):
+            made.append(kind)
+            if where == "a task made" and len(made) == 1:  # its worker just started
+                os.kill(os.getpid(), signal.SIGINT)
+            yield (kind,)
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # as the CLI's
+    request.addfinalizer(lambda: signal.signal(signal.SIGINT, previous))
+    if where == "a worker started":
+        _then_interrupt(monkeypatch, multiprocessing.process.BaseProcess, "start")
+    if where == "a task sent":
+        _then_interrupt(monkeypatch, multiprocessing.connection.Connection, "send")
+    if where == "a result received":
+        _then_interrupt(monkeypatch, multiprocessing.connection.Connection, "recv")
+    with pytest.raises(KeyboardInterrupt):
+        list(run_isolated(crash, tasks(), jobs=2))
+    assert multiprocessing.active_children() == []

@@ -101,16 +101,12 @@ def run_isolated(
 
 
 def _stop_all(alive: list[_Worker]) -> None:
-    """Stop every worker still alive, a second Ctrl-C held until they are: a worker left
+    """Stop every worker still alive (all killed first, then each waited for): one left
     running could write into what its caller removes next (a gallery's staging folder)."""
-    held = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPPING)
-    try:
-        for worker in alive:
-            worker.process.kill()
-        while alive:
-            alive[-1].stop(alive)
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, held)
+    for worker in alive:
+        worker.kill()
+    while alive:
+        alive[-1].stop(alive)
 
 
 def _context(function: Callable[..., Any]) -> Any:
@@ -133,10 +129,11 @@ class _Worker:
 
     @classmethod
     def start(cls, function: Callable[..., Any], memory: int, alive: list[_Worker]) -> _Worker:
-        """A worker running ``function``, added to ``alive`` before a stop signal can be
-        handled here (so the caller's cleanup finds it, whenever Ctrl-C comes). A forked
-        one closes its copies of the caller's ends of its own pipes and of the other
-        workers': a worker holding a life pipe's writing end would outlive the caller."""
+        """A worker running ``function``, in ``alive`` before its process starts: a stop
+        signal may be handled at any bytecode (in whichever thread it was delivered to), and
+        the caller's cleanup must find every worker. A forked one closes its copies of the
+        caller's ends of its own pipes and of the other workers': a worker holding a life
+        pipe's writing end would outlive the caller."""
         context = _context(function)
         mine, theirs = context.Pipe()
         life_theirs, life = context.Pipe(duplex=False)
@@ -149,12 +146,12 @@ class _Worker:
         process = context.Process(
             target=_serve, args=(function, theirs, life_theirs, memory, inherited), daemon=True
         )
+        worker = cls(process, mine, life)
+        alive.append(worker)
         # A signal that came before the worker set its handlers would run the caller's there.
         blocked = signal.pthread_sigmask(signal.SIG_BLOCK, _STOPPING)
         try:
             process.start()
-            worker = cls(process, mine, life)
-            alive.append(worker)
         finally:
             signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
         theirs.close()
@@ -172,10 +169,18 @@ class _Worker:
             return Failure(f"internal error: {message.text}")
         return message.value
 
+    def kill(self) -> None:
+        """Send the worker SIGKILL, if its process has started (Ctrl-C may come before). A
+        start interrupted after the fork leaves a process whose pid the caller never got: it
+        was sent no task, and it exits by itself once :meth:`stop` closes its life pipe."""
+        if self.process.pid is not None:
+            self.process.kill()
+
     def stop(self, alive: list[_Worker]) -> None:
         """Kill the worker, wait for it to be gone, and take it out of ``alive``."""
-        self.process.kill()
-        self.process.join()
+        self.kill()
+        if self.process.pid is not None:
+            self.process.join()
         self.pipe.close()
         self.life.close()
         alive.remove(self)

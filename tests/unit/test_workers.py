@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -199,12 +200,18 @@ def test_an_interrupt_anywhere_in_the_caller_leaves_no_worker_running(monkeypatc
 
     previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # as the CLI's
     request.addfinalizer(lambda: signal.signal(signal.SIGINT, previous))
+    # A second thread, as tqdm's monitor on a terminal: a signal this thread has blocked is
+    # delivered there, and its handler still runs here at the next bytecode.
+    done = threading.Event()
+    threading.Thread(target=done.wait, daemon=True).start()
+    request.addfinalizer(done.set)
     if where == "a worker started":
         _then_interrupt(monkeypatch, multiprocessing.process.BaseProcess, "start")
     if where == "a task sent":
         _then_interrupt(monkeypatch, multiprocessing.connection.Connection, "send")
     if where == "a result received":
         _then_interrupt(monkeypatch, multiprocessing.connection.Connection, "recv")
+    before = multiprocessing.active_children()  # none, unless a test before this one leaked
     with pytest.raises(KeyboardInterrupt):
         list(run_isolated(crash, tasks(), jobs=2))
-    assert multiprocessing.active_children() == []
+    assert [p for p in multiprocessing.active_children() if p not in before] == []

@@ -604,13 +604,10 @@ def _swap_into_place(staging: Path, out: Path) -> None:
         old = _scratch(out, "old")
         try:
             os.replace(out, old / out.name)
-        except OSError:
-            old.rmdir()
-            raise
-        try:
             os.replace(staging, out)
-        except OSError:
-            os.replace(old / out.name, out)  # the previous gallery back where it was
+        except BaseException:  # an OSError, or Ctrl-C between the two: no gallery at out
+            if not out.exists():
+                os.replace(old / out.name, out)  # the previous gallery back where it was
             old.rmdir()
             raise
         shutil.rmtree(old)

@@ -1,3 +1,4 @@
+import errno
 import json
 import multiprocessing
 import os
@@ -6,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -97,6 +99,35 @@ def test_an_interrupted_gallery_leaves_the_previous_one_intact(
     assert after == before
     left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
     assert left == [".lsyspipe-outputs.lock"]  # the lock, empty, kept (removing it would race)
+
+
+@pytest.mark.parametrize(
+    "stop", ["Ctrl-C once the old gallery is moved aside", "the new one cannot be moved in"]
+)
+def test_a_swap_stopped_halfway_puts_the_previous_gallery_back(
+    built_gallery, tmp_path, monkeypatch, stop
+):
+    # Between the two renames there is no gallery at `out`: whatever stops the build there,
+    # the previous one must come back, not be left in a scratch folder the next build removes.
+    few_specs, out = built_gallery(FEW)
+    before = _tree(out)
+    replace = os.replace
+
+    def stopped(source, target):
+        if Path(source) == out and stop.startswith("Ctrl-C"):
+            replace(source, target)
+            raise KeyboardInterrupt
+        if Path(source).name.startswith(".lsyspipe-staging") and stop.startswith("the new"):
+            raise OSError(errno.EXDEV, os.strerror(errno.EXDEV))
+        replace(source, target)
+
+    monkeypatch.setattr(os, "replace", stopped)
+    with pytest.raises((KeyboardInterrupt, LsysError)):
+        gallery.build([few_specs], out, jobs=1)  # nothing to render: straight to the swap
+    monkeypatch.undo()
+    assert _tree(out) == before
+    left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
+    assert left == [".lsyspipe-outputs.lock"]
 
 
 def test_a_build_interrupted_between_results_stops_its_workers_before_removing_its_staging(

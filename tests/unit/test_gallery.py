@@ -122,7 +122,7 @@ def test_a_swap_stopped_halfway_puts_the_previous_gallery_back(
         replace(source, target)
 
     monkeypatch.setattr(os, "replace", stopped)
-    with pytest.raises((KeyboardInterrupt, LsysError)):
+    with pytest.raises(KeyboardInterrupt if stop.startswith("Ctrl-C") else LsysError):
         gallery.build([few_specs], out, jobs=1)  # nothing to render: straight to the swap
     monkeypatch.undo()
     assert _tree(out) == before
@@ -139,9 +139,10 @@ def test_a_build_interrupted_between_results_stops_its_workers_before_removing_i
     def interrupted(entry, done, total):
         raise KeyboardInterrupt
 
+    before = multiprocessing.active_children()  # none, unless a test before this one leaked
     with pytest.raises(KeyboardInterrupt):
         gallery.build([few_specs], tmp_path / "out", jobs=2, progress=interrupted)
-    assert multiprocessing.active_children() == []
+    assert [p for p in multiprocessing.active_children() if p not in before] == []
     left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
     assert left == [".lsyspipe-out.lock"]
 

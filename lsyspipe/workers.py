@@ -97,16 +97,8 @@ def run_isolated(
                     worker.stop(alive)
                     yield index, Failure(f"took longer than {seconds:g} s (the time budget)")
     finally:
-        _stop_all(alive)
-
-
-def _stop_all(alive: list[_Worker]) -> None:
-    """Stop every worker still alive (all killed first, then each waited for): one left
-    running could write into what its caller removes next (a gallery's staging folder)."""
-    for worker in alive:
-        worker.kill()
-    while alive:
-        alive[-1].stop(alive)
+        while alive:  # one left running could write into what the caller removes next
+            alive[-1].stop(alive)
 
 
 def _context(function: Callable[..., Any]) -> Any:
@@ -169,17 +161,12 @@ class _Worker:
             return Failure(f"internal error: {message.text}")
         return message.value
 
-    def kill(self) -> None:
-        """Send the worker SIGKILL, if its process has started (Ctrl-C may come before). A
-        start interrupted after the fork leaves a process whose pid the caller never got: it
-        was sent no task, and it exits by itself once :meth:`stop` closes its life pipe."""
+    def stop(self, alive: list[_Worker]) -> None:
+        """Kill the worker, wait for it to be gone, and take it out of ``alive``. A start
+        interrupted after the fork leaves a process whose pid the caller never got: it was
+        sent no task, and it exits by itself once its life pipe is closed here."""
         if self.process.pid is not None:
             self.process.kill()
-
-    def stop(self, alive: list[_Worker]) -> None:
-        """Kill the worker, wait for it to be gone, and take it out of ``alive``."""
-        self.kill()
-        if self.process.pid is not None:
             self.process.join()
         self.pipe.close()
         self.life.close()

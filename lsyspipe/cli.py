@@ -202,22 +202,34 @@ def _validate_command(commands: Commands) -> None:
         description="Check spec files against the schema and everything else that can be "
         "known before drawing (symbols, expressions, rules, branches that close, iterations "
         "within the budgets); print one line per error (file:line:column: field: message), "
-        "or 'ok: N specs'. Exit 1 if any spec is wrong.",
+        "or 'ok: N specs'. Exit 1 if any spec is wrong. Notes (a value that is valid but "
+        "looks mistaken, such as an angle written in radians; a house rule of the bundled "
+        "specs that a spec misses, such as a description of 80 characters or an expect "
+        "block) are printed too and never fail, unless --strict.",
         examples="""
             lsyspipe validate                       # every spec in specs/
             lsyspipe validate specs/koch-curve.yaml my-specs/
+            lsyspipe validate --strict              # the house rules of specs/ fail too
         """,
     )
     _paths_argument(validate)
+    validate.add_argument(
+        "--strict",
+        action="store_true",
+        help="a house rule of the bundled specs that a spec misses (the schema line first, "
+        "a title, a description of at least 80 characters, an expect block) is an error",
+    )
     validate.set_defaults(run=_validate)
 
 
 def _validate(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
-    result = pipeline.validate(arguments.paths)
+    result = pipeline.validate(arguments.paths, strict=arguments.strict)
     for problem in result.problems:
         print(problem)
+    for note in result.notes:
+        print(f"note: {note}")
     if result.files == 0:
         print(f"error: no spec files (*.yaml) in {', '.join(arguments.paths)}", file=sys.stderr)
         return 1
@@ -228,7 +240,8 @@ def _validate(arguments: argparse.Namespace) -> int:
         else:
             print(f"{errors} in {len(result.failed_files)} of {result.files} specs")
         return 1
-    print(f"ok: {_count(len(result.specs), 'spec')}")
+    notes = f" ({_count(len(result.notes), 'note')})" if result.notes else ""
+    print(f"ok: {_count(len(result.specs), 'spec')}{notes}")
     return 0
 
 
@@ -641,13 +654,21 @@ def _gallery_command(commands: Commands) -> None:
     mode.add_argument(
         "--check",
         action="store_true",
-        help="compare a fresh rendering with DIR; write DIR/_diff/ and exit 1 on any change",
+        help="compare a fresh rendering with DIR (pictures, fingerprints and what the page "
+        "shows); write DIR/_diff/ and exit 1 on any change or failing check",
     )
     mode.add_argument(
         "--update",
         action="store_true",
-        help="put the new gallery in place even where specs failed (they are listed on the "
-        "page); without --update, a build in which a spec failed keeps the previous gallery",
+        help="accept what --check found: build DIR anew from the specs (what a plain "
+        "'lsyspipe gallery' does)",
+    )
+    gallery.add_argument(
+        "--accept-failures",
+        action="store_true",
+        help="put the new gallery in place even where specs failed (did not render, or fail "
+        "a check of their expect block), marked failed on the page; without it such a build "
+        "writes no gallery and keeps the previous one",
     )
     gallery.set_defaults(run=_gallery)
 
@@ -655,8 +676,10 @@ def _gallery_command(commands: Commands) -> None:
 def _gallery(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
-    progress = _Progress(sys.stderr)
+    if arguments.check and arguments.accept_failures:
+        arguments.parser.error("--accept-failures goes with a build, not with --check")
     if arguments.check:
+        progress = _Progress(sys.stderr, made="made")
         report = pipeline.check_gallery(
             arguments.paths,
             arguments.out,
@@ -666,51 +689,74 @@ def _gallery(arguments: argparse.Namespace) -> int:
             arguments.full,
         )
         progress.close()
-        for change in report.changes:
-            print(f"{change.kind}: {change.name}: {change.detail}")
-        if report.ok:
-            print(
-                f"ok: {_count(report.compared + report.unchanged, 'spec')} match "
-                f"{arguments.out} ({report.compared} compared afresh, {report.unchanged} "
-                "unchanged: made from the same inputs)"
-            )
-            return 0
-        print(
-            f"{len(report.changes)} spec(s) differ from {arguments.out}; before | after | "
-            f"difference in {report.diff_dir}/; accept with 'lsyspipe gallery --update'"
-        )
-        return 1
+        return _checked(report, arguments.out)
+    progress = _Progress(sys.stderr)
     result = pipeline.build_gallery(
         arguments.paths,
         arguments.out,
         arguments.jobs,
         progress,
-        replace_failed=arguments.update,
+        accept_failures=arguments.accept_failures,
         max_memory=arguments.max_memory,
         full=arguments.full,
     )
     progress.close()
+    return _built(result)
+
+
+def _checked(report: Any, out: str) -> int:
+    """Print what a check found; its exit status."""
+    for change in report.changes:
+        print(f"{change.kind}: {change.name}: {change.detail}")
+    if report.ok:
+        print(
+            f"ok: {_count(report.compared + report.unchanged, 'spec')} match {out} "
+            f"({report.compared} compared afresh, {report.unchanged} unchanged: made from the "
+            "same inputs)"
+        )
+        return 0
+    pictures = report.pictures
+    shown = f"the report in {report.diff_dir / 'report.html'}"
+    if pictures:
+        shown += f", before | after | difference of {', '.join(pictures)} beside it"
+    failed = [c.name for c in report.changes if c.kind == "failed"]
+    advice = "fix the failing specs" if failed else "accept with 'lsyspipe gallery --update'"
+    print(f"{_count(len(report.changes), 'spec')} differ from {out} or fail: {shown}; {advice}")
+    return 1
+
+
+def _built(result: Any) -> int:
+    """Print what a build made; its exit status."""
     for entry in result.failed:
-        print(f"failed: {entry.name}: {entry.error}")
+        print(f"failed: {entry.name}: {entry.problem}")
     if result.kept:
         shown = ", ".join(result.kept[:3])
         if len(result.kept) > 3:
             shown += f" and {len(result.kept) - 3:,} more"
         print(f"kept {_count(len(result.kept), 'file')} that lsyspipe did not write: {shown}")
+    failed = len(result.failed)
     if not result.replaced:
+        kept = (
+            f"the gallery in {result.out_dir} is kept as it was"
+            if result.out_dir.exists()
+            else f"no gallery was written to {result.out_dir}"
+        )
         print(
-            f"{len(result.failed)} of {len(result.entries)} specs failed: the gallery in "
-            f"{result.out_dir} is kept as it was; accept one with failures with --update"
+            f"{failed} of {_count(len(result.entries), 'spec')} failed: {kept}; fix them, or "
+            "put the gallery in place with its failures marked with --accept-failures"
         )
         return 1
-    done = f"{len(result.rendered)} rendered, {len(result.unchanged)} unchanged"
+    done = f"{len(result.rendered)} rendered"
+    if failed:
+        done += f" ({failed} failed, accepted)"
+    done += f", {len(result.unchanged)} unchanged"
     if result.removed:
         done += f", {len(result.removed)} removed ({', '.join(result.removed)})"
     print(
-        f"{len(result.entries) - len(result.failed)} of {_count(len(result.entries), 'spec')} "
-        f"in {result.out_dir / 'index.html'} ({done})"
+        f"{len(result.entries) - failed} of {_count(len(result.entries), 'spec')} "
+        f"ok in {result.out_dir / 'index.html'} ({done})"
     )
-    return 1 if result.failed else 0
+    return 0
 
 
 # --- the shared options' types and the budgets ----------------------------------------------
@@ -788,21 +834,25 @@ def _formats(text: str) -> list[str]:
 
 class _Progress:
     """Specs done: a tqdm bar (rate, time left) on a terminal; one plain line per spec
-    otherwise (logs, CI), saying whether it failed."""
+    otherwise (logs, CI), saying whether it failed and why (``made`` for what a check's
+    build says of a spec it made, whose comparison comes after)."""
 
-    def __init__(self, stream: TextIO) -> None:
+    def __init__(self, stream: TextIO, made: str = "ok") -> None:
         self.stream = stream
+        self.made = made
         self.bar: Any = None
 
     def __call__(self, entry: Any, done: int, total: int) -> None:
         if not self.stream.isatty():
-            status = "ok" if entry.ok else "FAILED"
+            status = self.made if entry.ok else entry.status
             print(f"[{done}/{total}] {entry.name} {status}", file=self.stream)
             return
         if self.bar is None:
             from tqdm import tqdm
 
             self.bar = tqdm(total=total, file=self.stream, unit="spec", leave=True)
+        if not entry.ok:
+            self.bar.write(f"{entry.name} {entry.status}", file=self.stream)
         self.bar.set_postfix_str(entry.name, refresh=False)
         self.bar.update(done - self.bar.n)
 

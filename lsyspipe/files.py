@@ -19,7 +19,7 @@ from pathlib import Path
 
 from .errors import InputError, OutputError
 
-__all__ = ["excerpt", "os_reason", "read_input", "write_atomic"]
+__all__ = ["excerpt", "not_found", "os_reason", "read_input", "write_atomic"]
 
 #: How much of a foreign file a message may quote.
 EXCERPT = 60
@@ -82,11 +82,21 @@ def write_atomic(path: str | Path, data: bytes | str) -> Path:
 
 
 def _blocking(path: Path, error: OSError) -> Path:
-    """The path an error is about: the file in the way of a folder, if there is one."""
+    """The path an error is about: the file in the way of a folder, if there is one, or the
+    folder that could not be made; never the name of the temporary file."""
     for parent in (path.parent, *path.parent.parents):
         if parent.exists() and not parent.is_dir():
             return parent
-    return Path(error.filename) if isinstance(error.filename, str) else path
+    if isinstance(error.filename, str) and not Path(error.filename).name.startswith("."):
+        return Path(error.filename)
+    return path
+
+
+def not_found(path: str | Path) -> str:
+    """Why ``path`` could not be found, saying where a relative path was looked for."""
+    if Path(path).is_absolute():
+        return "no such file or folder"
+    return f"no such file or folder in the current folder, {Path.cwd()}"
 
 
 _REASONS = {

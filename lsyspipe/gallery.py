@@ -39,7 +39,16 @@ if TYPE_CHECKING:
     from . import chart, measure
     from .geometry import Geometry
 
-__all__ = ["COMPARED", "DIFF_FOLDER", "MANIFEST", "SPEC_FILES", "Entry", "GalleryResult", "build"]
+__all__ = [
+    "COMPARED",
+    "DIFF_FOLDER",
+    "MANIFEST",
+    "SPEC_FILES",
+    "Entry",
+    "GalleryResult",
+    "build",
+    "spec_files",
+]
 
 MANIFEST = "gallery.json"
 #: A previous gallery's manifest or metrics are read only up to this size.
@@ -63,7 +72,7 @@ COMPARED = ("{name}.png", "{name}-strip.png")
 #: Longest side of the gallery's pictures, in pixels: enough for the page, small in git.
 IMAGE_SIZE = 480
 STRIP_PANEL = 150
-#: The strip shows iterations 0 .. min(iterations, STRIP_DEPTH).
+#: The strip shows at most STRIP_DEPTH + 1 iterations, from 0 to the spec's (strip_depths).
 STRIP_DEPTH = 5
 #: Longest side of a card's animation of the iterations, in pixels.
 GROWTH_SIZE = 240
@@ -73,7 +82,8 @@ Progress = Callable[["Entry", int, int], None]
 
 @dataclass(frozen=True)
 class Entry:
-    """What one spec gave: its metrics, or the error that stopped it."""
+    """What one spec gave: its metrics (with the verdict of its ``expect`` checks), or the
+    error that stopped it."""
 
     name: str
     file: str
@@ -82,16 +92,47 @@ class Entry:
     compared: Any = None  # what ``build``'s ``compare`` found of its fresh files
 
     @property
-    def ok(self) -> bool:
-        """Whether the spec rendered."""
+    def rendered(self) -> bool:
+        """Whether the spec rendered (its checks may still fail)."""
         return self.metrics is not None
+
+    @property
+    def failed_checks(self) -> tuple[dict[str, Any], ...]:
+        """The checks of its ``expect`` block that the spec fails."""
+        return tuple(c for c in (self.metrics or {}).get("checks", ()) if not c["ok"])
+
+    @property
+    def ok(self) -> bool:
+        """Whether the spec rendered and meets every check of its ``expect`` block."""
+        return self.rendered and not self.failed_checks
+
+    @property
+    def problem(self) -> str:
+        """Why the entry failed, in one paragraph (empty where it did not)."""
+        if not self.rendered:
+            return self.error
+        return "; ".join(
+            f"{c['check']} fails (expected {c['expected']}, measured {c['measured']})"
+            for c in self.failed_checks
+        )
+
+    @property
+    def status(self) -> str:
+        """``ok``, ``FAIL: checks closed, area_ratio`` or ``FAIL: did not render``."""
+        if self.ok:
+            return "ok"
+        if not self.rendered:
+            return "FAIL: did not render"
+        return "FAIL: checks " + ", ".join(c["check"] for c in self.failed_checks)
 
 
 @dataclass(frozen=True)
 class GalleryResult:
+    """What a build made: every spec's entry, and whether the gallery was put in place."""
+
     out_dir: Path
     entries: tuple[Entry, ...]
-    replaced: bool = True  # False: a spec failed, and the previous gallery was kept
+    replaced: bool = True  # False: a spec failed, and no gallery was put in place
     kept: tuple[str, ...] = ()  # files in the folder that the gallery did not write, kept
     unchanged: tuple[str, ...] = ()  # specs whose inputs were unchanged: their files kept
     removed: tuple[str, ...] = ()  # specs of the previous gallery that are gone
@@ -104,7 +145,7 @@ class GalleryResult:
 
     @property
     def failed(self) -> tuple[Entry, ...]:
-        """The entries of the specs that failed."""
+        """The entries of the specs that failed: not rendered, or failing their checks."""
         return tuple(e for e in self.entries if not e.ok)
 
 
@@ -113,7 +154,7 @@ def build(
     out_dir: str | Path = "outputs",
     jobs: int | None = None,
     progress: Progress | None = None,
-    replace_failed: bool = False,
+    accept_failures: bool = False,
     seconds: float = workers.DEFAULT_SECONDS,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
     full: bool = False,
@@ -125,12 +166,13 @@ def build(
     A spec whose inputs (:mod:`lsyspipe.digests`) are those its entry in the previous
     gallery was made from keeps its files; the others are rendered, all of them with
     ``full``. ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery
-    already. A build in which a spec failed leaves a previous gallery in place (the result
-    says so) unless ``replace_failed``. Each spec has ``seconds`` to render; without
-    ``extras``, the pictures of :data:`UNCOMPARED` and the page that shows them are not made
-    (what ``gallery --check`` builds). ``compare(folder)``, where given, makes it a check's
-    build: only the pictures of :data:`COMPARED` and the fingerprint are made, and
-    ``compare`` is run on them in the worker; what it returns is the entry's ``compared``.
+    already. A build in which a spec failed (did not render, or fails a check of its
+    ``expect`` block) puts no gallery in place, keeping the previous one, unless
+    ``accept_failures`` (the result says which). Each spec has ``seconds`` to render;
+    without ``extras``, the SVG, the pictures of :data:`UNCOMPARED` and the page are not
+    made (what ``gallery --check`` builds: the pictures of :data:`COMPARED` and the metrics
+    the page shows). ``compare(folder)``, where given, is run in the worker on a spec's fresh
+    files; what it returns is the entry's ``compared``.
     """
     out = Path(out_dir)
     files = _files_to_build(paths, out)
@@ -149,7 +191,7 @@ def build(
                 for done, name in enumerate(sorted(reused), start=len(fresh) + 1):
                     progress(reused[name], done, len(files))
             _write_index(staging, entries, made_from, page=extras)
-            kept = any(not e.ok for e in entries) and not replace_failed and out.exists()
+            kept = any(not e.ok for e in entries) and not accept_failures
             foreign: list[str] = []
             if kept:
                 shutil.rmtree(staging)
@@ -173,14 +215,21 @@ def _files_to_build(paths: Iterable[str | Path], out: Path) -> list[Path]:
     """The spec files of ``paths``, refused before any work where ``out`` cannot be a
     gallery, two specs share a name, or there are none."""
     _check_replaceable(out)
-    files = find_spec_files(paths)
-    if not files:
-        raise LsysError(f"no spec files in {', '.join(map(str, paths))}")
+    files = spec_files(paths)
     _check_unique_names(files)
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as error:
         raise OutputError(out.parent, os_reason(error)) from None
+    return files
+
+
+def spec_files(paths: Iterable[str | Path]) -> list[Path]:
+    """The spec files named or found in the folders ``paths`` names, refused where there
+    are none: what a build or a check of a gallery is made of."""
+    files = find_spec_files(paths)
+    if not files:
+        raise LsysError(f"no spec files (*.yaml) in {', '.join(map(str, paths))}")
     return files
 
 
@@ -324,21 +373,26 @@ def _remove_leftovers(out: Path) -> None:
 
 @contextlib.contextmanager
 def _locked(out: Path) -> Iterator[None]:
-    """Hold the lock of ``out`` for a build: a second build into it is refused at once."""
-    lock = out.parent / f"{SCRATCH}{out.name}.lock"
+    """Hold the lock of ``out`` for a build: a second build into it is refused at once.
+
+    The lock is the folder that holds ``out`` (the one the swap writes to), so that no lock
+    file is left behind; while one build runs, another into a gallery of that folder is
+    refused too."""
     try:
-        handle = open(lock, "a+b")  # noqa: SIM115 (held for the with block of the caller)
+        descriptor = os.open(out.parent, os.O_RDONLY | os.O_DIRECTORY)
     except OSError as error:
-        raise OutputError(lock, os_reason(error)) from None
+        raise OutputError(out.parent, os_reason(error)) from None
     try:
-        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        fcntl.flock(descriptor, fcntl.LOCK_EX | fcntl.LOCK_NB)
     except BlockingIOError:
-        handle.close()
-        raise LsysError(f"another build is writing {out}: wait for it to finish") from None
+        os.close(descriptor)
+        raise LsysError(
+            f"another build is writing a gallery in {out.parent}: wait for it to finish"
+        ) from None
     try:
         yield
     finally:
-        handle.close()  # releases the lock; the file stays, harmless and ignored by git
+        os.close(descriptor)  # releases the lock
 
 
 def _check_replaceable(out: Path) -> None:
@@ -418,20 +472,16 @@ def _render_one(
         return Entry(Path(file).stem, file, error=str(error))
     folder = Path(staging) / spec.name
     try:
-        metrics = _render_spec(spec, folder, max_memory, extras, compared_only=bool(compare))
+        metrics = _render_spec(spec, folder, max_memory, extras)
     except LsysError as error:
         return Entry(spec.name, file, error=str(error))
     return Entry(spec.name, file, metrics, compared=compare(folder) if compare else None)
 
 
-def _render_spec(
-    spec: Spec, folder: Path, max_memory: int, extras: bool = True, compared_only: bool = False
-) -> dict[str, Any]:
-    """Every file of one spec's entry (the plot and the animation only with ``extras``);
-    its metrics. With ``compared_only``, what a check compares and nothing else: the
-    pictures of :data:`COMPARED`, and metrics that are the fingerprint."""
-    from . import compose
-    from .geometry import fingerprint
+def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True) -> dict[str, Any]:
+    """Every file of one spec's entry (the SVG, the plot and the animation only with
+    ``extras``); its metrics, which hold everything the page shows of it."""
+    from . import compose, measure
     from .render import png_bytes, png_drawing, svg_document, svg_strip
 
     depth = spec.iterations
@@ -441,31 +491,38 @@ def _render_spec(
     drawing = drawings[depth]
     style = spec.style.at(IMAGE_SIZE)
     note = spec.empty_note
-    if not compared_only:
+    if extras:
         title = f"{spec.display_title}, n = {depth}"
         write_atomic(folder / f"{spec.name}.svg", svg_document(drawing, style, title, note))
     write_atomic(folder / f"{spec.name}.png", png_drawing(drawing, style, note))
-    shown = list(range(min(depth, STRIP_DEPTH) + 1))
+    shown = strip_depths(depth)
     strip = svg_strip(
         [drawings[n] for n in shown], replace(style, size=STRIP_PANEL), [f"n = {n}" for n in shown]
     )
     write_atomic(folder / f"{spec.name}-strip.png", png_bytes(strip))
-    if compared_only:
-        metrics = {"name": spec.name, "fingerprint": fingerprint(drawing)}
-    else:
-        from . import measure
+    rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
+    metrics = _metrics(spec, rows, drawing)
+    if extras:
+        from . import animate
 
-        rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
-        metrics = _metrics(spec, rows, drawing)
-        if extras:
-            from . import animate
-
-            write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
-            grown = drawings[: min(depth, animate.MAX_FRAMES - 1) + 1]
-            growth = animate.growth_gif(spec, grown, GROWTH_SIZE)
-            write_atomic(folder / f"{spec.name}-growth.gif", growth)
+        write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
+        grown = drawings[: min(depth, animate.MAX_FRAMES - 1) + 1]
+        growth = animate.growth_gif(spec, grown, GROWTH_SIZE)
+        write_atomic(folder / f"{spec.name}-growth.gif", growth)
     write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     return metrics
+
+
+def strip_depths(depth: int) -> list[int]:
+    """The iterations a strip of a spec drawn to ``depth`` shows: 0 .. ``depth``, evenly
+    spaced where there are more than :data:`STRIP_DEPTH` of them, so the strip spans them.
+
+    >>> strip_depths(3), strip_depths(30)
+    ([0, 1, 2, 3], [0, 6, 12, 18, 24, 30])
+    """
+    if depth <= STRIP_DEPTH:
+        return list(range(depth + 1))
+    return [(k * depth + STRIP_DEPTH // 2) // STRIP_DEPTH for k in range(STRIP_DEPTH + 1)]
 
 
 def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str, Any]:
@@ -623,7 +680,7 @@ def _write_index(
     manifest = {
         "lsyspipe": __version__,
         "specs": {e.name: e.metrics["fingerprint"] for e in entries if e.metrics},
-        "failed": {e.name: e.error for e in entries if not e.ok},
+        "failed": {e.name: e.problem for e in entries if not e.ok},
         "made_from": {e.name: made_from[e.name] for e in entries if e.ok and e.name in made_from},
         "code": digests.code_digest(),
         "toolchain": digests.toolchain(),
@@ -635,12 +692,38 @@ def _write_index(
 
 def index_html(entries: Sequence[Entry]) -> str:
     """The gallery page, from ``templates/index.html``: a summary table, then one card per
-    spec, then the specs that failed."""
+    spec that rendered (those failing a check marked so), then the specs that did not."""
     return _page_template().render(
         specs=[e.metrics for e in entries if e.metrics],
-        failed=[e for e in entries if not e.ok],
+        failed=[e for e in entries if not e.rendered],
         version=__version__,
     )
+
+
+def spec_html(metrics: dict[str, Any]) -> str:
+    """What the page shows of one spec (its row of the table and its card), from its
+    metrics: what ``gallery --check`` compares besides the pictures."""
+    macros = _page_template().environment.get_template("spec.html").module
+    return str(macros.row(metrics)) + str(macros.card(metrics))  # type: ignore[attr-defined]
+
+
+def page_differences(before: dict[str, Any], after: dict[str, Any]) -> list[str]:
+    """The fields of a spec's metrics whose change alters what the page shows of it (a
+    field of ``summary`` by its own name): empty where the page shows the same."""
+    shown = spec_html(before)
+    if spec_html(after) == shown:
+        return []
+    fields = []
+    for key in sorted(set(before) | set(after)):
+        if key == "summary" and isinstance(before.get(key), dict):
+            parts = set(before[key]) | set(after.get(key) or {})
+            for part in sorted(parts):
+                summary = {**before[key], part: (after.get(key) or {}).get(part)}
+                if spec_html({**before, key: summary}) != shown:
+                    fields.append(part)
+        elif spec_html({**before, key: after.get(key)}) != shown:
+            fields.append(key)
+    return fields or ["the page"]
 
 
 @functools.cache

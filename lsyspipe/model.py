@@ -92,6 +92,11 @@ class Expectations:
     closed: bool | None = None
     area_ratio: Number | None = None
 
+    @property
+    def stated(self) -> bool:
+        """Whether anything is stated, so that there is something to check."""
+        return self != Expectations()
+
 
 @dataclass(frozen=True)
 class Spec:

@@ -19,7 +19,7 @@ from . import budget
 from .errors import LOWER_N, ExpansionLimitError, LsysError, Problem, SpecError
 from .files import write_atomic
 from .model import Spec
-from .spec import find_spec_files, load_spec, schema
+from .spec import find_spec_files, load_spec, load_spec_text, schema
 
 if TYPE_CHECKING:  # the types of the stages' results
     from . import fractint, gallery, measure, regress, rewrite, verify
@@ -66,12 +66,15 @@ MAX_COUNT = 10**MAX_COUNT_DIGITS
 
 @dataclass(frozen=True)
 class Validation:
-    """What :func:`validate` found: the specs that loaded and every problem of the others."""
+    """What :func:`validate` found: the specs that loaded, every problem of the others, and
+    the notes on those that loaded (:mod:`lsyspipe.advice`: likely mistakes, and the house
+    rules of the bundled specs, which are problems with ``strict``)."""
 
     specs: tuple[Spec, ...]
     problems: tuple[Problem, ...]
     files: int
     failed_files: tuple[str, ...] = field(default=())
+    notes: tuple[Problem, ...] = field(default=())
 
     @property
     def ok(self) -> bool:
@@ -103,23 +106,37 @@ def validate(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
     max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    strict: bool = False,
 ) -> Validation:
     """Load every spec file named or found in the folders named, collecting all problems:
     what the loader finds, and a spec's ``iterations`` over the budgets (what every command
-    that draws it would refuse)."""
+    that draws it would refuse); and the notes of :mod:`lsyspipe.advice` on those that
+    load. With ``strict``, a house rule of the bundled specs that a spec misses (a
+    description, an ``expect`` block...) is a problem, not a note."""
+    from . import advice
+
     files = find_spec_files(paths)
     specs: list[Spec] = []
     problems: list[Problem] = []
+    notes: list[Problem] = []
     failed: list[str] = []
     for file in files:
         try:
-            spec = load_spec(file)
+            spec, text = load_spec_text(file)
             budget.check_iterations(spec, max_symbols, max_memory)
-            specs.append(spec)
         except SpecError as error:
             problems += error.problems
             failed.append(str(file))
-    return Validation(tuple(specs), tuple(problems), len(files), tuple(failed))
+            continue
+        specs.append(spec)
+        notes += advice.notes(spec)
+        house = advice.house_rules(spec, text)
+        if strict and house:
+            problems += house
+            failed.append(str(file))
+        else:
+            notes += house
+    return Validation(tuple(specs), tuple(problems), len(files), tuple(failed), tuple(notes))
 
 
 def expand(
@@ -379,7 +396,7 @@ def build_gallery(
     out_dir: str | Path = "outputs",
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
-    replace_failed: bool = False,
+    accept_failures: bool = False,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
     full: bool = False,
 ) -> gallery.GalleryResult:
@@ -393,7 +410,7 @@ def build_gallery(
         out_dir,
         jobs,
         progress,
-        replace_failed=replace_failed,
+        accept_failures=accept_failures,
         max_memory=max_memory,
         full=full,
     )

@@ -26,8 +26,7 @@ from typing import TYPE_CHECKING
 
 from . import budget, gallery
 from .errors import LsysError
-from .files import read_input, write_atomic
-from .spec import find_spec_files
+from .files import not_found, read_input, write_atomic
 
 if TYPE_CHECKING:
     import numpy as np
@@ -40,8 +39,11 @@ DIFF_FOLDER = gallery.DIFF_FOLDER
 
 @dataclass(frozen=True)
 class Change:
+    """How one spec differs from the baseline, or why it failed."""
+
     name: str
     kind: str  # "changed", "missing" (in the baseline, not made afresh), "new", "failed"
+    # (did not render, or fails a check of its expect block)
     detail: str
 
 
@@ -62,8 +64,14 @@ class CheckReport:
 
     @property
     def diff_dir(self) -> Path:
-        """Where the pictures of the changes (before | after | difference) are."""
+        """Where the report and the pictures of the changes (before | after | difference)
+        are."""
         return self.baseline / DIFF_FOLDER
+
+    @property
+    def pictures(self) -> tuple[str, ...]:
+        """The changed specs that have a picture before | after | difference."""
+        return tuple(c.name for c in self.changes if (self.diff_dir / f"{c.name}.png").exists())
 
 
 def check(
@@ -79,14 +87,12 @@ def check(
     temporary folder, without the pictures it does not compare, and compared; the others
     are unchanged."""
     base = Path(baseline)
+    files = gallery.spec_files(paths)
+    if not base.exists():
+        raise LsysError(f"{base}: {not_found(base)}: there is no gallery to compare with")
     if not (base / gallery.MANIFEST).exists():
-        raise LsysError(
-            f"{base} holds no gallery ({gallery.MANIFEST} is missing): run 'lsyspipe gallery' first"
-        )
+        raise LsysError(f"{base} holds no gallery ({gallery.MANIFEST} is missing)")
     before = _baseline_manifest(base / gallery.MANIFEST)
-    files = find_spec_files(paths)
-    if not files:
-        raise LsysError(f"no spec files in {', '.join(map(str, paths))}")
     same = _unchanged(files, base, before, full)
     diff_dir = base / DIFF_FOLDER
     shutil.rmtree(diff_dir, ignore_errors=True)
@@ -105,13 +111,14 @@ def check(
                 extras=False,
                 compare=functools.partial(_compare_pictures, base),  # in the workers
             ).entries
-        changes = [Change(e.name, "failed", e.error.splitlines()[0]) for e in entries if not e.ok]
-        after = {e.name: e.metrics["fingerprint"] for e in entries if e.metrics}
+        changes = [Change(e.name, "failed", _failure(e)) for e in entries if not e.ok]
+        failed = {c.name for c in changes}
+        after = {e.name: e.metrics["fingerprint"] for e in entries if e.ok and e.metrics}
         after.update({name: before[name] for name in same})
-        for name in sorted(set(before) - set(after) - {c.name for c in changes}):
+        for name in sorted(set(before) - set(after) - failed):
             changes.append(Change(name, "missing", "in the baseline but not rendered afresh"))
         for name in sorted(set(after) - set(before)):
-            changes.append(Change(name, "new", "rendered afresh but not in the baseline"))
+            changes.append(Change(name, "new", "not in the baseline yet"))
         pictures = {e.name: e.compared for e in entries if e.metrics}
         for name in sorted(set(before) & set(after) - same):
             reasons = _differences(before[name] != after[name], pictures[name])
@@ -121,6 +128,13 @@ def check(
         write_atomic(diff_dir / "report.html", _report(changes, diff_dir))
     compared = len(set(before) & set(after) - same)
     return CheckReport(base, compared, tuple(changes), unchanged=len(same))
+
+
+def _failure(entry: gallery.Entry) -> str:
+    """Why a fresh entry failed, in one line."""
+    if entry.rendered:
+        return entry.problem
+    return entry.error.splitlines()[0] if entry.error else "did not render"
 
 
 def _unchanged(files: list[Path], base: Path, before: dict[str, str], full: bool) -> set[str]:
@@ -142,19 +156,21 @@ def _unchanged(files: list[Path], base: Path, before: dict[str, str], full: bool
 
 @dataclass(frozen=True)
 class _Pictures:
-    """How a fresh entry's pictures differ from the baseline's: the RMS of each (None where
-    the sizes differ; missing where the baseline has none), or why the baseline's could not
-    be read."""
+    """How a fresh entry differs from the baseline's: the RMS of each picture (None where
+    the sizes differ; missing where the baseline has none), the fields whose change alters
+    what the page shows of it, or why the baseline's files could not be read."""
 
     rms: dict[str, float | None]
     missing: tuple[str, ...] = ()
     damaged: str = ""
+    page: tuple[str, ...] = ()
 
 
 def _compare_pictures(base: Path, folder: Path) -> _Pictures:
-    """In the fresh entry's worker, which has the libraries loaded already: its pictures in
-    ``folder`` against those of ``base``; a picture of the difference in the baseline's
-    :data:`DIFF_FOLDER` where the main one differs beyond the tolerance."""
+    """In the fresh entry's worker, which has the libraries loaded already: its pictures
+    and what the page shows of it, in ``folder``, against those of ``base``; a picture of
+    the difference in the baseline's :data:`DIFF_FOLDER` where the main one differs beyond
+    the tolerance."""
     name = folder.name
     rms: dict[str, float | None] = {}
     missing = []
@@ -171,7 +187,25 @@ def _compare_pictures(base: Path, folder: Path) -> _Pictures:
         if file == f"{name}.png" and not _within_tolerance(rms[file]):
             picture = diff_image(old.read_bytes(), new.read_bytes())
             write_atomic(base / DIFF_FOLDER / f"{name}.png", picture)
-    return _Pictures(rms, tuple(missing))
+    try:
+        page = _page_differences(base / name / "metrics.json", folder / "metrics.json")
+    except LsysError as error:
+        return _Pictures({}, damaged=str(error))
+    return _Pictures(rms, tuple(missing), page=tuple(page))
+
+
+def _page_differences(before: Path, after: Path) -> list[str]:
+    """:func:`gallery.page_differences` of the baseline's metrics at ``before`` and the
+    fresh ones at ``after``, refused (naming the file) where the baseline's are not metrics
+    that this version's page can show."""
+    fresh = json.loads(after.read_text("utf-8"))
+    try:
+        kept = json.loads(read_input(before, MAX_BASELINE_FILE, "metrics"))
+        return gallery.page_differences(kept, fresh)
+    except LsysError:
+        raise
+    except Exception:  # not JSON, or metrics with fields this page does not know
+        raise _corrupt(before, "not metrics that this version's page shows") from None
 
 
 def _within_tolerance(rms: float | None) -> bool:
@@ -186,9 +220,12 @@ def _differences(moved: bool, pictures: _Pictures) -> list[str]:
     reasons = ["geometry fingerprint differs"] if moved else []
     reasons += [f"{file} is missing from the baseline" for file in pictures.missing]
     for file, rms in pictures.rms.items():
-        if not _within_tolerance(rms):
-            shown = "a different size" if rms is None else f"RMS {rms:.2f}"
-            reasons.append(f"{file} differs ({shown} > {RMS_TOLERANCE})")
+        if rms is None:
+            reasons.append(f"{file} is another size than the baseline's")
+        elif not _within_tolerance(rms):
+            reasons.append(f"{file} differs by RMS {rms:.2f} (the tolerance is {RMS_TOLERANCE})")
+    if pictures.page:
+        reasons.append("the page shows another " + ", ".join(pictures.page))
     return reasons
 
 
@@ -271,7 +308,17 @@ def diff_image(before: bytes, after: bytes) -> bytes:
     return buffer.getvalue()
 
 
+_REPORT_STYLE = (
+    "body{font-family:system-ui,sans-serif;margin:2rem;color:#1d3557;background:#fafafa}"
+    "section{background:white;border:1px solid #ddd;border-radius:8px;padding:1rem;"
+    "margin:1rem 0}h2{margin-top:0}.kind{font-size:.8rem;padding:.1rem .4rem;"
+    "border-radius:4px;background:#e9ecef}.failed .kind,.changed .kind{background:#c1121f;"
+    "color:white}img{max-width:100%;display:block;margin-top:.5rem}"
+)
+
+
 def _report(changes: list[Change], diff_dir: Path) -> str:
+    """The check's page: each change, with its picture before | after | difference."""
     items = []
     for change in changes:
         image = diff_dir / f"{change.name}.png"
@@ -281,13 +328,15 @@ def _report(changes: list[Change], diff_dir: Path) -> str:
             else ""
         )
         items.append(
-            f"<section><h2>{escape(change.name)}: {escape(change.kind)}</h2>"
+            f'<section class="{escape(change.kind)}"><h2>{escape(change.name)} '
+            f'<span class="kind">{escape(change.kind)}</span></h2>'
             f"<p>{escape(change.detail)}</p>{picture}</section>"
         )
     return (
         '<!doctype html><html lang="en"><head><meta charset="utf-8">'
-        "<title>lsyspipe gallery check</title><style>img{max-width:100%}</style></head>"
-        "<body><h1>Changed specs</h1><p>Each picture: before | after | difference.</p>"
+        f"<title>lsyspipe gallery check</title><style>{_REPORT_STYLE}</style></head>"
+        f"<body><h1>lsyspipe gallery check: {len(changes)} of the specs differ or fail</h1>"
+        "<p>Each picture: before | after | difference (changed pixels in red).</p>"
         + "".join(items)
         + "</body></html>\n"
     )

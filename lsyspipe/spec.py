@@ -30,7 +30,7 @@ import yaml
 
 from .actions import DEFAULT_ACTIONS, Action
 from .errors import ExpressionError, InputError, Problem, SpecSyntaxError, SpecValidationError
-from .files import EXCERPT, excerpt, read_input
+from .files import EXCERPT, excerpt, not_found, read_input
 from .model import BoxDimension, Expectations, Rule, Spec, Style, frozen_map
 from .modules import (
     ModuleWord,
@@ -146,7 +146,7 @@ def find_spec_files(paths: Iterable[str | Path]) -> list[Path]:
     found: list[Path] = []
     for entry in map(Path, paths):
         if not entry.exists() and not entry.is_symlink():
-            raise InputError(entry, "no such file or folder")
+            raise InputError(entry, not_found(entry))
         if entry.is_dir():
             found += sorted(p for p in entry.iterdir() if p.suffix in (".yaml", ".yml"))
         else:

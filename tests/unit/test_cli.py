@@ -178,7 +178,7 @@ def test_gallery_check_and_update_through_the_cli(capsys, tmp_path):
     out = str(tmp_path / "outputs")
     code, stdout, err = run(capsys, "gallery", str(specs), "-o", out, "--jobs", "2")
     index = str(Path(out) / "index.html")
-    assert code == 0 and stdout.endswith(f"2 of 2 specs in {index} (2 rendered, 0 unchanged)\n")
+    assert code == 0 and stdout.endswith(f"2 of 2 specs ok in {index} (2 rendered, 0 unchanged)\n")
     assert "[2/2]" in err  # plain progress lines when not on a terminal
     assert run(capsys, "gallery", str(specs), "-o", out, "--check")[0] == 0
     levy = specs / "levy-c-curve.yaml"
@@ -190,6 +190,32 @@ def test_gallery_check_and_update_through_the_cli(capsys, tmp_path):
     ]
     assert run(capsys, "gallery", str(specs), "-o", out, "--update")[0] == 0
     assert run(capsys, "gallery", str(specs), "-o", out, "--check")[0] == 0
+
+
+def test_a_spec_failing_its_checks_fails_every_gallery_command_until_restored(capsys, tmp_path):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    for name in ("koch-snowflake", "levy-c-curve"):
+        shutil.copy(SPECS / f"{name}.yaml", specs)
+    out = str(tmp_path / "outputs")
+    assert run(capsys, "gallery", str(specs), "-o", out)[0] == 0
+    snowflake = specs / "koch-snowflake.yaml"
+    good = snowflake.read_text()
+    snowflake.write_text(good.replace("angle: 60", "angle: 61"))
+    before = (Path(out) / "gallery.json").read_bytes()
+    for flags in (["--full"], ["--check"], ["--update"]):
+        code, stdout, err = run(capsys, "gallery", str(specs), "-o", out, *flags)
+        assert code == 1, flags
+        assert "koch-snowflake FAIL: checks closed, area_ratio" in err or "--check" in flags
+        assert "failed: koch-snowflake: closed fails (expected true" in stdout
+        assert "area_ratio fails" in stdout
+    assert (Path(out) / "gallery.json").read_bytes() == before  # kept as it was
+    code, stdout, _ = run(capsys, "gallery", str(specs), "-o", out, "--accept-failures")
+    assert code == 0 and "(1 failed, accepted)" in stdout
+    assert run(capsys, "gallery", str(specs), "-o", out, "--check")[0] == 1  # still failing
+    snowflake.write_text(good)
+    for flags in (["--full"], ["--check"], ["--update"]):
+        assert run(capsys, "gallery", str(specs), "-o", out, *flags)[0] == 0, flags
 
 
 def test_measure_follows_long_words_in_pieces_and_matches_the_growth_matrix(capsys, monkeypatch):

@@ -66,7 +66,7 @@ def test_user_text_is_escaped_in_the_page(few_specs, tmp_path):
 def test_one_failing_spec_is_reported_and_the_rest_render(few_specs, tmp_path):
     (few_specs / "broken.yaml").write_text("name: broken\naxiom: F\nrules: {F: 7}\n")
     (few_specs / "unbalanced.yaml").write_text("name: unbalanced\naxiom: F]\nrules: {}\n")
-    result = gallery.build([few_specs], tmp_path / "out", jobs=2)
+    result = gallery.build([few_specs], tmp_path / "out", jobs=2, accept_failures=True)
     assert sorted(e.name for e in result.failed) == ["broken", "unbalanced"]
     assert "rules -> F: 7 is not of type 'string'" in result.failed[0].error
     assert (tmp_path / "out" / "koch-curve" / "koch-curve.png").exists()
@@ -98,7 +98,7 @@ def test_an_interrupted_gallery_leaves_the_previous_one_intact(
     after = {p.relative_to(out): p.read_bytes() for p in out.rglob("*") if p.is_file()}
     assert after == before
     left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
-    assert left == [".lsyspipe-outputs.lock"]  # the lock, empty, kept (removing it would race)
+    assert left == []  # no scratch folder, no lock file
 
 
 @pytest.mark.parametrize(
@@ -127,7 +127,7 @@ def test_a_swap_stopped_halfway_puts_the_previous_gallery_back(
     monkeypatch.undo()
     assert _tree(out) == before
     left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
-    assert left == [".lsyspipe-outputs.lock"]
+    assert left == []
 
 
 def test_a_build_interrupted_between_results_stops_its_workers_before_removing_its_staging(
@@ -144,7 +144,7 @@ def test_a_build_interrupted_between_results_stops_its_workers_before_removing_i
         gallery.build([few_specs], tmp_path / "out", jobs=2, progress=interrupted)
     assert [p for p in multiprocessing.active_children() if p not in before] == []
     left = [p.name for p in tmp_path.iterdir() if p.name.startswith(".")]
-    assert left == [".lsyspipe-out.lock"]
+    assert left == []
 
 
 def test_a_build_with_failures_keeps_the_previous_gallery_unless_asked(built_gallery):
@@ -153,8 +153,37 @@ def test_a_build_with_failures_keeps_the_previous_gallery_unless_asked(built_gal
     (few_specs / "broken.yaml").write_text("name: broken\naxiom: F\nrules: {F: 7}\n")
     result = gallery.build([few_specs], out, jobs=2)
     assert not result.replaced and (out / "gallery.json").read_bytes() == before
-    result = gallery.build([few_specs], out, jobs=2, replace_failed=True)
+    result = gallery.build([few_specs], out, jobs=2, accept_failures=True)
     assert result.replaced and "broken" in json.loads((out / "gallery.json").read_text())["failed"]
+
+
+def test_a_spec_failing_its_checks_fails_the_build_and_writes_no_gallery(few_specs, tmp_path):
+    # The gallery is a verdict: a spec that renders but fails its expect block is a failure.
+    snowflake = few_specs / "koch-snowflake.yaml"
+    snowflake.write_text((SPECS / snowflake.name).read_text().replace("angle: 60", "angle: 61"))
+    out = tmp_path / "out"
+    result = gallery.build([few_specs], out, jobs=2)
+    [failed] = result.failed
+    assert failed.name == "koch-snowflake" and failed.rendered and not failed.ok
+    assert failed.status == "FAIL: checks closed, area_ratio"
+    assert failed.problem.startswith("closed fails (expected true, measured false")
+    assert not result.replaced and not out.exists()  # none existed: none is written
+    result = gallery.build([few_specs], out, jobs=2, accept_failures=True)
+    manifest = json.loads((out / gallery.MANIFEST).read_text())
+    assert list(manifest["failed"]) == ["koch-snowflake"]
+    assert "koch-snowflake" not in manifest["made_from"]
+    page = (out / "index.html").read_text()
+    assert 'class="card failed" id="spec-koch-snowflake"' in page
+    assert "FAIL: checks closed, area_ratio" in page
+    assert page.count('class="card failed"') == 1
+
+
+def test_a_spec_without_checks_says_so_on_the_page(few_specs, tmp_path):
+    (few_specs / "bare.yaml").write_text("name: bare\naxiom: F\nrules: {F: F+F}\n")
+    gallery.build([few_specs], tmp_path / "out", jobs=2)
+    page = (tmp_path / "out" / "index.html").read_text()
+    assert '<td class="na">no checks</td>' in page and "0/0" not in page
+    assert "No checks: its spec has no <code>expect</code> block." in page
 
 
 def test_a_spec_over_its_time_budget_fails_alone(few_specs, tmp_path):
@@ -268,7 +297,7 @@ def test_a_signal_to_the_process_group_stops_a_build_within_a_second_leaving_the
         start_new_session=True,
         preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN),
     )
-    assert process.stderr.readline().startswith(b"[1/25]")  # the build is under way
+    assert process.stderr.readline().startswith(b"[1/")  # the build is under way
     os.killpg(process.pid, sent)
     sent_at = time.monotonic()
     assert process.wait(timeout=10) == 128 + sent

@@ -127,7 +127,7 @@ def test_a_message_about_a_file_that_is_not_a_spec_quotes_only_an_excerpt(tmp_pa
 def test_an_unexpected_exception_is_one_line_with_exit_3(capsys, monkeypatch):
     from lsyspipe import pipeline
 
-    def broken(paths):
+    def broken(paths, **_):
         raise ZeroDivisionError("a bug")
 
     monkeypatch.setattr(pipeline, "validate", broken)

@@ -1,7 +1,6 @@
 import json
 import shutil
 from pathlib import Path
-from unittest.mock import ANY
 
 import pytest
 
@@ -30,12 +29,13 @@ def test_a_fresh_rendering_matches_its_own_baseline(baseline):
 
 def test_a_changed_angle_fails_naming_that_spec_only_with_a_diff_image(baseline):
     specs, out = baseline
-    snowflake = specs / "koch-snowflake.yaml"
-    snowflake.write_text(snowflake.read_text().replace("angle: 60", "angle: 58"))
+    dragon = specs / "heighway-dragon.yaml"
+    dragon.write_text(dragon.read_text().replace("angle: 90", "angle: 88"))
     report = regress.check([specs], out, jobs=2)
-    assert [(c.name, c.kind) for c in report.changes] == [("koch-snowflake", "changed")]
+    assert [(c.name, c.kind) for c in report.changes] == [("heighway-dragon", "changed")]
     assert "geometry fingerprint differs" in report.changes[0].detail
-    diff = out / regress.DIFF_FOLDER / "koch-snowflake.png"
+    assert report.pictures == ("heighway-dragon",)
+    diff = out / regress.DIFF_FOLDER / "heighway-dragon.png"
     assert diff.exists() and (out / regress.DIFF_FOLDER / "report.html").exists()
     gallery.build([specs], out, jobs=2)  # what --update does
     assert regress.check([specs], out, jobs=2).ok
@@ -81,12 +81,16 @@ def test_image_comparison_tolerates_small_differences_only():
 
 
 def test_checking_without_a_baseline_says_what_to_do(tmp_path):
-    with pytest.raises(LsysError, match="run 'lsyspipe gallery' first"):
+    with pytest.raises(LsysError, match="there is no gallery to compare with"):
         regress.check([SPECS], tmp_path / "nothing")
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(LsysError, match="holds no gallery"):
+        regress.check([SPECS], tmp_path / "empty")
 
 
 def test_the_check_makes_only_what_it_compares(baseline, monkeypatch):
-    """The pictures it compares and the fingerprint: no SVG, plot, animation or page."""
+    """The pictures it compares and the metrics the page shows: no SVG, plot, animation
+    or page."""
     specs, out = baseline
     made = []
     build = gallery.build
@@ -106,5 +110,38 @@ def test_the_check_makes_only_what_it_compares(baseline, monkeypatch):
     compared = {f"{n}/{p.format(name=n)}" for n in names for p in gallery.COMPARED}
     assert set(made) == compared | {f"{n}/metrics.json" for n in names} | {gallery.MANIFEST}
     for name in names:
-        assert json.loads(metrics[name]) == {"name": name, "fingerprint": ANY}
+        assert json.loads(metrics[name]) == json.loads((out / name / "metrics.json").read_text())
     assert all((out / n / f"{n}-growth.gif").is_file() for n in names)  # the baseline's
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "field"),
+    [
+        ("title: Heighway dragon", "title: The dragon", "title"),
+        ("description: >-\n", "description: >-\n  Edited.\n", "description"),
+        ("X: X+YF+", "X: X + YF+", None),  # the same rules, written otherwise: the same page
+        ("length_ratio: sqrt(2)", "length_ratio: 2^(1/2)", "checks, expected"),
+    ],
+)
+def test_what_the_page_shows_is_compared(baseline, old, new, field):
+    specs, out = baseline
+    dragon = specs / "heighway-dragon.yaml"
+    text = dragon.read_text()
+    assert old in text
+    dragon.write_text(text.replace(old, new, 1))
+    report = regress.check([specs], out, jobs=2)
+    if field is None:
+        assert report.ok and report.compared == 1
+        return
+    [change] = report.changes
+    assert (change.name, change.kind) == ("heighway-dragon", "changed")
+    assert change.detail == f"the page shows another {field}"
+
+
+def test_a_spec_failing_its_checks_fails_the_check(baseline):
+    specs, out = baseline
+    snowflake = specs / "koch-snowflake.yaml"
+    snowflake.write_text(snowflake.read_text().replace("angle: 60", "angle: 61"))
+    [change] = regress.check([specs], out, jobs=2).changes
+    assert (change.name, change.kind) == ("koch-snowflake", "failed")
+    assert change.detail.startswith("closed fails (expected true, measured false")

@@ -66,6 +66,10 @@ def program(spec: Spec, n: int, bounds: tuple[float, float, float, float] | None
         actions=repr(actions),
         leaf=repr(spec.style.leaf_size * 2),
         window=repr(window),
+        stroke=repr(spec.style.stroke),
+        width=repr(spec.style.stroke_width),
+        background=repr(spec.style.background),
+        leaf_color=repr(spec.style.leaf_color),
     )
 
 
@@ -132,6 +136,11 @@ HEADING = {heading}
 ACTIONS = {actions}
 LEAF_SIZE = {leaf}
 WINDOW = {window}  # xmin, ymin, xmax, ymax: the drawing, and a margin
+# Its colours and the width of its lines, in pixels.
+STROKE = {stroke}
+WIDTH = {width}
+BACKGROUND = {background}
+LEAF_COLOR = {leaf_color}
 
 
 {rewriting}
@@ -159,7 +168,19 @@ def draw(word, pen):
                 pen.setheading(heading)
                 pen.pendown()
             elif action == "leaf":
-                pen.dot(LEAF_SIZE)
+                pen.dot(LEAF_SIZE, LEAF_COLOR)
+
+
+def fit(screen):
+    """Show WINDOW in the middle of the window with one scale in x and y, so that the
+    drawing keeps its shape whatever the window's."""
+    xmin, ymin, xmax, ymax = WINDOW
+    screen.setworldcoordinates(xmin, ymin, xmax, ymax)  # sizes the canvas to the window
+    width, height = screen.screensize()
+    unit = max((xmax - xmin) / width, (ymax - ymin) / height)  # of the drawing, a pixel
+    x, y = (xmin + xmax) / 2, (ymin + ymax) / 2
+    half_width, half_height = unit * width / 2, unit * height / 2
+    screen.setworldcoordinates(x - half_width, y - half_height, x + half_width, y + half_height)
 
 
 def main():
@@ -167,10 +188,13 @@ def main():
     for iteration in range(1, ITERATIONS + 1):
         word = rewrite(word, iteration)
     screen = turtle.Screen()
-    screen.setworldcoordinates(*WINDOW)
+    screen.bgcolor(BACKGROUND)
+    fit(screen)
     turtle.tracer(0, 0)  # draw all at once: far faster than step by step
     pen = turtle.Turtle()
     pen.hideturtle()
+    pen.pencolor(STROKE)
+    pen.pensize(WIDTH)
     pen.setheading(HEADING)
     draw(word, pen)
     turtle.update()

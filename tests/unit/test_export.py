@@ -31,6 +31,12 @@ class Screen:
     def setworldcoordinates(self, *corners):
         pass
 
+    def screensize(self):
+        return (400, 300)
+
+    def bgcolor(self, colour):
+        pass
+
 
 def tracer(*args):
     pass
@@ -50,6 +56,12 @@ class Turtle:
         self.x, self.y, self.h, self.down = 0.0, 0.0, 0.0, True
 
     def hideturtle(self):
+        pass
+
+    def pencolor(self, colour):
+        pass
+
+    def pensize(self, width):
         pass
 
     def setheading(self, h):
@@ -73,7 +85,7 @@ class Turtle:
     def left(self, degrees):
         self.h += degrees
 
-    def dot(self, size):
+    def dot(self, size, colour):
         dots.append([self.x, self.y])
 
     def forward(self, distance):
@@ -154,12 +166,21 @@ def test_the_cli_writes_the_program_to_a_file_or_to_stdout(capsys, tmp_path):
 
 
 REAL_TURTLE = """
-import runpy, sys, turtle
+import json, runpy, sys, turtle
 turtle.done = lambda: None  # the program waits for its window to be closed; here it goes on
 runpy.run_path(sys.argv[1], run_name="__main__")
 canvas = turtle.getcanvas()
 lines = [i for i in canvas.find_all() if canvas.type(i) == "line"]
-print(sum(len(canvas.coords(i)) // 2 for i in lines))  # the points the lines pass through
+points = [canvas.coords(i) for i in lines]
+xs = [x for p in points for x in p[0::2]]
+ys = [y for p in points for y in p[1::2]]
+print(json.dumps({
+    "points": sum(len(p) // 2 for p in points),  # the points the lines pass through
+    "extent": [max(xs) - min(xs), max(ys) - min(ys)],  # in the canvas's pixels
+    "fills": sorted({canvas.itemcget(i, "fill") for i in lines} - {""}),
+    "widths": sorted({canvas.itemcget(i, "width") for i in lines if canvas.itemcget(i, "fill")}),
+    "background": canvas.cget("bg"),
+}))
 """
 
 
@@ -186,14 +207,30 @@ def _display() -> dict[str, str] | None:
 
 
 @pytest.mark.slow
-def test_the_exported_program_runs_under_the_real_turtle(tmp_path):
+@pytest.mark.parametrize(
+    ("name", "n", "window"),
+    [
+        ("koch-snowflake", 3, "800x600"),
+        ("stochastic-plant", 4, "800x600"),
+        ("koch-curve", 3, "300x900"),
+    ],
+)
+def test_the_exported_program_keeps_the_drawings_shape_and_colours_under_the_real_turtle(
+    tmp_path, name, n, window
+):
     if importlib.util.find_spec("tkinter") is None:
         pytest.skip("this Python has no tkinter, so no real turtle to run the program with")
     environment = _display()
     if environment is None:
         pytest.skip("no X display and no Xvfb to make one (apt-get install xvfb)")
-    program = tmp_path / "koch.py"
-    assert cli.main(["export", str(SPECS / "koch-curve.yaml"), "-n", "3", "-o", str(program)]) == 0
+    program = tmp_path / f"{name}.py"
+    path = str(SPECS / f"{name}.yaml")
+    assert cli.main(["export", path, "-n", str(n), "-o", str(program)]) == 0
+    width, height = map(int, window.split("x"))
+    text = program.read_text()  # the window of another shape than the drawing's
+    program.write_text(
+        text.replace("    fit(screen)", f"    screen.setup({width}, {height})\n    fit(screen)")
+    )
     runner = tmp_path / "runner.py"
     runner.write_text(REAL_TURTLE)
     done = subprocess.run(
@@ -205,4 +242,12 @@ def test_the_exported_program_runs_under_the_real_turtle(tmp_path):
         check=False,
     )
     assert done.returncode == 0, done.stderr
-    assert int(done.stdout.split()[-1]) >= 4**3 + 1  # Tk's canvas holds the 64 segments' line
+    drawn = json.loads(done.stdout.splitlines()[-1])
+    spec = load_spec(path)
+    bounds = pipeline.draw(spec, n).bounds()
+    assert drawn["points"] >= pipeline.draw(spec, n).segment_count + 1
+    shape = (bounds.xmax - bounds.xmin) / (bounds.ymax - bounds.ymin)
+    assert drawn["extent"][0] / drawn["extent"][1] == pytest.approx(shape, rel=0.02)
+    assert max(drawn["extent"][0] / (width - 20), drawn["extent"][1] / (height - 20)) > 0.85
+    assert drawn["fills"] == [spec.style.stroke] and drawn["background"] == spec.style.background
+    assert [float(w) for w in drawn["widths"]] == [spec.style.stroke_width]

@@ -118,6 +118,23 @@ def check_depth(
     check_step(spec, n)
 
 
+def check_requested(
+    spec: Spec, n: int, max_symbols: int, max_memory: int, drawing: bool = True
+) -> None:
+    """:func:`check_depth` of a depth asked for (``-n``), before any work, the refusal
+    naming the deepest depth that fits: so that a stage that makes every iteration up to
+    ``n`` (an animation, a strip) never draws the first ones only to refuse a later one."""
+    try:
+        check_depth(spec, n, max_symbols, max_memory, drawing)
+    except (ExpansionLimitError, InterpretError) as error:
+        fits = _deepest_fitting(spec, n, max_symbols, max_memory, drawing)
+        advice = f"{LOWER_N} to at most {fits}" if fits >= 0 else LOWER_N
+        message = str(error).replace(LOWER_N, advice)
+        if isinstance(error, ExpansionLimitError):
+            raise ExpansionLimitError(message, error.predicted, error.budget) from None
+        raise InterpretError(message) from None
+
+
 def check_iterations(
     spec: Spec,
     max_symbols: int = DEFAULT_MAX_SYMBOLS,

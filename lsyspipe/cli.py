@@ -317,7 +317,7 @@ def _render_command(commands: Commands) -> None:
     )
     render.add_argument(
         "--size",
-        type=_natural,
+        type=_pixels,
         default=None,
         metavar="PIXELS",
         help="pixels of the picture's longest side, 16 to 8192 (default: the spec's "
@@ -391,21 +391,21 @@ def _animate_command(commands: Commands) -> None:
     )
     animate.add_argument(
         "--fps",
-        type=_positive,
+        type=_fps,
         default=None,
         metavar="F",
         help="frames a second, at most 50 (default: 1 for iterations, 15 for drawing)",
     )
     animate.add_argument(
         "--seconds",
-        type=_positive,
+        type=_seconds,
         default=None,
         metavar="S",
         help="how long the drawing mode takes to draw, at most 120 (default: 6)",
     )
     animate.add_argument(
         "--size",
-        type=_natural,
+        type=_pixels,
         default=None,
         metavar="PIXELS",
         help="pixels of a frame's longest side, 16 to 8192 (default: 400)",
@@ -417,6 +417,11 @@ def _animate_command(commands: Commands) -> None:
 def _animate(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
+    if arguments.seconds is not None and arguments.mode != "drawing":
+        arguments.parser.error(
+            "--seconds is how long --mode drawing takes to draw; the iterations mode shows "
+            "one iteration a frame (set --fps)"
+        )
     spec = pipeline.load(arguments.spec)
     path = pipeline.animate(
         spec,
@@ -799,6 +804,41 @@ def _positive(text: str) -> float:
         raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
     if not (value > 0 and math.isfinite(value)):
         raise argparse.ArgumentTypeError(f"{text} is not a positive number")
+    return value
+
+
+def _pixels(text: str) -> int:
+    """A picture's size in pixels, in the range of the schema's ``render.size``."""
+    from .spec import schema
+
+    value = _natural(text)
+    sizes = schema()["properties"]["render"]["properties"]["size"]
+    if not sizes["minimum"] <= value <= sizes["maximum"]:
+        raise argparse.ArgumentTypeError(
+            f"{value:,} pixels: sizes are {sizes['minimum']} to {sizes['maximum']:,} pixels"
+        )
+    return value
+
+
+def _fps(text: str) -> float:
+    """Frames a second: more than 0, at most the animations' limit."""
+    from .animate import MAX_FPS
+
+    value = _positive(text)
+    if value > MAX_FPS:
+        raise argparse.ArgumentTypeError(f"{text}: frames a second are at most {MAX_FPS:g}")
+    return value
+
+
+def _seconds(text: str) -> float:
+    """How long a drawing takes to draw: more than 0, at most the animations' limit."""
+    from .animate import MAX_SECONDS
+
+    value = _positive(text)
+    if value > MAX_SECONDS:
+        raise argparse.ArgumentTypeError(
+            f"{text}: an animation takes at most {MAX_SECONDS:g} seconds"
+        )
     return value
 
 

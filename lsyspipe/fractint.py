@@ -456,12 +456,25 @@ def _printable(text: str) -> str:
     return _UNPRINTABLE.sub(lambda match: f"\\u{ord(match.group()):04x}", text)
 
 
+def _not_fractint(path: Path, text: str) -> str:
+    """Why a file with no entry that names an axiom is not a Fractint L-system file."""
+    said = (
+        "not a Fractint L-system file: no entry of the form 'Name { Axiom F ... }' names an "
+        "axiom"
+    )
+    if path.suffix in (".yaml", ".yml") and re.search(r"^axiom\s*:", text, re.MULTILINE):
+        said += " (it looks like a lsyspipe spec: use it as it is, with validate or render)"
+    return said
+
+
 def import_file(path: str | Path, out_dir: str | Path, only: Sequence[str] = ()) -> list[Imported]:
     """Translate the entries of ``path`` (those named in ``only``, any case, if given) into
     ``out_dir/NAME.yaml``; an entry that cannot be translated is reported, not written."""
     path = Path(path)
     text = read_input(path, MAX_FILE_BYTES, "Fractint file").decode("utf-8", errors="replace")
     entries = parse(text)
+    if not any(e.axiom is not None for e in entries):
+        raise LsysError(f"{path}: {_not_fractint(path, text)}")
     if len(entries) > MAX_ENTRIES and not only:
         raise LsysError(
             f"{path}: {len(entries):,} entries, more than the {MAX_ENTRIES:,} one import "

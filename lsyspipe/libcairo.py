@@ -15,7 +15,16 @@ import sys
 from collections.abc import Iterator
 from types import ModuleType
 
-__all__ = ["USUAL_NAMES", "cairocffi", "names"]
+from .errors import RenderError
+
+__all__ = ["MISSING", "USUAL_NAMES", "cairocffi", "names"]
+
+#: What to do where libcairo cannot be loaded: it is a system library, not a Python package.
+MISSING = (
+    "libcairo, the system library that draws lsyspipe's pictures, is not installed (or "
+    "cannot be loaded): install it with 'apt-get install libcairo2' (Debian, Ubuntu), "
+    "'dnf install cairo' (Fedora), 'brew install cairo' (macOS) or 'conda install cairo'"
+)
 
 #: libcairo's file names on Linux and macOS, which ``ctypes`` loads from the usual places.
 USUAL_NAMES = ("libcairo.so.2", "libcairo.2.dylib")
@@ -61,6 +70,8 @@ def cairocffi() -> ModuleType:
     ctypes.util.find_library = find_library
     try:
         import cairocffi
+    except OSError:  # cairocffi's own: 'no library called "cairo-2" was found ...'
+        raise RenderError(MISSING) from None
     finally:
         ctypes.util.find_library = asked
     cairocffi.find_library = asked  # what it asks later (other libraries) goes to ctypes

@@ -94,9 +94,11 @@ def _depth(
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
     drawing: bool = True,
 ) -> int:
-    """``n``, or the spec's ``iterations`` where it is None, refused (located in the spec)
-    where those are over the budget for drawing them (expanding them, without ``drawing``)."""
+    """``n``, or the spec's ``iterations`` where it is None, refused before any work where
+    it is over the budget for drawing it (expanding it, without ``drawing``), naming the
+    deepest that fits (located in the spec, for its ``iterations``)."""
     if n is not None:
+        budget.check_requested(spec, n, max_symbols, max_memory, drawing)
         return n
     budget.check_iterations(spec, max_symbols, max_memory, drawing=drawing)
     return spec.iterations

@@ -23,7 +23,7 @@ def test_validate_the_bundled_specs(capsys, monkeypatch):
     monkeypatch.chdir(ROOT)
     code, out, _ = run(capsys, "validate")
     assert code == 0
-    assert out == f"ok: {len(list(SPECS.glob('*.yaml')))} specs\n"
+    assert out.splitlines()[-1].startswith(f"ok: {len(list(SPECS.glob('*.yaml')))} specs")
 
 
 def test_validate_prints_one_line_per_error_and_exits_1(capsys, monkeypatch):
@@ -100,6 +100,12 @@ def test_oversized_file_is_refused(capsys, tmp_path):
         ["render"],
         ["expand", "x", "-n", "-1"],
         ["render", "x", "--format", "gif"],
+        ["render", "x", "--size", "10"],
+        ["animate", "x", "--size", "100000"],
+        ["animate", "x", "--fps", "1000"],
+        ["animate", "x", "--mode", "drawing", "--seconds", "1000"],
+        ["animate", str(SPECS / "koch-curve.yaml"), "--seconds", "3"],  # the iterations mode
+        ["gallery", "--check", "--accept-failures"],
         ["frobnicate"],
     ],
 )
@@ -327,10 +333,12 @@ def test_render_writes_into_renders_by_default_never_into_the_gallery(
         assert max(picture.size) == 64
 
 
-def test_a_size_out_of_range_is_refused(capsys, tmp_path):
-    code, _, err = run(capsys, "render", str(SPECS / "koch-curve.yaml"), "--size", "9000")
-    assert code == 1
-    assert err == "error: a size of 9,000 pixels: sizes are 16 to 8,192 pixels\n"
+def test_a_size_out_of_range_is_refused_with_the_usage(capsys, tmp_path):
+    with pytest.raises(SystemExit) as exit:
+        cli.main(["render", str(SPECS / "koch-curve.yaml"), "--size", "9000"])
+    err = capsys.readouterr().err
+    assert exit.value.code == 2 and err.startswith("usage: lsyspipe render ")
+    assert err.endswith("argument --size: 9,000 pixels: sizes are 16 to 8,192 pixels\n")
 
 
 def test_a_wrong_option_prints_the_usage_of_its_own_command(capsys):
@@ -511,3 +519,73 @@ def test_expand_streams_a_word_larger_than_what_it_holds():
         check=True,
     )
     assert int(done.stdout) * 1024 < 156_587_348 / 2  # peak resident bytes, under half of it
+
+
+def test_a_depth_asked_for_is_refused_before_any_drawing_naming_the_deepest_that_fits(
+    capsys, tmp_path, monkeypatch
+):
+    from lsyspipe import compose
+
+    def never(*_, **__):
+        raise AssertionError("drew before refusing")
+
+    monkeypatch.setattr(compose, "drawings", never)
+    koch = str(SPECS / "koch-curve.yaml")
+    for command in (["animate", koch, "-n", "40"], ["render", koch, "-n", "100"]):
+        code, _, err = run(capsys, *command, "-o", str(tmp_path))
+        assert code == 1 and "n=40" in err or "n=100" in err
+        assert "lower -n to at most 12 or raise --max-symbols" in err
+
+
+def test_an_angle_written_in_radians_gets_a_note(capsys, tmp_path):
+    spec = tmp_path / "radians.yaml"
+    spec.write_text("name: radians\naxiom: F\nrules: {F: F+F}\nangle: 2*pi/5\n")
+    code, out, _ = run(capsys, "validate", str(spec))
+    assert code == 0
+    assert f"note: {spec}:4:1: angle: 2*pi/5 is 1.257 degrees: angles are in degrees" in out
+    assert "(for 72 degrees, write 72)" in out
+
+
+def test_the_house_rules_are_notes_and_errors_with_strict(capsys, tmp_path):
+    spec = tmp_path / "bare.yaml"
+    spec.write_text("name: bare\naxiom: F\nrules: {F: F+F}\ndescription: short\n")
+    code, out, _ = run(capsys, "validate", str(spec))
+    assert code == 0 and out.splitlines()[-1] == "ok: 1 spec (4 notes)"
+    wanted = f"{spec}:4:1: description: add a description of at least 80 characters (it has 5)"
+    assert f"note: {wanted}" in out
+    code, out, _ = run(capsys, "validate", "--strict", str(spec))
+    assert code == 1 and out.splitlines()[-1] == "4 errors in 1 spec"
+    assert out.splitlines()[1].startswith(f"{spec}:1:1: title: add a title")
+    assert wanted in out and f"{spec}:1:1: expect: add an expect block" in out
+
+
+def test_relative_paths_that_are_missing_name_the_current_folder(capsys, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    for command in (["gallery", "--check"], ["gallery"], ["validate"]):
+        code, _, err = run(capsys, *command)
+        assert code == 1
+        assert err == (
+            f"error: specs: cannot read: no such file or folder in the current folder, {tmp_path}\n"
+        )
+    (tmp_path / "specs").mkdir()
+    shutil.copy(SPECS / "algae.yaml", tmp_path / "specs")
+    code, _, err = run(capsys, "gallery", "--check")
+    assert err == (
+        "error: outputs: no such file or folder in the current folder, "
+        f"{tmp_path}: there is no gallery to compare with\n"
+    )
+
+
+def test_a_file_that_cannot_be_written_is_named_never_its_scratch_file(capsys, tmp_path):
+    (tmp_path / "a-file").write_text("")
+    for folder in ("/proc", str(tmp_path / "a-file")):
+        code, _, err = run(capsys, "export", str(SPECS / "koch-curve.yaml"), "-o", f"{folder}/x.py")
+        assert code == 1 and ".x.py." not in err, err
+        assert err.startswith(f"error: {folder}") and "cannot write" in err
+
+
+def test_a_file_that_is_not_a_fractint_file_is_said_to_be_one(capsys, tmp_path):
+    code, _, err = run(capsys, "import", "fractint", str(SPECS / "koch-curve.yaml"))
+    assert code == 1
+    assert "not a Fractint L-system file: no entry of the form 'Name { Axiom F ... }'" in err
+    assert "it looks like a lsyspipe spec" in err

@@ -531,9 +531,9 @@ def test_a_depth_asked_for_is_refused_before_any_drawing_naming_the_deepest_that
 
     monkeypatch.setattr(compose, "drawings", never)
     koch = str(SPECS / "koch-curve.yaml")
-    for command in (["animate", koch, "-n", "40"], ["render", koch, "-n", "100"]):
-        code, _, err = run(capsys, *command, "-o", str(tmp_path))
-        assert code == 1 and "n=40" in err or "n=100" in err
+    for command, n in (("animate", 40), ("render", 100)):
+        code, _, err = run(capsys, command, koch, "-n", str(n), "-o", str(tmp_path))
+        assert code == 1 and f"the word at n={n} would have" in err
         assert "lower -n to at most 12 or raise --max-symbols" in err
 
 

@@ -459,8 +459,7 @@ def _printable(text: str) -> str:
 def _not_fractint(path: Path, text: str) -> str:
     """Why a file with no entry that names an axiom is not a Fractint L-system file."""
     said = (
-        "not a Fractint L-system file: no entry of the form 'Name { Axiom F ... }' names an "
-        "axiom"
+        "not a Fractint L-system file: no entry of the form 'Name { Axiom F ... }' names an axiom"
     )
     if path.suffix in (".yaml", ".yml") and re.search(r"^axiom\s*:", text, re.MULTILINE):
         said += " (it looks like a lsyspipe spec: use it as it is, with validate or render)"

@@ -127,7 +127,7 @@ def check_requested(
     try:
         check_depth(spec, n, max_symbols, max_memory, drawing)
     except (ExpansionLimitError, InterpretError) as error:
-        fits = _deepest_fitting(spec, n, max_symbols, max_memory, drawing)
+        fits = deepest_fitting(spec, n, max_symbols, max_memory, drawing)
         advice = f"{LOWER_N} to at most {fits}" if fits >= 0 else LOWER_N
         message = str(error).replace(LOWER_N, advice)
         if isinstance(error, ExpansionLimitError):
@@ -154,7 +154,7 @@ def check_iterations(
         try:
             check_depth(spec, depth, max_symbols, max_memory, drawing)
         except (ExpansionLimitError, InterpretError) as error:
-            fits = _deepest_fitting(spec, depth, max_symbols, max_memory, drawing)
+            fits = deepest_fitting(spec, depth, max_symbols, max_memory, drawing)
             field = ".".join(path)
             advice = f"lower {field} to at most {fits}" if fits >= 0 else f"lower {field}"
             reason = str(error).removeprefix(f"{spec.name}: ").replace(LOWER_N, advice)
@@ -165,7 +165,7 @@ def check_iterations(
         raise SpecValidationError(problems)
 
 
-def _deepest_fitting(
+def deepest_fitting(
     spec: Spec, depth: int, max_symbols: int, max_memory: int, drawing: bool
 ) -> int:
     """The deepest iteration below ``depth`` within the budgets (-1 if none is)."""

@@ -16,10 +16,17 @@ from typing import TYPE_CHECKING
 # Only what every command needs: each function imports the stages it runs, so that
 # `lsyspipe validate` never loads numpy or cairo.
 from . import budget
-from .errors import LOWER_N, ExpansionLimitError, LsysError, Problem, SpecError
+from .errors import (
+    LOWER_N,
+    ExpansionLimitError,
+    LsysError,
+    Problem,
+    SpecError,
+    SpecValidationError,
+)
 from .files import write_atomic
 from .model import Spec
-from .spec import find_spec_files, load_spec, load_spec_text, schema
+from .spec import find_spec_files, load_spec_text, schema
 
 if TYPE_CHECKING:  # the types of the stages' results
     from . import fractint, gallery, measure, regress, rewrite, verify
@@ -84,7 +91,50 @@ class Validation:
 
 def load(path: str | Path) -> Spec:
     """The spec at ``path``, checked (a :class:`~lsyspipe.errors.SpecError` otherwise)."""
-    return load_spec(path)
+    return _load_text(path)[0]
+
+
+#: How the loader words ``iterations`` over the schema's maximum (the budgets then say
+#: nothing: the spec is not built).
+_TOO_MANY = "more iterations than a spec may ask for"
+
+
+def _load_text(path: str | Path) -> tuple[Spec, str]:
+    """:func:`~lsyspipe.spec.load_spec_text`, an ``iterations`` over the schema's maximum
+    saying the deepest depth that fits the budgets (found by loading the spec at depth 0)."""
+    try:
+        return load_spec_text(path)
+    except SpecValidationError as error:
+        over = [p for p in error.problems if p.field == ("iterations",) and _TOO_MANY in p.message]
+        if not over:
+            raise
+        fits = _deepest_within_schema(Path(path), over[0])
+        if fits is None:
+            raise
+        said = f"{over[0].message}; the deepest that fits the budgets is {fits}: lower it to {fits}"
+        problems = [replace(p, message=said) if p is over[0] else p for p in error.problems]
+        raise SpecValidationError(problems) from None
+
+
+def _deepest_within_schema(path: Path, problem: Problem) -> int | None:
+    """The deepest iteration of the spec at ``path`` that fits the budgets and the schema,
+    its ``iterations`` (where ``problem`` says it is over the schema) read as 0; None
+    where the spec has other problems."""
+    import re
+
+    from .spec import loads, schema
+
+    lines = path.read_text("utf-8").split("\n")
+    line = lines[problem.line - 1]
+    start = problem.column - 1
+    lines[problem.line - 1] = line[:start] + re.sub(r"^[^\s#,}]+", "0", line[start:])
+    try:
+        spec = loads("\n".join(lines), file=str(path), stem=path.stem)
+    except SpecError:
+        return None
+    most = schema()["properties"]["iterations"]["maximum"]
+    limits = (budget.DEFAULT_MAX_SYMBOLS, budget.DEFAULT_MAX_MEMORY, True)
+    return budget.deepest_fitting(spec, most + 1, *limits)
 
 
 def _depth(
@@ -124,7 +174,7 @@ def validate(
     failed: list[str] = []
     for file in files:
         try:
-            spec, text = load_spec_text(file)
+            spec, text = _load_text(file)
             budget.check_iterations(spec, max_symbols, max_memory)
         except SpecError as error:
             problems += error.problems

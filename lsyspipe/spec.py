@@ -336,6 +336,8 @@ def _schema_problems(document: _Document) -> list[Problem]:
             for extra in sorted(set(error.instance) - set(allowed)):
                 hint = _did_you_mean(extra, allowed)
                 hint += f" (expected one of: {', '.join(allowed)})" if allowed else ""
+                if not path and len(extra) == 1:
+                    hint += "; a rule? indent it under 'rules:'"
                 problems.append(document.problem((*path, extra), "unknown field" + hint, key=True))
         elif error.validator == "required" and isinstance(error.instance, dict):
             for missing in error.validator_value:
@@ -362,6 +364,14 @@ def _schema_problems(document: _Document) -> list[Problem]:
                     ),
                 )
             )
+        elif error.validator == "type" and error.validator_value == "object" and len(path) < 2:
+            problems.append(document.problem(path, _not_a_mapping(path, error.instance)))
+        elif error.validator == "maximum" and path == ("iterations",):
+            message = (
+                f"{error.instance} is more iterations than a spec may ask for (at most "
+                f"{error.validator_value})"
+            )
+            problems.append(document.problem(path, message))
         elif error.validator == "exclusiveMinimum":
             message = f"{error.instance} must be greater than {error.validator_value}"
             problems.append(document.problem(path, message))
@@ -374,6 +384,29 @@ def _schema_problems(document: _Document) -> list[Problem]:
         else:
             problems.append(document.problem(path, _shorten(error.message, error.instance)))
     return problems
+
+
+def _not_a_mapping(path: Path_, instance: Any) -> str:
+    """What to write where a mapping (the spec itself, ``rules``, ``render``, ``expect``...)
+    is something else: nothing (its entries not indented under it), a list, or a value."""
+    if not path:
+        shown = "a list" if isinstance(instance, list) else excerpt(repr(instance))
+        fields = "name: ..., axiom: ..., rules: ..."
+        return f"a spec is a mapping of field to value ({fields}), not {shown}"
+    field = str(path[0])
+    example = "F: F+F" if field == "rules" else "key: value"
+    what = "symbol to successor" if field == "rules" else "field to value"
+    if instance is None:
+        return (
+            f"nothing is under {field}: write each entry ('{example}') on a line of its own, "
+            f"indented under '{field}:'" + (", or 'rules: {}' for none" if field == "rules" else "")
+        )
+    if isinstance(instance, list):
+        return (
+            f"{field} is a mapping of {what}, not a list: write '{example}' indented under "
+            f"'{field}:', without the '-'"
+        )
+    return f"{field} is a mapping of {what}, not {excerpt(repr(instance))}: write '{example}'"
 
 
 def _did_you_mean(word: str, choices: list[str]) -> str:

@@ -1,0 +1,4 @@
+name: rules-as-a-list
+axiom: F
+rules:
+  - F: F+F

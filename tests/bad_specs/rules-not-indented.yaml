@@ -1,0 +1,4 @@
+name: rules-not-indented
+axiom: F
+rules:
+F: F+F

@@ -10,6 +10,8 @@ validate`` stays light.
 
 from __future__ import annotations
 
+import math
+
 from .errors import LOWER_N, ExpansionLimitError, InterpretError, SpecValidationError
 from .growth import max_word_length, word_length
 from .model import Spec
@@ -99,8 +101,9 @@ def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> 
     if n <= _EXACT_REPORT_UP_TO and word_length(spec, n) > max_symbols:
         where, longest = n, word_length(spec, n)
     raise ExpansionLimitError(
-        f"{spec.name}: the word at n={where} would have {bound}{longest:,} symbols (predicted by "
-        f"the growth matrix), over the budget of {max_symbols:,}; {LOWER_N} or raise --max-symbols",
+        f"{spec.name}: the word at n={where} would have {bound}{shown_count(longest)} symbols "
+        f"(predicted by the growth matrix), over the budget of {max_symbols:,}; {LOWER_N} or "
+        "raise --max-symbols",
         predicted=longest,
         budget=max_symbols,
     )
@@ -168,16 +171,45 @@ def check_iterations(
 def deepest_fitting(
     spec: Spec, depth: int, max_symbols: int, max_memory: int, drawing: bool
 ) -> int:
-    """The deepest iteration below ``depth`` within the budgets (-1 if none is)."""
-    low, high = -1, depth  # the deepest that fits is in [low, high)
+    """The deepest iteration below ``depth`` within the budgets (-1 if none is): found by
+    doubling from 0, then halving, so that a depth far past the budget (10^9) costs a few
+    checks of small depths, not of huge ones."""
+
+    def fits(n: int) -> bool:
+        try:
+            check_depth(spec, n, max_symbols, max_memory, drawing)
+        except (ExpansionLimitError, InterpretError):
+            return False
+        return True
+
+    low, probe = -1, 0
+    while probe < depth and fits(probe):
+        low, probe = probe, 2 * probe + 1
+    high = min(probe, depth)  # the deepest that fits is in [low, high)
     while high - low > 1:
         middle = (low + high) // 2
-        try:
-            check_depth(spec, middle, max_symbols, max_memory, drawing)
+        if fits(middle):
             low = middle
-        except (ExpansionLimitError, InterpretError):
+        else:
             high = middle
     return low
+
+
+def shown_count(count: int) -> str:
+    """A count for a message: in full with thousands separators, or, past a hundred
+    digits, its order of magnitude (Python refuses to print an int of 4,300 digits).
+
+    >>> shown_count(1234567), shown_count(4**1000)
+    ('1,234,567', 'about 10^602')
+    """
+    if count < 10**100:
+        return f"{count:,}"
+    exponent = int(count.bit_length() * math.log10(2))  # within one of the digits' count
+    while 10**exponent > count:
+        exponent -= 1
+    while 10 ** (exponent + 1) <= count:
+        exponent += 1
+    return f"about 10^{exponent}"
 
 
 def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
@@ -188,7 +220,7 @@ def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
     needed = symbols * BYTES_PER_SYMBOL
     if needed > max_memory:
         raise ExpansionLimitError(
-            f"{spec.name}: drawing n={n} ({symbols:,} symbols) would take about "
+            f"{spec.name}: drawing n={n} ({shown_count(symbols)} symbols) would take about "
             f"{needed / 2**30:.1f} GiB, over the memory budget of {max_memory / 2**30:.1f} "
             f"GiB; {LOWER_N} or raise --max-memory",
             predicted=needed,

@@ -414,6 +414,11 @@ def _fit(log_x: np.ndarray, log_y: np.ndarray) -> tuple[float, float]:
     return float(slope), r_squared
 
 
+def _samples(lengths: np.ndarray, spacing: float) -> int:
+    """How many points :func:`_sample` makes along segments of ``lengths``."""
+    return int(np.maximum(1, np.ceil(lengths / spacing)).sum()) + 1
+
+
 def _sample(segments: np.ndarray, spacing: float) -> np.ndarray:
     """Points along every segment, no further apart than ``spacing``."""
     delta = segments[:, 1] - segments[:, 0]
@@ -428,8 +433,15 @@ def _sample(segments: np.ndarray, spacing: float) -> np.ndarray:
 
 #: Points sampled along a drawing for box counting, at most (about 16 bytes each).
 MAX_SAMPLES = 4_000_000
-#: Steps of one divider walk, at most (each is a few numpy calls).
-MAX_DIVIDER_STEPS = 200_000
+#: The finest box, as a fraction of the drawing's size: at most 20 sizes are counted.
+FINEST_BOX = 1e-6
+#: Points times sizes that one box count may take, at most (about 0.6 s).
+MAX_BOX_WORK = 12_000_000
+#: Steps of all the divider's walks together, at most (each is a few numpy calls, about
+#: 10 microseconds: about a second in all).
+MAX_DIVIDER_STEPS = 100_000
+#: The walks' steps, all rulers together, over the first walk's: 1 + 1/sqrt(2) + 1/2 + ...
+_WALKS = 1 / (1 - 1 / math.sqrt(2))
 
 
 def box_dimension(
@@ -449,13 +461,19 @@ def box_dimension(
     delta = geometry.segments[:, 1] - geometry.segments[:, 0]
     lengths = np.hypot(delta[:, 0], delta[:, 1])
     finest = finest or float(np.median(lengths))
-    # No finer than the sampling budget allows, nor finer than floats resolve the drawing.
-    finest = max(finest, 2 * float(lengths.sum()) / MAX_SAMPLES, bounds.size * 1e-12)
+    # No finer than the sampling budget allows, nor than a millionth of the drawing: the
+    # work is the samples times the box sizes, and a drawing whose steps span six orders of
+    # magnitude (a step of 1 beside one of 1e-12) would count 40 sizes of 4 million points.
+    finest = max(finest, 2 * float(lengths.sum()) / MAX_SAMPLES, bounds.size * FINEST_BOX)
     sizes = []
     eps = bounds.size * largest
     while eps >= finest * (1 - 1e-9):
         sizes.append(eps)
         eps /= 2
+    # The work is the points sampled times the sizes counted: known before counting, and
+    # kept within the budget by leaving out the finest sizes (which cost the most points).
+    while len(sizes) > 3 and _samples(lengths, sizes[-1] / 2) * len(sizes) > MAX_BOX_WORK:
+        sizes.pop()
     if len(sizes) < 3:
         return None
     points = _sample(geometry.segments, sizes[-1] / 2)
@@ -463,7 +481,7 @@ def box_dimension(
     extent = points.max(axis=0)
     counts = [_boxes(points, eps, extent) for eps in sizes]
     eps_array = np.asarray(sizes)
-    slope, r_squared = _fit(np.log(1 / eps_array), np.log(np.asarray(counts, dtype=float)))
+    slope, r_squared = _fit(-np.log(eps_array), np.log(np.asarray(counts, dtype=float)))
     caveat = _poor_fit(r_squared, MIN_BOX_R_SQUARED)
     return DimensionFit(slope, r_squared, sizes[-1], sizes[0], len(sizes), caveat)
 
@@ -532,8 +550,9 @@ def divider_lengths(geometry: Geometry) -> tuple[np.ndarray, np.ndarray] | None:
     if path is None or bounds is None:
         return None
     steps = np.hypot(*np.diff(path, axis=0).T)
-    # Each ruler walks about length / ruler steps, one at a time: no more than the budget.
-    ruler = max(2 * float(np.median(steps)), float(steps.sum()) / MAX_DIVIDER_STEPS)
+    # Each ruler walks about length / ruler steps, one at a time, and the rulers grow by
+    # sqrt(2): all the walks together take no more steps than the budget.
+    ruler = max(2 * float(np.median(steps)), _WALKS * float(steps.sum()) / MAX_DIVIDER_STEPS)
     if ruler <= 0:
         return None
     rulers, lengths = [], []

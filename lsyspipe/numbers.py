@@ -34,6 +34,7 @@ from fractions import Fraction
 from typing import Any
 
 from .errors import ExpressionError
+from .files import excerpt
 
 __all__ = [
     "CONSTANTS",
@@ -332,7 +333,13 @@ def _compile(node: ast.expr, slots: Mapping[str, int]) -> Callable[[tuple[float,
     """A closure evaluating a checked tree in floats, from the variables' values."""
     match node:
         case ast.Constant(value=int() | float() as value):
-            constant = float(value)
+            try:
+                constant = float(value)
+            except OverflowError:  # an integer of over 308 digits
+                raise ExpressionError(
+                    f"{excerpt(str(value), 20)} is too large for a number that is drawn (at "
+                    "most about 1.8e308)"
+                ) from None
             return lambda values: constant
         case ast.Name(id=name) if name in slots:
             slot = slots[name]

@@ -368,8 +368,8 @@ def _schema_problems(document: _Document) -> list[Problem]:
             problems.append(document.problem(path, _not_a_mapping(path, error.instance)))
         elif error.validator == "maximum" and path == ("iterations",):
             message = (
-                f"{error.instance} is more iterations than a spec may ask for (at most "
-                f"{error.validator_value})"
+                f"{excerpt(str(error.instance), 20)} is more iterations than a spec may ask "
+                f"for (at most {error.validator_value})"
             )
             problems.append(document.problem(path, message))
         elif error.validator == "exclusiveMinimum":

@@ -1,9 +1,11 @@
 """Every stage of lsyspipe run on one spec text with small budgets: the harness of the fuzz
-suite. Each stage must end in a result or an LsysError; anything else is a finding."""
+suite. Each stage must end in a result or an LsysError within its time budget; anything
+else (another exception, a stage that runs on past its budget) is a finding."""
 
 from __future__ import annotations
 
 import tempfile
+import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -17,6 +19,9 @@ MAX_SYMBOLS = 20_000
 MAX_N = 12
 DEEP = 10**9
 SIZE = 64
+#: The longest a stage may take at these budgets: milliseconds are usual, and a stage
+#: whose work the cost model failed to bound takes tens of seconds (a hang, for a user).
+STAGE_SECONDS = 10.0
 
 
 def load(text: str) -> Spec | None:
@@ -44,10 +49,13 @@ def run_stages(spec: Spec, out: Path) -> list[str]:
         "deep": lambda: (pipeline.counts(small, DEEP), pipeline.draw(small, DEEP, MAX_SYMBOLS)),
     }
     for name, stage in stages.items():
+        started = time.perf_counter()
         try:
             stage()
         except LsysError:
             refused.append(name)
+        took = time.perf_counter() - started
+        assert took < STAGE_SECONDS, f"{name} took {took:.1f} s, over its {STAGE_SECONDS:g} s"
     return refused
 
 

@@ -5,14 +5,21 @@ an LsysError, never another exception. ``tox -e fuzz`` runs it long (the ``fuzz`
 from __future__ import annotations
 
 import re
+import tempfile
+from dataclasses import replace
+from pathlib import Path
 
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ..conftest import SPECS
-from .stages import run_text
+from lsyspipe import budget
+from lsyspipe.spec import load_spec
 
-TEXTS = [p.read_text("utf-8") for p in sorted(SPECS.glob("*.yaml"))]
+from ..conftest import SPECS
+from .stages import MAX_N, MAX_SYMBOLS, run_stages, run_text
+
+SPEC_FILES = sorted(SPECS.glob("*.yaml"))
+TEXTS = [p.read_text("utf-8") for p in SPEC_FILES]
 
 HOSTILE_SCALARS = [
     "1e309",
@@ -184,6 +191,20 @@ def test_a_spec_with_hostile_field_values_gives_a_result_or_an_lsys_error(text):
     run_text(text)
 
 
-@given(st.sampled_from(TEXTS))
-def test_every_bundled_spec_runs_through_every_stage_within_small_budgets(text):
-    run_text(text)
+@given(st.sampled_from(SPEC_FILES))
+def test_every_bundled_spec_runs_through_every_stage_within_small_budgets(path):
+    # One below the deepest iteration within the harness's budget, every stage that draws
+    # or counts gives a result: a refusal here would be a stage refusing what it should
+    # draw. Only the stage far past the iteration limit may refuse (where the word never
+    # stops changing), and verify, which looks at depths of its own (segments up to n = 6,
+    # a box dimension's iterations) beyond the harness's small budget; test_specs checks
+    # every expect block at the default budgets.
+    spec = load_spec(path)
+    deepest = budget.deepest_fitting(
+        spec, min(spec.iterations, MAX_N) + 1, MAX_SYMBOLS, 2**30, True
+    )
+    assert deepest >= 0
+    n = max(deepest - 1, 0)
+    with tempfile.TemporaryDirectory() as folder:
+        refused = run_stages(replace(spec, iterations=n), Path(folder))
+    assert set(refused) <= {"deep", "verify"}, refused

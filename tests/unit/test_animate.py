@@ -179,9 +179,11 @@ def test_the_command_writes_the_file_and_prints_its_path(capsys, tmp_path):
     assert frames_of(written.read_bytes())[0][0].shape == (440, 400, 3)
 
 
-def test_the_command_refuses_in_one_line(capsys, tmp_path):
+def test_the_command_refuses_a_length_in_the_iterations_mode_with_its_usage(capsys, tmp_path):
     argv = ["animate", str(SPECS / "koch-snowflake.yaml"), "--seconds", "2", "-o", str(tmp_path)]
-    assert cli.main(argv) == 1
+    with pytest.raises(SystemExit) as exit:
+        cli.main(argv)
     err = capsys.readouterr().err
-    assert err.count("\n") == 1 and "--seconds is how long" in err
+    assert exit.value.code == 2 and err.startswith("usage: lsyspipe animate ")
+    assert err.splitlines()[-1].startswith("lsyspipe animate: error: --seconds is how long")
     assert not any(tmp_path.iterdir())

@@ -589,3 +589,9 @@ def test_a_file_that_is_not_a_fractint_file_is_said_to_be_one(capsys, tmp_path):
     assert code == 1
     assert "not a Fractint L-system file: no entry of the form 'Name { Axiom F ... }'" in err
     assert "it looks like a lsyspipe spec" in err
+
+
+def test_a_depth_whose_word_has_thousands_of_digits_is_refused_saying_its_magnitude(capsys):
+    code, _, err = run(capsys, "render", str(SPECS / "koch-curve.yaml"), "-n", "9000")
+    assert code == 1 and "would have about 10^5418 symbols" in err
+    assert "lower -n to at most 12" in err

@@ -143,3 +143,40 @@ def test_measure_says_which_dimensions_do_not_apply_in_the_table_the_notes_and_j
     last = json.loads(capsys.readouterr().out)[-1]
     assert last["divider_dimension_fit"]["applies"] is False
     assert last["divider_dimension_fit"]["caveat"].startswith("poor fit")
+
+
+#: A path whose steps span twelve orders of magnitude: a step of 1, then steps of 1e-6 and
+#: 1e-12 (what a fuzzed parametric spec drew, and measured for 30 to 40 seconds).
+SPANNING = polyline(
+    [[0, 0], [1, 0], [1, 1e-6], [1 - 1e-6, 1e-6], [1 - 1e-6, 2e-6]]
+    + [[1 - 1e-6 - k * 1e-12, 2e-6] for k in range(1, 4)]
+)
+
+
+def test_the_box_count_of_a_drawing_of_many_scales_is_bounded_before_counting(monkeypatch):
+    counted = []
+    boxes = measure._boxes
+
+    def spied(points, eps, extent):
+        counted.append(len(points))
+        return boxes(points, eps, extent)
+
+    monkeypatch.setattr(measure, "_boxes", spied)
+    fit = measure.box_dimension(SPANNING)
+    assert fit is not None and fit.value == pytest.approx(1, abs=0.01)
+    assert 0 < sum(counted) <= measure.MAX_BOX_WORK
+    assert fit.smallest >= measure.FINEST_BOX * 1  # the drawing's size is 1
+
+
+def test_the_divider_walks_of_a_drawing_of_many_scales_take_at_most_their_budget(monkeypatch):
+    walked = []
+    walk = measure._divider_walk
+
+    def spied(path, ruler):
+        steps = walk(path, ruler)
+        walked.append(steps)
+        return steps
+
+    monkeypatch.setattr(measure, "_divider_walk", spied)
+    measure.divider_lengths(SPANNING)
+    assert 0 < sum(walked) <= measure.MAX_DIVIDER_STEPS

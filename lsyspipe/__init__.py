@@ -1,13 +1,52 @@
 """lsyspipe: a declarative, YAML-driven pipeline for L-system fractals.
 
-The stages are modules (``spec``, ``rewrite``, ``growth``, ``turtle``, ``geometry``,
-``render``); :mod:`lsyspipe.pipeline` strings them together and is what the CLI calls.
+Its Python API is :mod:`lsyspipe.pipeline` (the CLI is a thin face of it), whose functions
+are here too, with the types they take and give. Every function that takes a spec takes a
+:class:`Spec`, the path of a spec file, YAML text, or a mapping of its fields::
+
+    import lsyspipe
+    spec = lsyspipe.load("specs/koch-curve.yaml")
+    lsyspipe.render(spec, n=4)                    # renders/koch-curve/koch-curve-n4.svg, .png
+    lsyspipe.draw("name: k\naxiom: F\nrules: {F: F+F--F+F}\nangle: 60", 3)
+
+They are imported when first asked for, so that ``lsyspipe --help`` imports nothing heavy.
 """
 
 import sys
 from typing import Any
 
 __version__ = "0.1.0"
+
+#: The public API: each name, and the module it comes from.
+_PUBLIC = {
+    **{
+        name: "lsyspipe.pipeline"
+        for name in (
+            "animation",
+            "build_gallery",
+            "check_gallery",
+            "counts",
+            "draw",
+            "expand",
+            "import_fractint",
+            "load",
+            "loads",
+            "measure_spec",
+            "show",
+            "strip",
+            "validate",
+            "verify_paths",
+            "SpecLike",
+        )
+    },
+    "Spec": "lsyspipe.model",
+    "Style": "lsyspipe.model",
+    "Geometry": "lsyspipe.geometry",
+    "LsysError": "lsyspipe.errors",
+    "Advice": "lsyspipe.errors",
+}
+
+__all__ = ["__version__", *sorted(_PUBLIC)]
 
 
 def _in_a_notebook() -> None:
@@ -25,10 +64,13 @@ _in_a_notebook()
 
 
 def __getattr__(name: str) -> Any:
-    """``lsyspipe.show``, imported when first asked for (so that ``lsyspipe --help`` imports
-    nothing heavy)."""
-    if name == "show":
-        from .pipeline import show
+    """A name of the public API, imported when first asked for."""
+    if name in _PUBLIC:
+        import importlib
 
-        return show
+        return getattr(importlib.import_module(_PUBLIC[name]), name)
     raise AttributeError(f"module 'lsyspipe' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)

@@ -31,7 +31,7 @@ from typing import Any
 import numpy as np
 
 from . import budget, compose, render
-from .errors import LsysError
+from .errors import Advice, LsysError
 from .geometry import Bounds, Geometry
 from .model import Spec, Style
 
@@ -119,16 +119,21 @@ def plan(
         raise LsysError(f"unknown format {fmt!r} (formats: {', '.join(FORMATS)})")
     rate = DEFAULT_FPS[mode] if fps is None else fps
     if not (math.isfinite(rate) and 0 < rate <= MAX_FPS):
-        raise LsysError(f"--fps {rate:g}: frames a second are more than 0, at most {MAX_FPS:g}")
+        raise LsysError(
+            f"{rate:g} frames a second: an animation shows more than 0, at most {MAX_FPS:g}",
+            Advice(set="fps"),
+        )
     if seconds is not None and mode != "drawing":
         raise LsysError(
-            "--seconds is how long --mode drawing takes to draw; the iterations mode shows "
-            "one iteration a frame (set --fps)"
+            "a length in seconds is how long the drawing mode takes to draw; the iterations "
+            "mode shows one iteration a frame",
+            Advice(set="fps"),
         )
     length = DEFAULT_SECONDS if seconds is None else seconds
     if not (math.isfinite(length) and 0 < length <= MAX_SECONDS):
         raise LsysError(
-            f"--seconds {length:g}: an animation takes more than 0, at most {MAX_SECONDS:g} seconds"
+            f"{length:g} seconds: an animation takes more than 0, at most {MAX_SECONDS:g}",
+            Advice(set="seconds"),
         )
     frames = n + 1 if mode == "iterations" else max(1, round(rate * length))
     if frames > MAX_FRAMES:
@@ -137,12 +142,15 @@ def plan(
             if mode == "iterations"
             else (f"{rate:g} frames a second for {length:g} s is {frames:,} frames")
         )
-        raise LsysError(f"{what}, over the budget of {MAX_FRAMES:,} frames")
+        advice = Advice("n") if mode == "iterations" else None  # the rate and length said
+        raise LsysError(f"{what}, over the budget of {MAX_FRAMES:,} frames", advice)
     pixels = frames * size * (size + render.caption_height(size))  # a frame at the most
     if pixels > MAX_PIXELS:
+        others = "" if mode == "iterations" else "a lower frame rate or a shorter length"
         raise LsysError(
             f"{frames:,} frames of {size} pixels is {pixels:,} pixels, over the budget of "
-            f"{MAX_PIXELS:,}; lower --size{'' if mode == 'iterations' else ', --fps or --seconds'}"
+            f"{MAX_PIXELS:,}",
+            Advice("size", other=others),
         )
     return Plan(fmt, frames, 1 / rate if mode == "iterations" else length / frames)
 

@@ -11,8 +11,9 @@ validate`` stays light.
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
-from .errors import LOWER_N, ExpansionLimitError, InterpretError, SpecValidationError
+from .errors import Advice, ExpansionLimitError, InterpretError, SpecValidationError
 from .growth import max_word_length, word_length
 from .model import Spec
 
@@ -31,7 +32,7 @@ __all__ = [
     "fixed_point",
 ]
 
-#: The longest word any stage makes by default (``--max-symbols``).
+#: The longest word any stage makes by default (``max_symbols``).
 DEFAULT_MAX_SYMBOLS = 200_000_000
 #: The most iterations any stage runs; a word that stops changing stops there, for any n.
 MAX_ITERATIONS = 10_000
@@ -78,9 +79,10 @@ def effective_depth(spec: Spec, n: int) -> int:
     if n > MAX_ITERATIONS:
         raise ExpansionLimitError(
             f"{spec.name}: n={n:,} is over the limit of {MAX_ITERATIONS:,} iterations (its "
-            f"word changes at every one); {LOWER_N}",
+            "word changes at every one)",
             predicted=n,
             budget=MAX_ITERATIONS,
+            advice=Advice("n"),
         )
     return n
 
@@ -102,10 +104,10 @@ def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> 
         where, longest = n, word_length(spec, n)
     raise ExpansionLimitError(
         f"{spec.name}: the word at n={where} would have {bound}{shown_count(longest)} symbols "
-        f"(predicted by the growth matrix), over the budget of {max_symbols:,}; {LOWER_N} or "
-        "raise --max-symbols",
+        f"(predicted by the growth matrix), over the budget of {max_symbols:,}",
         predicted=longest,
         budget=max_symbols,
+        advice=Advice("n", raised=("max_symbols",)),
     )
 
 
@@ -130,12 +132,10 @@ def check_requested(
     try:
         check_depth(spec, n, max_symbols, max_memory, drawing)
     except (ExpansionLimitError, InterpretError) as error:
-        fits = deepest_fitting(spec, n, max_symbols, max_memory, drawing)
-        advice = f"{LOWER_N} to at most {fits}" if fits >= 0 else LOWER_N
-        message = str(error).replace(LOWER_N, advice)
-        if isinstance(error, ExpansionLimitError):
-            raise ExpansionLimitError(message, error.predicted, error.budget) from None
-        raise InterpretError(message) from None
+        if error.advice is not None:
+            fits = deepest_fitting(spec, n, max_symbols, max_memory, drawing)
+            error.advice = replace(error.advice, fits=fits)
+        raise
 
 
 def check_iterations(
@@ -158,9 +158,9 @@ def check_iterations(
             check_depth(spec, depth, max_symbols, max_memory, drawing)
         except (ExpansionLimitError, InterpretError) as error:
             fits = deepest_fitting(spec, depth, max_symbols, max_memory, drawing)
-            field = ".".join(path)
-            advice = f"lower {field} to at most {fits}" if fits >= 0 else f"lower {field}"
-            reason = str(error).removeprefix(f"{spec.name}: ").replace(LOWER_N, advice)
+            advice = replace(error.advice or Advice("n"), fits=fits, raised=(), other="")
+            words = advice.words({"n": ".".join(path)})
+            reason = f"{error.message.removeprefix(f'{spec.name}: ')}; {words}"
             if default and path not in spec.where:
                 reason = f"iterations (by default {depth}): {reason}"
             problems.append(spec.problem(path, reason))
@@ -222,9 +222,10 @@ def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
         raise ExpansionLimitError(
             f"{spec.name}: drawing n={n} ({shown_count(symbols)} symbols) would take about "
             f"{needed / 2**30:.1f} GiB, over the memory budget of {max_memory / 2**30:.1f} "
-            f"GiB; {LOWER_N} or raise --max-memory",
+            "GiB",
             predicted=needed,
             budget=max_memory,
+            advice=Advice("n", raised=("max_memory",)),
         )
 
 
@@ -235,6 +236,6 @@ def check_step(spec: Spec, n: int) -> None:
     if not 0 <= step <= MAX_COORDINATE:
         raise InterpretError(
             f"{spec.name}: the step at n={n} (step {spec.step.text} times scale "
-            f"{spec.scale.text} to the power {n}) is {step:g}, beyond {MAX_COORDINATE:g}; "
-            f"{LOWER_N} or change step or scale"
+            f"{spec.scale.text} to the power {n}) is {step:g}, beyond {MAX_COORDINATE:g}",
+            Advice("n", other="change step or scale"),
         )

@@ -28,6 +28,17 @@ DEFAULT_MAX_MEMORY = 2 << 30  # mirrors budget.DEFAULT_MAX_MEMORY
 
 Commands = Any  # argparse's subparsers action, which it does not name publicly
 
+#: The flags that set each knob a refusal's advice names (lsyspipe.errors.Advice).
+FLAGS = {
+    "n": "-n",
+    "max_symbols": "--max-symbols",
+    "max_memory": "--max-memory",
+    "fps": "--fps",
+    "seconds": "--seconds",
+    "size": "--size",
+    "only": "--only",
+}
+
 
 def _parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
@@ -127,7 +138,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         run: Callable[[argparse.Namespace], int] = arguments.run
         code = run(arguments)
     except LsysError as error:
-        print(f"error: {_cut(str(error))}", file=sys.stderr)
+        print(f"error: {_cut(error.worded(FLAGS))}", file=sys.stderr)
         return 1
     except BrokenPipeError:  # `lsyspipe expand ... | head`
         _quiet_stdout()

@@ -27,7 +27,7 @@ import numpy as np
 from . import budget, growth, rewrite, turtle
 from .actions import Action, actions_for, turn
 from .budget import MAX_COORDINATE
-from .errors import LOWER_N, InterpretError
+from .errors import Advice, InterpretError
 from .geometry import Geometry
 from .model import Spec
 
@@ -132,8 +132,8 @@ def in_range(spec: Spec, n: int, geometry: Geometry) -> Geometry:
     if not geometry.within_range():
         raise InterpretError(
             f"{spec.name}: the drawing at n={n} reaches coordinates beyond "
-            f"{MAX_COORDINATE:g} (or not finite numbers); {LOWER_N} or a step, a scale or a "
-            "module's argument"
+            f"{MAX_COORDINATE:g} (or not finite numbers)",
+            Advice("n", other="a step, a scale or a module's argument"),
         )
     return geometry
 

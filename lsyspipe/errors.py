@@ -1,15 +1,26 @@
 """The exceptions of lsyspipe: one hierarchy under :class:`LsysError`.
 
 Errors about a spec file carry :class:`Problem` records, each located at a line and column of
-the file, so that every mistake of a file is reported at once rather than one per run.
+the file, so that every mistake of a file is reported at once rather than one per run. A
+refusal carries its :class:`Advice`, what to change, by the name of the knob (``n``,
+``max_symbols``...); ``str(error)`` says it in the Python API's words (its keywords) and
+:meth:`LsysError.worded` in anyone else's (the CLI's flags).
+
+>>> error = ExpansionLimitError("the word is too long", 10, 5, Advice("n", 3, ("max_symbols",)))
+>>> str(error)
+'the word is too long; lower n to at most 3 or raise max_symbols'
+>>> error.worded({"n": "the depth", "max_symbols": "the budget"})
+'the word is too long; lower the depth to at most 3 or raise the budget'
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 __all__ = [
+    "API_WORDS",
+    "Advice",
     "ExpansionLimitError",
     "ExpressionError",
     "InputError",
@@ -45,8 +56,59 @@ class Problem:
         return where + (f"{field}: {self.message}" if field else self.message)
 
 
+#: The Python API's names of the knobs an advice names: its keywords.
+API_WORDS: Mapping[str, str] = {}
+
+
+@dataclass(frozen=True)
+class Advice:
+    """What a refusal asks to change: ``lower`` a knob (to at most ``fits``, where known),
+    ``raised`` the limits to raise, ``set`` a knob to set, ``pick`` one to choose some
+    with, and ``other`` what else may change, in plain words. Knobs go by their keyword
+    names (``n``, ``max_symbols``, ``max_memory``, ``fps``, ``seconds``, ``size``,
+    ``only``)."""
+
+    lower: str = ""
+    fits: int | None = None
+    raised: tuple[str, ...] = ()
+    other: str = ""
+    set: str = ""
+    pick: str = ""
+
+    def words(self, names: Mapping[str, str]) -> str:
+        """The advice with each knob called by ``names`` (its own name where absent)."""
+        parts = []
+        if self.lower:
+            fits = f" to at most {self.fits}" if self.fits is not None and self.fits >= 0 else ""
+            parts.append(f"lower {names.get(self.lower, self.lower)}{fits}")
+        parts += [f"raise {names.get(knob, knob)}" for knob in self.raised]
+        if self.set:
+            parts.append(f"set {names.get(self.set, self.set)}")
+        if self.pick:
+            parts.append(f"pick some with {names.get(self.pick, self.pick)}")
+        if self.other:
+            parts.append(self.other)
+        return " or ".join(parts)
+
+
 class LsysError(Exception):
-    """Base of every error lsyspipe raises on purpose; the CLI prints these without a traceback."""
+    """Base of every error lsyspipe raises on purpose; the CLI prints these without a traceback.
+
+    ``advice``, where given, is said after the message, in the caller's words."""
+
+    def __init__(self, message: str = "", advice: Advice | None = None) -> None:
+        super().__init__(message)
+        self.message = message
+        self.advice = advice
+
+    def worded(self, names: Mapping[str, str]) -> str:
+        """The message, its advice naming each knob by ``names``."""
+        if self.advice is None:
+            return self.message
+        return f"{self.message}; {self.advice.words(names)}"
+
+    def __str__(self) -> str:
+        return self.worded(API_WORDS)
 
 
 class SpecError(LsysError):
@@ -69,18 +131,16 @@ class ExpressionError(LsysError):
     """A numeric expression is malformed or uses something outside the whitelist."""
 
 
-#: The advice of an error about a depth given with ``-n``; where the depth is the spec's own
-#: ``iterations``, :func:`lsyspipe.budget.check_iterations` says which line to edit instead.
-LOWER_N = "lower -n"
-
-
 class ExpansionLimitError(LsysError):
-    """The expanded word would exceed the symbol budget; raised before any work is done."""
+    """The expanded word would exceed the symbol budget; raised before any work is done.
+    ``predicted`` is what the budget ``budget`` was asked for."""
 
-    def __init__(self, message: str, predicted: int, budget: int) -> None:
+    def __init__(
+        self, message: str, predicted: int, budget: int, advice: Advice | None = None
+    ) -> None:
         self.predicted = predicted
         self.budget = budget
-        super().__init__(message)
+        super().__init__(message, advice)
 
 
 class InterpretError(LsysError):

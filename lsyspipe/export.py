@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from . import budget
 from .actions import actions_for, turn
-from .errors import ExpansionLimitError, LsysError
+from .errors import Advice, ExpansionLimitError, LsysError
 from .model import Spec
 
 __all__ = ["MAX_EXPORT_SYMBOLS", "check", "program", "python_turtle"]
@@ -92,7 +92,8 @@ def check(spec: Spec, n: int) -> None:
         raise LsysError(
             f"{spec.name}: n={n} is too deep for Python's turtle: its word would have "
             f"{error.predicted:,} symbols, over {MAX_EXPORT_SYMBOLS:,} (the turtle draws a "
-            "few thousand segments a second); lower -n"
+            "few thousand segments a second)",
+            Advice("n"),
         ) from None
 
 

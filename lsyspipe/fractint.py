@@ -37,7 +37,7 @@ from pathlib import Path
 
 from . import growth, predict, turtle
 from .actions import DEFAULT_ACTIONS
-from .errors import LsysError
+from .errors import Advice, LsysError
 from .files import excerpt, read_input, write_atomic
 from .model import Spec
 from .spec import loads
@@ -476,8 +476,8 @@ def import_file(path: str | Path, out_dir: str | Path, only: Sequence[str] = ())
         raise LsysError(f"{path}: {_not_fractint(path, text)}")
     if len(entries) > MAX_ENTRIES and not only:
         raise LsysError(
-            f"{path}: {len(entries):,} entries, more than the {MAX_ENTRIES:,} one import "
-            "takes; pick some with --only"
+            f"{path}: {len(entries):,} entries, more than the {MAX_ENTRIES:,} one import takes",
+            Advice(pick="only"),
         )
     if only:
         known = {e.name.lower() for e in entries}

@@ -32,6 +32,8 @@ GRID_OFFSET = (5**0.5 - 1) / 2
 
 @dataclass(frozen=True)
 class Bounds:
+    """The smallest box, sides parallel to the axes, that holds a drawing."""
+
     xmin: float
     ymin: float
     xmax: float
@@ -51,6 +53,14 @@ class Bounds:
     def size(self) -> float:
         """The longer side: the scale that tolerances are taken relative to."""
         return max(self.width, self.height)
+
+    def text(self) -> str:
+        """``[xmin, xmax] x [ymin, ymax]``, float noise far below the drawing's size shown
+        as 0."""
+        values = [self.xmin, self.xmax, self.ymin, self.ymax]
+        noise = 1e-12 * max(abs(v) for v in values)
+        a, b, c, d = (0.0 if abs(v) <= noise else v for v in values)
+        return f"[{a:.4g}, {b:.4g}] x [{c:.4g}, {d:.4g}]"
 
     def union(self, other: Bounds) -> Bounds:
         """The smallest box holding both."""
@@ -86,6 +96,22 @@ class Geometry:
     widths: np.ndarray | None = None
     colors: np.ndarray | None = None
     polygons: tuple[Polygon, ...] = ()
+
+    def __repr__(self) -> str:
+        """One line: what it holds and where, never its arrays.
+
+        >>> Geometry.from_segments([[[0, 0], [1, 0]], [[1, 0], [1, 2]]])
+        Geometry(2 segments, 0 leaves, bounds [0, 1] x [0, 2])
+        """
+        bounds = self.bounds()
+        where = "" if bounds is None else f", bounds {bounds.text()}"
+        extras = f", {len(self.polygons):,} polygons" if self.polygons else ""
+        count = self.segment_count
+        leaves = int(self.leaves.shape[0])
+        return (
+            f"Geometry({count:,} segment{'' if count == 1 else 's'}, {leaves:,} "
+            f"lea{'f' if leaves == 1 else 'ves'}{extras}{where})"
+        )
 
     @property
     def styled(self) -> bool:

@@ -616,7 +616,7 @@ def table(rows: Sequence[Row], dimension: bool = False) -> tuple[list[list[str]]
             _maybe(row.predicted_length, ".10g"),
             _maybe(row.length_ratio, ".10g"),
             row.predicted_length_ratio_exact or "-",
-            _shown_bounds(row.bounds),
+            "-" if row.bounds is None else row.bounds.text(),
         ]
         if areas:
             cells += [_maybe(row.area, ".6g"), _maybe(row.area_ratio, ".6f")]
@@ -629,13 +629,3 @@ def table(rows: Sequence[Row], dimension: bool = False) -> tuple[list[list[str]]
 
 def _maybe(value: float | None, form: str) -> str:
     return "-" if value is None else format(value, form)
-
-
-def _shown_bounds(bounds: Bounds | None) -> str:
-    """``[xmin, xmax] x [ymin, ymax]``, float noise far below the drawing's size shown as 0."""
-    if bounds is None:
-        return "-"
-    values = [bounds.xmin, bounds.xmax, bounds.ymin, bounds.ymax]
-    noise = 1e-12 * max(abs(v) for v in values)
-    a, b, c, d = (0.0 if abs(v) <= noise else v for v in values)
-    return f"[{a:.4g}, {b:.4g}] x [{c:.4g}, {d:.4g}]"

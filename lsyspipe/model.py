@@ -21,6 +21,11 @@ from .numbers import Expression, Number, parse_number
 __all__ = ["BoxDimension", "Expectations", "Rule", "Spec", "Style", "frozen_map"]
 
 
+def _cut(text: str, most: int = 60) -> str:
+    """``text``, or its first ``most`` characters and an ellipsis."""
+    return text if len(text) <= most else text[: most - 1] + "…"
+
+
 def frozen_map(items: Mapping[Any, Any] | None = None) -> Mapping[Any, Any]:
     """A read-only mapping of ``items``."""
     return types.MappingProxyType(dict(items or {}))
@@ -98,7 +103,7 @@ class Expectations:
         return self != Expectations()
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Spec:
     """A validated L-system spec; symbols are one ASCII character each."""
 
@@ -126,6 +131,26 @@ class Spec:
     where: Mapping[tuple[str, ...], tuple[int, int]] = field(
         default_factory=frozen_map, compare=False, repr=False
     )
+
+    def __repr__(self) -> str:
+        """One line: the name, the axiom and rules, the angle and the depth.
+
+        >>> from lsyspipe.spec import loads
+        >>> loads("name: koch\\naxiom: F\\nrules: {F: F+F--F+F}\\nangle: 60\\nscale: 1/3")
+        Spec('koch', axiom='F', rules={F: F+F--F+F}, angle=60, scale=1/3, iterations=4)
+        """
+        axiom = self.axiom_word.text() if self.axiom_word is not None else self.axiom
+        if self.productions:
+            rules = ", ".join(
+                f"{p.key}: {' | '.join(p.successor_texts())}" for p in self.productions
+            )
+        else:
+            rules = ", ".join(f"{s}: {' | '.join(r.successors)}" for s, r in self.rules.items())
+        shown = f"Spec({self.name!r}, axiom={_cut(axiom)!r}, rules={{{_cut(rules)}}}"
+        shown += f", angle={self.angle.text}"
+        if self.scale.text != "1":
+            shown += f", scale={self.scale.text}"
+        return f"{shown}, iterations={self.iterations})"
 
     @property
     def empty_note(self) -> str:

@@ -23,7 +23,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .actions import KINDS, Action, Kind, turn
-from .errors import LOWER_N, InterpretError
+from .errors import Advice, InterpretError
 from .geometry import Geometry, Polygon
 from .model import Spec
 from .modules import ModuleWord
@@ -62,8 +62,8 @@ def draw(
         return _follow(spec, actions, symbols, args, step, heading, origin)
     except (ValueError, OverflowError) as error:  # math's domain error, an infinite heading
         raise InterpretError(
-            f"{spec.name}: the drawing leaves the range of floating-point numbers ({error}); "
-            f"{LOWER_N} or a step, a scale, an angle or a module's argument"
+            f"{spec.name}: the drawing leaves the range of floating-point numbers ({error})",
+            Advice("n", other="a step, a scale, an angle or a module's argument"),
         ) from None
 
 

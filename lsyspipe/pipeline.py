@@ -8,16 +8,16 @@
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 # Only what every command needs: each function imports the stages it runs, so that
 # `lsyspipe validate` never loads numpy or cairo.
 from . import budget
 from .errors import (
-    LOWER_N,
+    Advice,
     ExpansionLimitError,
     LsysError,
     Problem,
@@ -39,10 +39,12 @@ __all__ = [
     "FORMATS",
     "Drawing",
     "Rendered",
+    "SpecLike",
     "Strip",
     "Validation",
     "animate",
     "animation",
+    "as_spec",
     "build_gallery",
     "check_gallery",
     "counts",
@@ -52,6 +54,7 @@ __all__ = [
     "export",
     "import_fractint",
     "load",
+    "loads",
     "measure_notes",
     "measure_spec",
     "render",
@@ -92,6 +95,42 @@ class Validation:
 def load(path: str | Path) -> Spec:
     """The spec at ``path``, checked (a :class:`~lsyspipe.errors.SpecError` otherwise)."""
     return _load_text(path)[0]
+
+
+def loads(source: str | Mapping[str, Any], file: str = "<string>") -> Spec:
+    """The spec written as YAML ``source``, or given as a mapping of its fields (what the
+    YAML would hold), checked as a file is; ``file`` names it in the errors.
+
+    >>> loads("name: koch\\naxiom: F\\nrules: {F: F+F--F+F}\\nangle: 60").name
+    'koch'
+    >>> loads({"name": "algae", "axiom": "A", "rules": {"A": "AB", "B": "A"}}).axiom
+    'A'
+    """
+    from .spec import loads as load_text
+
+    if isinstance(source, Mapping):
+        import yaml
+
+        source = yaml.safe_dump(dict(source), sort_keys=False, allow_unicode=True)
+    return load_text(source, file=file)
+
+
+#: What every function here that takes a spec takes: a :class:`~lsyspipe.model.Spec`, the
+#: path of a spec file, YAML text (a string with a line break or a colon, and not a file's
+#: name), or a mapping of the spec's fields.
+SpecLike = Spec | str | Path | Mapping[str, Any]
+
+
+def as_spec(spec: SpecLike) -> Spec:
+    """``spec`` as a :class:`~lsyspipe.model.Spec` (see :data:`SpecLike`), loaded and
+    checked where it is not one already."""
+    if isinstance(spec, Spec):
+        return spec
+    if isinstance(spec, Mapping):
+        return loads(spec)
+    if isinstance(spec, str) and ("\n" in spec or ":" in spec) and not Path(spec).is_file():
+        return loads(spec)
+    return load(spec)
 
 
 #: How the loader words ``iterations`` over the schema's maximum (the budgets then say
@@ -192,22 +231,24 @@ def validate(
 
 
 def expand(
-    spec: Spec, n: int | None = None, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
+    spec: SpecLike, n: int | None = None, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
 ) -> rewrite.Word:
     """The word after ``n`` iterations (default the spec's ``iterations``), refused past
     ``max_symbols``."""
+    spec = as_spec(spec)
     from . import rewrite
 
     return rewrite.expand(spec, _depth(spec, n, max_symbols, drawing=False), max_symbols)
 
 
 def word_pieces(
-    spec: Spec, n: int | None = None, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
+    spec: SpecLike, n: int | None = None, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
 ) -> Iterator[bytes]:
     """The word after ``n`` iterations (default the spec's ``iterations``) as consecutive
     pieces of text, for writing: a deterministic context-free word as its derivation's
     memoised subtrees, never joined (no copy of the whole word is made); any other word
     whole, its modules written out."""
+    spec = as_spec(spec)
     from . import rewrite
 
     depth = _depth(spec, n, max_symbols, drawing=False)
@@ -218,12 +259,13 @@ def word_pieces(
     yield from rewrite.expand_chunks(spec, depth, max_symbols=max_symbols, join=False)
 
 
-def counts(spec: Spec, n: int, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:
+def counts(spec: SpecLike, n: int, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:
     """How many of each symbol the word after ``n`` iterations holds.
 
     Deterministic context-free systems are answered exactly by the growth matrix, without
     expanding, for any n; the others count the expanded word (modules by their symbol).
     """
+    spec = as_spec(spec)
     from . import growth
 
     if spec.predictable:
@@ -232,9 +274,10 @@ def counts(spec: Spec, n: int, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS) ->
         if longest > MAX_COUNT:
             raise ExpansionLimitError(
                 f"{spec.name}: the word at n={where:,} has more than {MAX_COUNT_DIGITS:,} "
-                f"digits of symbols: too many to count exactly and print; {LOWER_N}",
+                "digits of symbols: too many to count exactly and print",
                 predicted=longest,
                 budget=MAX_COUNT,
+                advice=Advice("n"),
             )
         return {s: c for s, c in growth.symbol_counts(spec, depth).items() if c}
     word = expand(spec, n, max_symbols)
@@ -243,7 +286,7 @@ def counts(spec: Spec, n: int, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS) ->
 
 
 def draw(
-    spec: Spec,
+    spec: SpecLike,
     n: int,
     max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
     max_memory: int = budget.DEFAULT_MAX_MEMORY,
@@ -251,6 +294,7 @@ def draw(
     """The geometry of iteration ``n`` (composed from the iteration before where that
     applies, see :mod:`lsyspipe.compose`), refused before any work where the growth matrix
     says it would take more than ``max_memory`` bytes."""
+    spec = as_spec(spec)
     from . import compose
 
     return compose.drawing(spec, n, max_symbols, max_memory)[1]
@@ -287,11 +331,10 @@ class Drawing:
         return png_drawing(self.geometry, self.spec.style, note)
 
 
-def show(spec: Spec | str | Path, n: int | None = None) -> Drawing:
-    """``spec`` (or the spec file at that path) drawn at ``n`` (default its iterations), to
-    display in a notebook: ``lsyspipe.show("specs/koch-snowflake.yaml")``."""
-    if not isinstance(spec, Spec):
-        spec = load(spec)
+def show(spec: SpecLike, n: int | None = None) -> Drawing:
+    """``spec`` drawn at ``n`` (default its iterations), to display in a notebook:
+    ``lsyspipe.show("specs/koch-snowflake.yaml")``."""
+    spec = as_spec(spec)
     depth = _depth(spec, n)
     return Drawing(spec, depth, draw(spec, depth))
 
@@ -307,18 +350,19 @@ class Strip:
         return self.svg
 
 
-def strip(spec: Spec | str | Path, n: int | None = None, panel: int = 200) -> Strip:
-    """Iterations 0..``n`` (default the spec's iterations, at most 5) of ``spec`` (or the spec
-    file at that path) side by side, each in a square of ``panel`` pixels."""
+def strip(spec: SpecLike, n: int | None = None, panel: int = 200) -> Strip:
+    """Iterations 0..``n`` of ``spec`` side by side, each in a square of ``panel`` pixels;
+    by default those of the gallery's strip (0 to the spec's iterations, at most six of
+    them, evenly spaced)."""
+    spec = as_spec(spec)
     from . import compose
+    from .gallery import strip_depths
     from .render import svg_strip
 
-    if not isinstance(spec, Spec):
-        spec = load(spec)
-    last = min(spec.iterations, 5) if n is None else n
-    drawings = [g for _, g in compose.drawings(spec, last)]
+    shown = strip_depths(spec.iterations) if n is None else list(range(_depth(spec, n) + 1))
+    drawings = [g for _, g in compose.drawings(spec, shown[-1])]
     style = replace(spec.style, size=_checked_size(panel))
-    return Strip(svg_strip(drawings, style, [f"n = {k}" for k in range(last + 1)]))
+    return Strip(svg_strip([drawings[k] for k in shown], style, [f"n = {k}" for k in shown]))
 
 
 def displays(shell: object) -> None:
@@ -362,7 +406,7 @@ class Rendered(Drawing):
 
 
 def render(
-    spec: Spec,
+    spec: SpecLike,
     n: int | None = None,
     out_dir: str | Path = DEFAULT_RENDERS,
     formats: Sequence[str] = FORMATS,
@@ -373,6 +417,7 @@ def render(
     """Draw iteration ``n`` (default the spec's ``iterations``) into
     ``out_dir/NAME/NAME-nN.svg`` and ``.png``, ``size`` pixels on the longest side (default
     the spec's ``render.size``)."""
+    spec = as_spec(spec)
     from .render import svg_document, write_png, write_svg
 
     unknown = sorted(set(formats) - set(FORMATS))
@@ -406,13 +451,14 @@ def _checked_size(size: int) -> int:
 
 
 def measure_spec(
-    spec: Spec,
+    spec: SpecLike,
     max_n: int | None = None,
     dimension: bool = False,
     max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
     progress: measure.Progress | None = None,
 ) -> list[measure.Row]:
     """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
+    spec = as_spec(spec)
     from . import measure
 
     if max_n is None:
@@ -420,9 +466,12 @@ def measure_spec(
     return measure.measure(spec, max_n, dimension, max_symbols, progress)
 
 
-def measure_notes(spec: Spec, rows: Sequence[measure.Row], max_n: int | None = None) -> list[str]:
+def measure_notes(
+    spec: SpecLike, rows: Sequence[measure.Row], max_n: int | None = None
+) -> list[str]:
     """What a reader of :func:`measure_spec`'s rows should know, one line each: rows
     followed in pieces, a drawing of nothing, why a figure is not predicted, a fixed point."""
+    spec = as_spec(spec)
     from . import measure, predict
 
     notes = []
@@ -484,7 +533,7 @@ def check_gallery(
 
 
 def animation(
-    spec: Spec,
+    spec: SpecLike,
     n: int | None = None,
     mode: str = "iterations",
     fmt: str = "gif",
@@ -496,6 +545,7 @@ def animation(
     """``spec`` growing to iteration ``n`` (default its ``iterations``), or iteration ``n``
     being drawn (``mode="drawing"``), as a GIF, an APNG or an animated SVG (see
     :mod:`lsyspipe.animate`); a notebook plays it."""
+    spec = as_spec(spec)
     from . import animate as animation_stage
 
     depth = _depth(spec, n, max_memory=max_memory)
@@ -504,7 +554,7 @@ def animation(
 
 
 def animate(
-    spec: Spec,
+    spec: SpecLike,
     n: int | None = None,
     out_dir: str | Path = DEFAULT_RENDERS,
     mode: str = "iterations",
@@ -516,6 +566,7 @@ def animate(
 ) -> Path:
     """:func:`animation` written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png`` for an
     APNG, ``.svg``)."""
+    spec = as_spec(spec)
     depth = _depth(spec, n, max_memory=max_memory)
     made = animation(spec, depth, mode, fmt, fps, seconds, size, max_memory)
     path = Path(out_dir) / spec.name / f"{spec.name}-n{depth}-{mode}{made.suffix}"
@@ -526,9 +577,10 @@ def animate(
 EXPORTS = ("python-turtle",)
 
 
-def export(spec: Spec, n: int | None = None, to: str = "python-turtle") -> str:
+def export(spec: SpecLike, n: int | None = None, to: str = "python-turtle") -> str:
     """``spec`` at iteration ``n`` (default its ``iterations``) as a program of ``to``: a
     standalone Python program drawing it with the standard library's turtle."""
+    spec = as_spec(spec)
     from . import export as exporter
 
     if to not in EXPORTS:

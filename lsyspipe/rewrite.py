@@ -31,7 +31,7 @@ from collections.abc import Iterator, Mapping
 import numpy as np
 
 from .budget import DEFAULT_MAX_SYMBOLS, check_budget, effective_depth
-from .errors import LOWER_N, ExpansionLimitError, ExpressionError
+from .errors import Advice, ExpansionLimitError, ExpressionError
 from .growth import reachable_from
 from .model import Rule, Spec
 from .modules import ModuleWord, Neighbours, Production, match_left, match_right
@@ -196,9 +196,10 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
         raise ExpansionLimitError(
             f"{spec.name}: the word at n={k} could have up to {bound:,} symbols (its "
             f"{len(word):,} modules at n={k - 1}, each rewritten by its longest rule), over "
-            f"the budget of {max_symbols:,}; {LOWER_N} or raise --max-symbols",
+            f"the budget of {max_symbols:,}",
             predicted=bound,
             budget=max_symbols,
+            advice=Advice("n", raised=("max_symbols",)),
         )
     symbols, args = word.symbols, word.args
     context = any(p.has_context for p in spec.productions)

@@ -595,3 +595,42 @@ def test_a_depth_whose_word_has_thousands_of_digits_is_refused_saying_its_magnit
     code, _, err = run(capsys, "render", str(SPECS / "koch-curve.yaml"), "-n", "9000")
     assert code == 1 and "would have about 10^5418 symbols" in err
     assert "lower -n to at most 12" in err
+
+
+def test_the_library_names_its_keywords_and_the_cli_its_flags(capsys):
+    from lsyspipe import pipeline
+    from lsyspipe.errors import LsysError
+
+    koch = pipeline.load(SPECS / "koch-curve.yaml")
+    with pytest.raises(LsysError) as caught:
+        pipeline.show(koch, n=13)
+    assert str(caught.value).endswith("; lower n to at most 12 or raise max_memory")
+    assert "--" not in str(caught.value)
+    code, _, err = run(capsys, "render", str(SPECS / "koch-curve.yaml"), "-n", "13")
+    assert code == 1 and err.endswith("; lower -n to at most 12 or raise --max-memory\n")
+
+
+def test_no_string_of_the_library_names_a_flag():
+    # The CLI words the advice of an error with its flags (cli.FLAGS): elsewhere, a string
+    # that names one would reach the Python API's users too.
+    import ast
+
+    flags = tuple(cli.FLAGS.values())
+    found = []
+    for path in sorted((ROOT / "lsyspipe").glob("*.py")):
+        if path.name == "cli.py":
+            continue
+        tree = ast.parse(path.read_text())
+        parts = {id(v) for n in ast.walk(tree) if isinstance(n, ast.JoinedStr) for v in n.values}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.JoinedStr):  # an f-string, its values as {}
+                text = "".join(
+                    v.value if isinstance(v, ast.Constant) else "{}" for v in node.values
+                )
+            elif isinstance(node, ast.Constant) and isinstance(node.value, str):
+                text = "" if id(node) in parts else node.value
+            else:
+                continue
+            words = text.replace("(", " ").replace(")", " ").replace(",", " ").split()
+            found += [f"{path.name}: {text!r}" for w in words if w in flags]
+    assert found == []

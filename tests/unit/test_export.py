@@ -152,7 +152,7 @@ def test_what_the_export_cannot_say_is_refused_with_the_reason(name, reason):
 
 
 def test_a_depth_the_turtle_would_take_minutes_over_is_refused_before_any_work():
-    with pytest.raises(LsysError, match=r"n=20 is too deep for Python's turtle: .*; lower -n"):
+    with pytest.raises(LsysError, match=r"n=20 is too deep for Python's turtle: .*; lower n"):
         pipeline.export(load_spec(SPECS / "koch-curve.yaml"), 20)
 
 

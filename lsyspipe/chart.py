@@ -24,11 +24,13 @@ from .render import rgb
 __all__ = ["Panel", "Series", "log_ticks", "png"]
 
 #: Margins of a panel's plotting box, in pixels: left, right, top, bottom.
-MARGINS = (46, 10, 20, 34)
+MARGINS = (64, 14, 28, 46)
 #: How a dashed and a dotted line are drawn (cairo's on and off lengths).
 DASHES = {"dashed": [5.0, 3.0], "dotted": [1.5, 2.0]}
-FONT_SIZE = 9.0
-SMALL_FONT_SIZE = 7.0
+#: Text sizes, in pixels: titles and axis labels, tick labels and legends (a plot is shown
+#: at its own size, so these are what a reader sees).
+FONT_SIZE = 14.0
+SMALL_FONT_SIZE = 12.0
 
 
 @dataclass(frozen=True)
@@ -58,7 +60,7 @@ class Panel:
     note: str = ""
 
 
-def png(*panels: Panel, width: int = 640, height: int = 260) -> bytes:
+def png(*panels: Panel, width: int = 960, height: int = 380) -> bytes:
     """The panels side by side in one PNG of ``width`` x ``height`` pixels."""
     cairo = libcairo.cairocffi()  # what lsyspipe draws its pictures with
 

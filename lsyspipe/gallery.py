@@ -502,6 +502,7 @@ def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True)
     write_atomic(folder / f"{spec.name}-strip.png", png_bytes(strip))
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
     metrics = _metrics(spec, rows, drawing)
+    metrics["words"] = _words(spec, [symbols for symbols, _ in drawn]) if drawing.is_empty else None
     if extras:
         from . import animate
 
@@ -511,6 +512,28 @@ def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True)
         write_atomic(folder / f"{spec.name}-growth.gif", growth)
     write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")
     return metrics
+
+
+#: The words of a system that draws nothing, shown on its card: their first characters.
+WORD_CHARACTERS = 96
+
+
+def _words(spec: Spec, lengths: Sequence[int]) -> list[dict[str, Any]]:
+    """What a card shows of a system that draws nothing (Lindenmayer's algae): its word at
+    each iteration of the strip, the first :data:`WORD_CHARACTERS` of it, and its length
+    (``lengths``, by iteration, at least to the spec's iterations); a word of over a
+    million symbols is not made to be shown."""
+    from .rewrite import expand
+
+    shown = []
+    for n in strip_depths(spec.iterations):
+        if lengths[n] > 1_000_000:
+            break
+        word = expand(spec, n)
+        text = word.decode("ascii") if isinstance(word, bytes) else word.text()
+        cut = text[:WORD_CHARACTERS] + ("…" if len(text) > WORD_CHARACTERS else "")
+        shown.append({"n": n, "symbols": lengths[n], "text": cut})
+    return shown
 
 
 def strip_depths(depth: int) -> list[int]:
@@ -542,9 +565,7 @@ def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str
         "summary": {
             "description": spec.description,
             "axiom": spec.axiom_word.text() if spec.parametric and spec.axiom_word else spec.axiom,
-            "rules": {p.key: " | ".join(p.successor_texts()) for p in spec.productions}
-            if spec.general
-            else {s: " | ".join(r.successors) for s, r in spec.rules.items()},
+            "rules": _rules(spec),
             "prediction": predict.predictions(spec).reason or None,
         },
         "fingerprint": fingerprint(drawing),
@@ -578,6 +599,23 @@ def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str
     }
 
 
+def _rules(spec: Spec) -> dict[str, str]:
+    """Each rule as the page shows it: its successors, an empty one as ε, each choice of a
+    stochastic rule with its probability."""
+    if spec.general:
+        rules = [(p.key, p.successor_texts(), p.weights) for p in spec.productions]
+    else:
+        rules = [(s, list(r.successors), r.weights) for s, r in spec.rules.items()]
+    shown = {}
+    for key, successors, weights in rules:
+        texts = [successor or "ε" for successor in successors]
+        if len(texts) > 1:
+            total = sum(weights)
+            texts = [f"{t} ({w / total:.3g})" for t, w in zip(texts, weights, strict=True)]
+        shown[key] = " | ".join(texts)
+    return shown
+
+
 def _stated(number: Any) -> dict[str, Any] | None:
     return None if number is None else {"text": number.text, "value": number.value}
 
@@ -590,9 +628,10 @@ def _plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes
     from . import chart
 
     similarity = metrics["similarity_dimension"]
-    return chart.png(
-        _lengths_panel(spec, rows, similarity), _divider_panel(spec, metrics, similarity)
-    )
+    lengths = _lengths_panel(spec, rows, similarity)
+    if metrics["divider"] is None:  # not one connected path: no divider panel at all
+        return chart.png(lengths)
+    return chart.png(lengths, _divider_panel(spec, metrics, similarity))
 
 
 def _lengths_panel(spec: Spec, rows: list[measure.Row], similarity: float | None) -> chart.Panel:
@@ -619,36 +658,34 @@ def _lengths_panel(spec: Spec, rows: list[measure.Row], similarity: float | None
 
 
 def _divider_panel(spec: Spec, metrics: dict[str, Any], similarity: float | None) -> chart.Panel:
-    """The divider's lengths against its rulers, the fitted line, and the slope 1 - D."""
+    """The divider's lengths against its rulers, finer rulers to the right (as the lengths
+    panel's finer steps are); where the method applies, the fitted line and the slope
+    1 - D, else the points only and why."""
     import numpy as np
 
     from . import chart
 
     divider = metrics["divider"]
-    if divider is None:
-        return chart.Panel("divider", note="does not apply: not one connected path")
     rulers, lengths = np.asarray(divider["rulers"]), np.asarray(divider["lengths"])
+    measured = chart.Series(
+        rulers.tolist(), lengths.tolist(), "points", spec.style.stroke, "measured"
+    )
+    caveat = metrics["divider_dimension_caveat"]
+    if caveat:
+        title = "divider: D does not apply"
+        return chart.Panel(title, "ruler", "measured length", [measured], invert_x=True)
     fitted = metrics["divider_dimension"]
     slope, intercept = np.polyfit(np.log(rulers), np.log(lengths), 1)
     label = f"fit: D = {fitted:.3f}, r² = {metrics['divider_dimension_r_squared']:.2f}"
-    series = [
-        chart.Series(rulers.tolist(), lengths.tolist(), "points", spec.style.stroke, "measured"),
-        chart.Series(
-            rulers.tolist(),
-            (np.exp(intercept) * rulers**slope).tolist(),
-            "dashed",
-            "#457b9d",
-            label,
-        ),
-    ]
+    fit = np.exp(intercept) * rulers**slope
+    series = [measured, chart.Series(rulers.tolist(), fit.tolist(), "dashed", "#457b9d", label)]
     if similarity is not None:
         middle = len(rulers) // 2
         line = lengths[middle] * (rulers / rulers[middle]) ** (1 - similarity)
         label = f"D = {similarity:.3f} predicted"
         series.append(chart.Series(rulers.tolist(), line.tolist(), "dotted", "#c1121f", label))
-    applies = not metrics["divider_dimension_caveat"]
-    title = f"divider: D = {fitted:.3f}" if applies else "divider: D not applicable"
-    return chart.Panel(title, "ruler", "measured length", series)
+    title = f"divider: D = {fitted:.3f}"
+    return chart.Panel(title, "ruler", "measured length", series, invert_x=True)
 
 
 def _swap_into_place(staging: Path, out: Path) -> None:

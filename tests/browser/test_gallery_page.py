@@ -33,7 +33,8 @@ def built(tmp_path_factory):
     out = tmp_path_factory.mktemp("gallery") / "outputs"
     result = gallery.build([SPECS], out)
     assert not result.failed
-    return out, sorted(e.name for e in result.entries)
+    drawn = sorted(e.name for e in result.entries if not e.metrics["words"])
+    return out, sorted(e.name for e in result.entries), drawn
 
 
 @pytest.fixture(scope="module")
@@ -67,12 +68,13 @@ def inspect(browser, index: Path, screenshot: Path | None = None) -> dict:
 
 
 def test_every_image_decodes_and_every_spec_has_its_card_and_row(browser, built):
-    out, names = built
+    out, names, drawn = built
     artifacts = Path(os.environ.get("LSYSPIPE_ARTIFACTS", out.parent))
     artifacts.mkdir(parents=True, exist_ok=True)
     page = inspect(browser, out / "index.html", artifacts / "gallery.png")
     assert page["broken"] == []
-    assert len(page["images"]) == 4 * len(names)  # picture, strip, growth, plot
+    # Picture, strip, growth and plot; a system that draws nothing shows its words instead.
+    assert len(page["images"]) == 4 * len(drawn)
     assert sorted(page["cards"]) == [f"spec-{n}" for n in names]
     assert sorted(page["rows"]) == names
     assert page["errors"] == []
@@ -80,9 +82,24 @@ def test_every_image_decodes_and_every_spec_has_its_card_and_row(browser, built)
 
 
 def test_a_removed_image_is_caught(browser, built, tmp_path):
-    out, _ = built
+    out, _, _ = built
     copy = tmp_path / "copy"
     shutil.copytree(out, copy)
     (copy / "koch-curve" / "koch-curve-strip.png").unlink()
     page = inspect(browser, copy / "index.html")
     assert page["broken"] == ["koch-curve/koch-curve-strip.png"]
+
+
+def test_the_filter_shows_only_the_specs_whose_name_or_title_matches(browser, built):
+    out, names, _ = built
+    page = browser.new_page(viewport={"width": 1400, "height": 1000})
+    page.goto((out / "index.html").as_uri())
+    page.fill("#filter", "koch")
+    shown = page.evaluate("""() => [...document.querySelectorAll('article.card')]
+        .filter(c => !c.hidden).map(c => c.id.replace('spec-', ''))""")
+    rows = page.evaluate("""() => [...document.querySelectorAll('#metrics tr[data-spec]')]
+        .filter(r => !r.hidden).map(r => r.dataset.spec)""")
+    assert shown == rows == [n for n in names if "koch" in n]
+    page.fill("#filter", "")
+    assert page.evaluate("() => document.querySelectorAll('article.card[hidden]').length") == 0
+    page.close()

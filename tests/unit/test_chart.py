@@ -22,11 +22,11 @@ def test_panels_side_by_side_draw_their_series_in_their_colours():
     red = chart.Series([1, 10, 100], [1, 3, 9], "points-line", "#ff0000", "red")
     blue = chart.Series([0.1, 0.01], [2, 4], "dashed", "#0000ff", "blue")
     pixels = _pixels(chart.png(chart.Panel("a", series=[red]), chart.Panel("b", series=[blue])))
-    assert pixels.shape == (260, 640, 3)
+    assert pixels.shape == (380, 960, 3)
     reddish = (pixels[:, :, 0] > 200) & (pixels[:, :, 1] < 80) & (pixels[:, :, 2] < 80)
     bluish = (pixels[:, :, 2] > 200) & (pixels[:, :, 0] < 80) & (pixels[:, :, 1] < 80)
-    assert reddish[:, :320].sum() > 50 and reddish[:, 320:].sum() == 0
-    assert bluish[:, 320:].sum() > 50 and bluish[:, :320].sum() == 0
+    assert reddish[:, :480].sum() > 50 and reddish[:, 480:].sum() == 0
+    assert bluish[:, 480:].sum() > 50 and bluish[:, :480].sum() == 0
 
 
 def test_a_panel_without_data_says_why_and_the_bytes_are_the_same_each_time():

@@ -58,7 +58,8 @@ def test_user_text_is_escaped_in_the_page(few_specs, tmp_path):
     )
     gallery.build([few_specs], tmp_path / "out", jobs=1)
     page = (tmp_path / "out" / "index.html").read_text()
-    assert "<script>" not in page and "&lt;script&gt;alert(1)&lt;/script&gt;" in page
+    assert "<script>alert" not in page and "&lt;script&gt;alert(1)&lt;/script&gt;" in page
+    assert page.count("<script>") == 1  # the page's own, the filter's
     svg = (tmp_path / "out" / "koch-curve" / "koch-curve.svg").read_text()
     assert "<script>" not in svg
 
@@ -333,3 +334,59 @@ def test_a_gallery_worker_draws_from_the_text_its_caller_loaded_without_jsonsche
     )
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_a_system_that_draws_nothing_shows_its_words_not_empty_pictures(few_specs, tmp_path):
+    gallery.build([few_specs], tmp_path / "out", jobs=2)
+    page = (tmp_path / "out" / "index.html").read_text()
+    card = page[page.index('id="spec-algae"') :].split("</article>")[0]
+    assert "<img" not in card and "It draws nothing: its words are the fractal." in card
+    assert "<td>0</td><td>1</td><td><code>A</code></td>" in card
+    assert "<td>7</td><td>34</td><td><code>ABAABABAABAABABAABABAABAABABAABAAB</code>" in card
+    metrics = json.loads((tmp_path / "out" / "koch-curve" / "metrics.json").read_text())
+    assert metrics["words"] is None  # a drawing shows its pictures
+
+
+def test_the_page_shows_weights_and_empty_successors_and_can_be_searched(tmp_path):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    (specs / "choices.yaml").write_text(
+        "name: choices\naxiom: FX\nrules:\n  F:\n    - {successor: F+F, weight: 3}\n"
+        "    - {successor: F-F, weight: 1}\n  X: ''\n"
+    )
+    gallery.build([specs], tmp_path / "out", jobs=1)
+    page = (tmp_path / "out" / "index.html").read_text()
+    assert "<code>F → F+F (0.75) | F-F (0.25)</code>" in page
+    assert "<code>X → ε</code>" in page
+    assert '<input id="filter" type="search"' in page
+    assert '<a href="#spec-choices" data-spec="choices">choices</a>' in page
+
+
+def test_the_plots_are_readable_and_draw_no_fit_where_a_measure_does_not_apply(
+    few_specs, tmp_path, monkeypatch
+):
+    from types import SimpleNamespace
+
+    from PIL import Image
+
+    from lsyspipe import chart
+    from lsyspipe.spec import load_spec
+
+    shutil.copy(SPECS / "koch-snowflake.yaml", few_specs)
+    gallery.build([few_specs], tmp_path / "out", jobs=2)
+    with Image.open(tmp_path / "out" / "koch-snowflake" / "koch-snowflake-plot.png") as plot:
+        assert plot.width >= 900
+    assert chart.FONT_SIZE >= 11 and chart.SMALL_FONT_SIZE >= 11
+    drawn = {}
+    monkeypatch.setattr(chart, "png", lambda *panels, **_: drawn.setdefault("panels", panels))
+    for name in ("koch-snowflake", "binary-tree"):
+        metrics = json.loads((tmp_path / "out" / name / "metrics.json").read_text())
+        rows = [SimpleNamespace(**row) for row in metrics["rows"]]
+        drawn.clear()
+        gallery._plot(load_spec(few_specs / f"{name}.yaml"), rows, metrics)
+        if name == "binary-tree":  # no connected path: no divider panel at all
+            assert [p.title for p in drawn["panels"]] == ["length over the iterations"]
+            continue
+        lengths, divider = drawn["panels"]  # the snowflake's divider fit is poor
+        assert divider.title == "divider: D does not apply" and len(divider.series) == 1
+        assert divider.invert_x == lengths.invert_x  # finer to the right in both

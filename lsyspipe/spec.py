@@ -366,6 +366,13 @@ def _schema_problems(document: _Document) -> list[Problem]:
             )
         elif error.validator == "type" and error.validator_value == "object" and len(path) < 2:
             problems.append(document.problem(path, _not_a_mapping(path, error.instance)))
+        elif error.validator == "type" and error.validator_value == "object" and _choice(path):
+            message = (
+                f"{excerpt(repr(error.instance))} is not a choice of a stochastic rule: write "
+                "each as {successor: ..., weight: ...}, or the rule as 'symbol: successor' "
+                "where there is one"
+            )
+            problems.append(document.problem(path, message))
         elif error.validator == "maximum" and path == ("iterations",):
             message = (
                 f"{excerpt(str(error.instance), 20)} is more iterations than a spec may ask "
@@ -384,6 +391,11 @@ def _schema_problems(document: _Document) -> list[Problem]:
         else:
             problems.append(document.problem(path, _shorten(error.message, error.instance)))
     return problems
+
+
+def _choice(path: Path_) -> bool:
+    """Whether ``path`` is a choice of a stochastic rule (``rules -> F -> 0``)."""
+    return len(path) == 3 and path[0] == "rules" and isinstance(path[2], int)
 
 
 def _not_a_mapping(path: Path_, instance: Any) -> str:

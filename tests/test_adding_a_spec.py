@@ -1,6 +1,7 @@
-"""Adding a fractal is writing one YAML file: on a copy of the repository, the README's
-walkthrough spec and a spec of only a name, an axiom and rules, accepted into the gallery
-with ``lsyspipe gallery --update``, leave every test that reads ``specs/`` passing."""
+"""Adding a fractal is writing one YAML file: on a copy of the repository, the spec of the
+README's quick start, the walkthrough's (docs/adding-a-fractal.md) and a spec of only a
+name, an axiom and rules, accepted into the gallery with ``lsyspipe gallery --update``, leave
+every test that reads ``specs/`` passing."""
 
 import re
 import shutil
@@ -19,11 +20,12 @@ READING_SPECS = ["tests/test_specs.py", "tests/test_outputs_baseline.py", "tests
 MINIMAL = "name: sierpinski-carpet-sketch\naxiom: F\nrules:\n  F: F+F-F-F+F\n"
 
 
-def walkthrough_spec() -> tuple[str, str]:
-    """The file name and text of the spec the README's walkthrough writes."""
-    readme = (ROOT / "README.md").read_text("utf-8")
-    name = re.search(r"Write `specs/([a-z0-9-]+\.yaml)`", readme).group(1)
-    block = re.search(rf"```yaml\n(#[^\n]*\nname: {name[:-5]}\n.*?)```", readme, re.S)
+def written(page: str) -> tuple[str, str]:
+    """The file name and text of the spec that ``page`` says to write (``specs/NAME.yaml``,
+    then the YAML block that names it)."""
+    text = (ROOT / page).read_text("utf-8")
+    name = re.search(r"`specs/([a-z0-9-]+\.yaml)`", text).group(1)
+    block = re.search(rf"```yaml\n(#[^\n]*\nname: {name[:-5]}\b.*?)```", text, re.S)
     return name, block.group(1)
 
 
@@ -31,8 +33,9 @@ def walkthrough_spec() -> tuple[str, str]:
 def test_a_spec_added_as_the_readme_shows_leaves_the_tests_passing(tmp_path):
     copy = tmp_path / "lsyspipe"
     shutil.copytree(ROOT, copy, ignore=LEFT_OUT)
-    name, text = walkthrough_spec()
-    (copy / "specs" / name).write_text(text)
+    for page in ("README.md", "docs/adding-a-fractal.md"):
+        name, text = written(page)
+        (copy / "specs" / name).write_text(text)
     (copy / "specs" / "sierpinski-carpet-sketch.yaml").write_text(MINIMAL)
 
     def run(*argv):
@@ -47,6 +50,6 @@ def test_a_spec_added_as_the_readme_shows_leaves_the_tests_passing(tmp_path):
     assert "note: specs/sierpinski-carpet-sketch.yaml:1:1: description: add a description" in said
     code, said = run("lsyspipe", "gallery", "--update", "--jobs", "2")
     assert code == 0, said
-    assert re.search(r"\(2 rendered, \d+ unchanged\)", said), said  # only the two new ones
+    assert re.search(r"\(3 rendered, \d+ unchanged\)", said), said  # only the new ones
     code, said = run("pytest", *READING_SPECS, "-p", "no:cacheprovider", "-q", "-n", "0")
     assert code == 0, said[-3000:]

@@ -1,5 +1,5 @@
-"""The README's examples are the commands' real output: every ``$ lsyspipe ...`` line of a
-code block is run, and what it prints must be the lines that follow it in the block.
+"""The README's and the docs' examples are the commands' real output: every ``$ lsyspipe
+...`` line of a code block is run, and what it prints must be the lines that follow it.
 Commands that build galleries, time themselves or read files outside the repository are
 shown, not run here (``/usr/bin/time``, ``gallery``, ``import``)."""
 
@@ -11,7 +11,8 @@ from lsyspipe import cli
 
 from .conftest import ROOT
 
-README = (ROOT / "README.md").read_text("utf-8")
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+README = "\n".join(page.read_text("utf-8") for page in PAGES)
 NOT_RUN = ("gallery", "import")
 #: Where an example's files are, when not at the root.
 FOLDERS = {

@@ -1,4 +1,4 @@
-"""The package's shape, as the README's table of modules states it."""
+"""The package's shape, as the table of modules in docs/code.md states it."""
 
 import ast
 import re
@@ -9,8 +9,8 @@ PACKAGE = ROOT / "lsyspipe"
 
 
 def _table_order():
-    """The modules of the README's table under "The code", top to bottom."""
-    text = (ROOT / "README.md").read_text()
+    """The modules of the table of docs/code.md, top to bottom."""
+    text = (ROOT / "docs" / "code.md").read_text()
     table = text[text.index("| module | what it does |") :].split("\n\n", 1)[0]
     return [
         m for row in table.splitlines()[2:] for m in re.findall(r"`(\w+)\.py`", row.split("|")[1])

@@ -737,7 +737,9 @@ def _checked(report: Any, out: str) -> int:
         shown += f", before | after | difference of {', '.join(pictures)} beside it"
     failed = [c.name for c in report.changes if c.kind == "failed"]
     advice = "fix the failing specs" if failed else "accept with 'lsyspipe gallery --update'"
-    print(f"{_count(len(report.changes), 'spec')} differ from {out} or fail: {shown}; {advice}")
+    verb = "differs from {} or fails" if len(report.changes) == 1 else "differ from {} or fail"
+    said = f"{_count(len(report.changes), 'spec')} {verb.format(out)}"
+    print(f"{said}: {shown}; {advice}")
     return 1
 
 

@@ -634,3 +634,32 @@ def test_no_string_of_the_library_names_a_flag():
             words = text.replace("(", " ").replace(")", " ").replace(",", " ").split()
             found += [f"{path.name}: {text!r}" for w in words if w in flags]
     assert found == []
+
+
+def test_the_check_says_what_it_found_and_what_it_wrote(capsys, tmp_path):
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    shutil.copy(SPECS / "koch-curve.yaml", specs)
+    out = tmp_path / "outputs"
+    assert run(capsys, "gallery", str(specs), "-o", str(out))[0] == 0
+    shutil.copy(SPECS / "algae.yaml", specs)
+    code, stdout, err = run(capsys, "gallery", str(specs), "-o", str(out), "--check")
+    assert code == 1 and err.splitlines() == ["[1/1] algae made"]
+    report = out / "_diff" / "report.html"
+    assert stdout.splitlines() == [
+        "new: algae: not in the baseline yet",
+        f"1 spec differs from {out} or fails: the report in {report}; accept with "
+        "'lsyspipe gallery --update'",
+    ]
+    assert "<style>" in report.read_text()
+    koch = specs / "koch-curve.yaml"
+    koch.write_text(koch.read_text().replace('stroke: "#1d3557"', 'stroke: "#9b2226"'))
+    code, stdout, _ = run(capsys, "gallery", str(specs), "-o", str(out), "--check")
+    lines = stdout.splitlines()
+    assert lines[0] == "new: algae: not in the baseline yet"
+    assert lines[1].startswith("changed: koch-curve: koch-curve.png differs by RMS ")
+    assert lines[1].endswith(" (the tolerance is 2.0)") and "> 2.0" not in lines[1]
+    assert lines[2] == (
+        f"2 specs differ from {out} or fail: the report in {report}, before | after | "
+        "difference of koch-curve beside it; accept with 'lsyspipe gallery --update'"
+    )

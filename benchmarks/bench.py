@@ -43,6 +43,7 @@ import numpy as np
 
 from lsyspipe import compose, pipeline, regress, render, rewrite, turtle
 from lsyspipe.actions import actions_for
+from lsyspipe.limits import Limits
 from lsyspipe.model import Spec, Style
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -410,7 +411,10 @@ def run_case(
             return char_loop_stochastic(spec.axiom, choices, n, spec.seed)
         return char_loop(spec.axiom, {s: words[0] for s, (words, _) in choices.items()}, n)
 
-    expansion, word, text = ours("expansion", lambda: rewrite.expand(spec, n, 10**10), loop)
+    unbounded = Limits(max_symbols=10**10)
+    expansion, word, text = ours(
+        "expansion", lambda: rewrite.expand(spec, n, limits=unbounded), loop
+    )
     if not spec.stochastic and text.encode("ascii") != word:
         raise AssertionError(f"{case}: the character loop made another word")
     del text

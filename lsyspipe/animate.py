@@ -13,8 +13,9 @@ Three formats: GIF and APNG through Pillow, on one shared palette, each frame st
 region that changed (Pillow crops to it), and an animated SVG (SMIL, no script) that browsers
 play and that stays sharp at any size. The same spec gives the same bytes on every run.
 
-The cost is known before any work: the frames and their pixels are refused over
-:data:`MAX_FRAMES` and :data:`MAX_PIXELS`; drawing the iteration has its own budget.
+The cost is known before any work: the frames and their pixels are refused over the limits'
+``max_frames`` and ``max_pixels`` (:class:`lsyspipe.limits.Limits`); drawing the iteration
+has its own budget.
 """
 
 from __future__ import annotations
@@ -30,9 +31,10 @@ from typing import Any
 
 import numpy as np
 
-from . import budget, compose, render
+from . import compose, render
 from .errors import Advice, LsysError
 from .geometry import Bounds, Geometry
+from .limits import DEFAULT, Limits
 from .model import Spec, Style
 
 __all__ = [
@@ -41,8 +43,6 @@ __all__ = [
     "DEFAULT_SIZE",
     "FORMATS",
     "HOLD_SECONDS",
-    "MAX_FRAMES",
-    "MAX_PIXELS",
     "MODES",
     "SUFFIXES",
     "Animation",
@@ -63,15 +63,6 @@ DEFAULT_FPS = {"iterations": 1.0, "drawing": 15.0}
 DEFAULT_SECONDS = 6.0
 #: How long the last frame stays before the animation begins again.
 HOLD_SECONDS = 2.0
-#: The most frames an animation may have.
-MAX_FRAMES = 1_000
-#: The most pixels all its frames may hold together, held as RGB at 3 bytes a pixel (a frame
-#: of 400 x 440 is 176,000).
-MAX_PIXELS = 100_000_000
-#: The fastest a frame may change: browsers slow a GIF whose frames last under 20 ms.
-MAX_FPS = 50.0
-#: The longest a drawing may take.
-MAX_SECONDS = 120.0
 
 
 @dataclass(frozen=True)
@@ -110,17 +101,19 @@ def plan(
     fps: float | None = None,
     seconds: float | None = None,
     size: int = DEFAULT_SIZE,
+    *,
+    limits: Limits = DEFAULT,
 ) -> Plan:
     """The frames of the animation asked for, or the reason it is refused: an unknown mode
-    or format, a rate or a length out of range, more frames or pixels than the budget."""
+    or format, a rate or a length out of range, more frames or pixels than the limits."""
     if mode not in MODES:
         raise LsysError(f"unknown mode {mode!r} (modes: {', '.join(MODES)})")
     if fmt not in FORMATS:
         raise LsysError(f"unknown format {fmt!r} (formats: {', '.join(FORMATS)})")
     rate = DEFAULT_FPS[mode] if fps is None else fps
-    if not (math.isfinite(rate) and 0 < rate <= MAX_FPS):
+    if not (math.isfinite(rate) and 0 < rate <= limits.max_fps):
         raise LsysError(
-            f"{rate:g} frames a second: an animation shows more than 0, at most {MAX_FPS:g}",
+            f"{rate:g} frames a second: an animation shows more than 0, at most {limits.max_fps:g}",
             Advice(set="fps"),
         )
     if seconds is not None and mode != "drawing":
@@ -130,26 +123,26 @@ def plan(
             Advice(set="fps"),
         )
     length = DEFAULT_SECONDS if seconds is None else seconds
-    if not (math.isfinite(length) and 0 < length <= MAX_SECONDS):
+    if not (math.isfinite(length) and 0 < length <= limits.max_seconds):
         raise LsysError(
-            f"{length:g} seconds: an animation takes more than 0, at most {MAX_SECONDS:g}",
+            f"{length:g} seconds: an animation takes more than 0, at most {limits.max_seconds:g}",
             Advice(set="seconds"),
         )
     frames = n + 1 if mode == "iterations" else max(1, round(rate * length))
-    if frames > MAX_FRAMES:
+    if frames > limits.max_frames:
         what = (
             f"n = {n} is {frames:,} iterations"
             if mode == "iterations"
             else (f"{rate:g} frames a second for {length:g} s is {frames:,} frames")
         )
         advice = Advice("n") if mode == "iterations" else None  # the rate and length said
-        raise LsysError(f"{what}, over the budget of {MAX_FRAMES:,} frames", advice)
+        raise LsysError(f"{what}, over the budget of {limits.max_frames:,} frames", advice)
     pixels = frames * size * (size + render.caption_height(size))  # a frame at the most
-    if pixels > MAX_PIXELS:
+    if pixels > limits.max_pixels:
         others = "" if mode == "iterations" else "a lower frame rate or a shorter length"
         raise LsysError(
             f"{frames:,} frames of {size} pixels is {pixels:,} pixels, over the budget of "
-            f"{MAX_PIXELS:,}",
+            f"{limits.max_pixels:,}",
             Advice("size", other=others),
         )
     return Plan(fmt, frames, 1 / rate if mode == "iterations" else length / frames)
@@ -163,17 +156,18 @@ def animate(
     fps: float | None = None,
     seconds: float | None = None,
     size: int = DEFAULT_SIZE,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
 ) -> Animation:
     """``spec`` growing to iteration ``n`` (``iterations``) or iteration ``n`` being drawn
     (``drawing``), as a GIF, an APNG or an animated SVG; refused before any work where
     :func:`plan` or the drawing's budget refuses it."""
-    chosen = plan(spec, n, mode, fmt, fps, seconds, size)
+    chosen = plan(spec, n, mode, fmt, fps, seconds, size, limits=limits)
     style = spec.style.at(size)
     if mode == "iterations":
-        drawings = [g for _, g in compose.drawings(spec, n, max_memory=max_memory)]
+        drawings = [g for _, g in compose.drawings(spec, n, limits=limits)]
         return _growth(spec, drawings, style, chosen)
-    whole = compose.drawing(spec, n, max_memory=max_memory)[1]
+    whole = compose.drawing(spec, n, limits=limits)[1]
     return _drawn(whole, style, chosen)
 
 

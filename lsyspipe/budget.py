@@ -15,12 +15,11 @@ from dataclasses import replace
 
 from .errors import Advice, ExpansionLimitError, InterpretError, SpecValidationError
 from .growth import max_word_length, word_length
+from .limits import DEFAULT, Limits
 from .model import Spec
 
 __all__ = [
     "BYTES_PER_SYMBOL",
-    "DEFAULT_MAX_MEMORY",
-    "DEFAULT_MAX_SYMBOLS",
     "MAX_COORDINATE",
     "MAX_ITERATIONS",
     "check_budget",
@@ -32,12 +31,8 @@ __all__ = [
     "fixed_point",
 ]
 
-#: The longest word any stage makes by default (``max_symbols``).
-DEFAULT_MAX_SYMBOLS = 200_000_000
 #: The most iterations any stage runs; a word that stops changing stops there, for any n.
 MAX_ITERATIONS = 10_000
-#: What a drawing may take by default: a laptop's share.
-DEFAULT_MAX_MEMORY = 2 << 30
 #: Peak bytes of drawing and rendering per symbol of the longest word on the way, measured
 #: with ``/usr/bin/time lsyspipe render``: the Koch curve at n = 12 (39.1 million
 #: symbols) peaks at 1.0 GB, the Heighway dragon at n = 22 (16.8 million) at 0.5 GB.
@@ -87,7 +82,7 @@ def effective_depth(spec: Spec, n: int) -> int:
     return n
 
 
-def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> int:
+def check_budget(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:
     """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``
     (or ``n`` over :data:`MAX_ITERATIONS` while the word still changes). Specs with context
     or parameters are checked as they expand instead (returns 0)."""
@@ -96,6 +91,7 @@ def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> 
             effective_depth(spec, n)
         return 0
     n = effective_depth(spec, n)
+    max_symbols = limits.max_symbols
     longest, where = max_word_length(spec, n, stop_above=max_symbols)
     if longest <= max_symbols:
         return longest
@@ -111,39 +107,30 @@ def check_budget(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> 
     )
 
 
-def check_depth(
-    spec: Spec, n: int, max_symbols: int, max_memory: int, drawing: bool = True
-) -> None:
+def check_depth(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool = True) -> None:
     """Refuse to draw iteration ``n`` (or, without ``drawing``, to expand it) before any
     work where it is over a budget: symbols, memory, the range of its step."""
     if not drawing:
-        check_budget(spec, n, max_symbols)
+        check_budget(spec, n, limits=limits)
         return
-    check_memory(spec, n, max_symbols, max_memory)
+    check_memory(spec, n, limits=limits)
     check_step(spec, n)
 
 
-def check_requested(
-    spec: Spec, n: int, max_symbols: int, max_memory: int, drawing: bool = True
-) -> None:
+def check_requested(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool = True) -> None:
     """:func:`check_depth` of a depth asked for (``-n``), before any work, the refusal
     naming the deepest depth that fits: so that a stage that makes every iteration up to
     ``n`` (an animation, a strip) never draws the first ones only to refuse a later one."""
     try:
-        check_depth(spec, n, max_symbols, max_memory, drawing)
+        check_depth(spec, n, limits=limits, drawing=drawing)
     except (ExpansionLimitError, InterpretError) as error:
         if error.advice is not None:
-            fits = deepest_fitting(spec, n, max_symbols, max_memory, drawing)
+            fits = deepest_fitting(spec, n, limits=limits, drawing=drawing)
             error.advice = replace(error.advice, fits=fits)
         raise
 
 
-def check_iterations(
-    spec: Spec,
-    max_symbols: int = DEFAULT_MAX_SYMBOLS,
-    max_memory: int = DEFAULT_MAX_MEMORY,
-    drawing: bool = True,
-) -> None:
+def check_iterations(spec: Spec, *, limits: Limits = DEFAULT, drawing: bool = True) -> None:
     """Refuse the depths the spec itself names where drawing them (or, without
     ``drawing``, expanding them) is over a budget: its ``iterations``, and the depth of its
     box-dimension check. Each is a problem located where the depth is written, naming the
@@ -155,9 +142,9 @@ def check_iterations(
         depths.append((("expect", "box_dimension", "iterations"), box.iterations, False))
     for path, depth, default in depths:
         try:
-            check_depth(spec, depth, max_symbols, max_memory, drawing)
+            check_depth(spec, depth, limits=limits, drawing=drawing)
         except (ExpansionLimitError, InterpretError) as error:
-            fits = deepest_fitting(spec, depth, max_symbols, max_memory, drawing)
+            fits = deepest_fitting(spec, depth, limits=limits, drawing=drawing)
             advice = replace(error.advice or Advice("n"), fits=fits, raised=(), other="")
             words = advice.words({"n": ".".join(path)})
             reason = f"{error.message.removeprefix(f'{spec.name}: ')}; {words}"
@@ -169,7 +156,7 @@ def check_iterations(
 
 
 def deepest_fitting(
-    spec: Spec, depth: int, max_symbols: int, max_memory: int, drawing: bool
+    spec: Spec, depth: int, *, limits: Limits = DEFAULT, drawing: bool = True
 ) -> int:
     """The deepest iteration below ``depth`` within the budgets (-1 if none is): found by
     doubling from 0, then halving, so that a depth far past the budget (10^9) costs a few
@@ -177,7 +164,7 @@ def deepest_fitting(
 
     def fits(n: int) -> bool:
         try:
-            check_depth(spec, n, max_symbols, max_memory, drawing)
+            check_depth(spec, n, limits=limits, drawing=drawing)
         except (ExpansionLimitError, InterpretError):
             return False
         return True
@@ -212,12 +199,12 @@ def shown_count(count: int) -> str:
     return f"about 10^{exponent}"
 
 
-def check_memory(spec: Spec, n: int, max_symbols: int, max_memory: int) -> None:
+def check_memory(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> None:
     """Refuse a drawing whose geometry and pictures would take over ``max_memory`` bytes,
     estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each); the word's
     own budget is checked on the way."""
-    symbols = check_budget(spec, n, max_symbols)
-    needed = symbols * BYTES_PER_SYMBOL
+    symbols = check_budget(spec, n, limits=limits)
+    needed, max_memory = symbols * BYTES_PER_SYMBOL, limits.max_memory
     if needed > max_memory:
         raise ExpansionLimitError(
             f"{spec.name}: drawing n={n} ({shown_count(symbols)} symbols) would take about "

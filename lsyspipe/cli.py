@@ -22,9 +22,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from . import __version__
-
-DEFAULT_MAX_SYMBOLS = 200_000_000  # mirrors budget.DEFAULT_MAX_SYMBOLS; --help stays instant
-DEFAULT_MAX_MEMORY = 2 << 30  # mirrors budget.DEFAULT_MAX_MEMORY
+from .limits import DEFAULT, Limits  # imports nothing: --help stays instant
 
 Commands = Any  # argparse's subparsers action, which it does not name publicly
 
@@ -284,9 +282,9 @@ def _expand(arguments: argparse.Namespace) -> int:
     spec = pipeline.load(arguments.spec)
     if arguments.counts:
         n = spec.iterations if arguments.n is None else arguments.n
-        print(json.dumps(pipeline.counts(spec, n, arguments.max_symbols)))
+        print(json.dumps(pipeline.counts(spec, n, limits=_limits(arguments))))
     else:
-        _write_word(pipeline.word_pieces(spec, arguments.n, arguments.max_symbols))
+        _write_word(pipeline.word_pieces(spec, arguments.n, limits=_limits(arguments)))
     return 0
 
 
@@ -354,9 +352,8 @@ def _render(arguments: argparse.Namespace) -> int:
         arguments.n,
         Path(arguments.out),
         arguments.format,
-        arguments.max_symbols,
-        arguments.max_memory,
         arguments.size,
+        limits=_limits(arguments),
     )
     for path in result.paths:
         print(path)
@@ -443,7 +440,7 @@ def _animate(arguments: argparse.Namespace) -> int:
         arguments.fps,
         arguments.seconds,
         arguments.size,
-        arguments.max_memory,
+        limits=_limits(arguments),
     )
     print(path)
     return 0
@@ -480,7 +477,7 @@ def _measure(arguments: argparse.Namespace) -> int:
     spec = pipeline.load(arguments.spec)
     progress = _WordProgress(sys.stderr)
     rows = pipeline.measure_spec(
-        spec, arguments.max_n, arguments.dimension, arguments.max_symbols, progress
+        spec, arguments.max_n, arguments.dimension, limits=_limits(arguments), progress=progress
     )
     progress.close()
     if arguments.json:
@@ -514,9 +511,7 @@ def _verify_command(commands: Commands) -> None:
 def _verify(arguments: argparse.Namespace) -> int:
     from . import pipeline
 
-    checks, validation = pipeline.verify_paths(
-        arguments.paths, arguments.max_symbols, arguments.max_memory
-    )
+    checks, validation = pipeline.verify_paths(arguments.paths, limits=_limits(arguments))
     for problem in validation.problems:
         print(problem)
     if checks:
@@ -701,8 +696,8 @@ def _gallery(arguments: argparse.Namespace) -> int:
             arguments.out,
             arguments.jobs,
             progress,
-            arguments.max_memory,
-            arguments.full,
+            limits=_limits(arguments),
+            full=arguments.full,
         )
         progress.close()
         return _checked(report, arguments.out)
@@ -713,7 +708,7 @@ def _gallery(arguments: argparse.Namespace) -> int:
         arguments.jobs,
         progress,
         accept_failures=arguments.accept_failures,
-        max_memory=arguments.max_memory,
+        limits=_limits(arguments),
         full=arguments.full,
     )
     progress.close()
@@ -780,11 +775,17 @@ def _built(result: Any) -> int:
 # --- the shared options' types and the budgets ----------------------------------------------
 
 
+def _limits(arguments: argparse.Namespace) -> Limits:
+    """The limits the command's flags set (the defaults where it has none of them)."""
+    flags = {name: getattr(arguments, name, None) for name in ("max_symbols", "max_memory")}
+    return Limits(**{name: value for name, value in flags.items() if value is not None})
+
+
 def _add_memory(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--max-memory",
         type=_bytes,
-        default=DEFAULT_MAX_MEMORY,
+        default=DEFAULT.max_memory,
         metavar="SIZE",
         help="refuse drawings that would take more memory, e.g. 512M, 8G (default: 2G)",
     )
@@ -794,9 +795,9 @@ def _add_budget(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--max-symbols",
         type=_natural,
-        default=DEFAULT_MAX_SYMBOLS,
+        default=DEFAULT.max_symbols,
         metavar="N",
-        help=f"refuse words longer than N symbols (default: {DEFAULT_MAX_SYMBOLS:,})",
+        help=f"refuse words longer than N symbols (default: {DEFAULT.max_symbols:,})",
     )
 
 
@@ -835,22 +836,18 @@ def _pixels(text: str) -> int:
 
 def _fps(text: str) -> float:
     """Frames a second: more than 0, at most the animations' limit."""
-    from .animate import MAX_FPS
-
     value = _positive(text)
-    if value > MAX_FPS:
-        raise argparse.ArgumentTypeError(f"{text}: frames a second are at most {MAX_FPS:g}")
+    if value > DEFAULT.max_fps:
+        raise argparse.ArgumentTypeError(f"{text}: frames a second are at most {DEFAULT.max_fps:g}")
     return value
 
 
 def _seconds(text: str) -> float:
     """How long a drawing takes to draw: more than 0, at most the animations' limit."""
-    from .animate import MAX_SECONDS
-
     value = _positive(text)
-    if value > MAX_SECONDS:
+    if value > DEFAULT.max_seconds:
         raise argparse.ArgumentTypeError(
-            f"{text}: an animation takes at most {MAX_SECONDS:g} seconds"
+            f"{text}: an animation takes at most {DEFAULT.max_seconds:g} seconds"
         )
     return value
 

@@ -29,6 +29,7 @@ from .actions import Action, actions_for, turn
 from .budget import MAX_COORDINATE
 from .errors import Advice, InterpretError
 from .geometry import Geometry
+from .limits import DEFAULT, Limits
 from .model import Spec
 
 __all__ = [
@@ -95,36 +96,36 @@ def draw(spec: Spec, n: int) -> Geometry | None:
 def drawing(
     spec: Spec,
     n: int,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
 ) -> tuple[int, Geometry]:
     """The length of the word of iteration ``n`` and its geometry: composed where that
     applies (the word is never made), else the word expanded and drawn. Refused before any
     work past ``max_symbols`` or ``max_memory`` (see :func:`check_memory`)."""
-    budget.check_depth(spec, n, max_symbols, max_memory)
+    budget.check_depth(spec, n, limits=limits)
     composed = draw(spec, n)
     if composed is not None:
         length = growth.word_length(spec, budget.effective_depth(spec, n))  # the same word
         return length, in_range(spec, n, composed)
-    word = rewrite.expand(spec, n, max_symbols)
+    word = rewrite.expand(spec, n, limits=limits)
     return len(word), in_range(spec, n, turtle.interpret(spec, word, n))
 
 
 def drawings(
     spec: Spec,
     last: int,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
 ) -> Iterator[tuple[int, Geometry]]:
     """:func:`drawing` of iterations 0..last, one at a time; with context or parameters each
     word is rewritten from the one before rather than from the axiom."""
     if spec.general:
-        for n, word in enumerate(rewrite.iterate(spec, last, max_symbols)):
+        for n, word in enumerate(rewrite.iterate(spec, last, limits=limits)):
             budget.check_step(spec, n)
             yield len(word), in_range(spec, n, turtle.interpret(spec, word, n))
     else:
         for n in range(last + 1):
-            yield drawing(spec, n, max_symbols, max_memory)
+            yield drawing(spec, n, limits=limits)
 
 
 def in_range(spec: Spec, n: int, geometry: Geometry) -> Geometry:

@@ -8,7 +8,7 @@ refusal carries its :class:`Advice`, what to change, by the name of the knob (``
 
 >>> error = ExpansionLimitError("the word is too long", 10, 5, Advice("n", 3, ("max_symbols",)))
 >>> str(error)
-'the word is too long; lower n to at most 3 or raise max_symbols'
+'the word is too long; lower n to at most 3 or raise limits.max_symbols'
 >>> error.worded({"n": "the depth", "max_symbols": "the budget"})
 'the word is too long; lower the depth to at most 3 or raise the budget'
 """
@@ -56,8 +56,12 @@ class Problem:
         return where + (f"{field}: {self.message}" if field else self.message)
 
 
-#: The Python API's names of the knobs an advice names: its keywords.
-API_WORDS: Mapping[str, str] = {}
+#: The Python API's names of the knobs an advice names: its keywords, and the fields of the
+#: limits (:class:`lsyspipe.limits.Limits`) it takes as ``limits=``.
+API_WORDS: Mapping[str, str] = {
+    "max_symbols": "limits.max_symbols",
+    "max_memory": "limits.max_memory",
+}
 
 
 @dataclass(frozen=True)

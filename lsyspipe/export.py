@@ -19,6 +19,7 @@ from __future__ import annotations
 from . import budget
 from .actions import actions_for, turn
 from .errors import Advice, ExpansionLimitError, LsysError
+from .limits import Limits
 from .model import Spec
 
 __all__ = ["MAX_EXPORT_SYMBOLS", "check", "program", "python_turtle"]
@@ -87,7 +88,7 @@ def check(spec: Spec, n: int) -> None:
             "colours, polygons, the step), which the exported turtle does not carry"
         )
     try:
-        budget.check_budget(spec, n, MAX_EXPORT_SYMBOLS)
+        budget.check_budget(spec, n, limits=Limits(max_symbols=MAX_EXPORT_SYMBOLS))
     except ExpansionLimitError as error:
         raise LsysError(
             f"{spec.name}: n={n} is too deep for Python's turtle: its word would have "

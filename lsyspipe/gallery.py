@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 from . import __version__, budget, digests, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, read_input, write_atomic
+from .limits import DEFAULT, Limits
 from .model import Spec
 from .spec import MAX_FILE_BYTES, find_spec_files, load_spec_text, loads
 
@@ -155,8 +156,8 @@ def build(
     jobs: int | None = None,
     progress: Progress | None = None,
     accept_failures: bool = False,
-    seconds: float = workers.DEFAULT_SECONDS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
     full: bool = False,
     extras: bool = True,
     compare: Callable[[Path], Any] | None = None,
@@ -168,7 +169,8 @@ def build(
     ``full``. ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery
     already. A build in which a spec failed (did not render, or fails a check of its
     ``expect`` block) puts no gallery in place, keeping the previous one, unless
-    ``accept_failures`` (the result says which). Each spec has ``seconds`` to render;
+    ``accept_failures`` (the result says which). Each spec has the limits'
+    ``worker_seconds`` to render;
     without ``extras``, the SVG, the pictures of :data:`UNCOMPARED` and the page are not
     made (what ``gallery --check`` builds: the pictures of :data:`COMPARED` and the metrics
     the page shows). ``compare(folder)``, where given, is run in the worker on a spec's fresh
@@ -184,8 +186,8 @@ def build(
         try:
             reused = _reuse(files, made_from, previous, out, staging, extras)
             fresh = [f for f in files if f.stem not in reused]
-            task = (max_memory, extras, compare)
-            rendered = _render_all(fresh, staging, jobs, progress, seconds, task)
+            task = (limits, extras, compare)
+            rendered = _render_all(fresh, staging, jobs, progress, limits, task)
             entries = [entry for _, entry in _paired(files, rendered, reused)]
             if progress:
                 for done, name in enumerate(sorted(reused), start=len(fresh) + 1):
@@ -414,7 +416,7 @@ def _render_all(
     staging: Path,
     jobs: int | None,
     progress: Progress | None,
-    seconds: float,
+    limits: Limits,
     task: tuple[Any, ...],
 ) -> list[Entry]:
     """Render ``files`` into ``staging`` in at most ``jobs`` isolated workers (default one
@@ -446,7 +448,7 @@ def _render_all(
             yield (str(file), text, str(staging), *task)
 
     jobs = min(jobs or os.cpu_count() or 1, len(files))
-    for taken, outcome in workers.run_isolated(_render_one, loaded(), jobs, seconds):
+    for taken, outcome in workers.run_isolated(_render_one, loaded(), jobs, limits=limits):
         index = sent[taken]
         file = files[index]
         if isinstance(outcome, workers.Failure):
@@ -460,7 +462,7 @@ def _render_one(
     file: str,
     text: str,
     staging: str,
-    max_memory: int,
+    limits: Limits,
     extras: bool = True,
     compare: Callable[[Path], Any] | None = None,
 ) -> Entry:
@@ -472,21 +474,21 @@ def _render_one(
         return Entry(Path(file).stem, file, error=str(error))
     folder = Path(staging) / spec.name
     try:
-        metrics = _render_spec(spec, folder, max_memory, extras)
+        metrics = _render_spec(spec, folder, limits, extras)
     except LsysError as error:
         return Entry(spec.name, file, error=str(error))
     return Entry(spec.name, file, metrics, compared=compare(folder) if compare else None)
 
 
-def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True) -> dict[str, Any]:
+def _render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -> dict[str, Any]:
     """Every file of one spec's entry (the SVG, the plot and the animation only with
     ``extras``); its metrics, which hold everything the page shows of it."""
     from . import compose, measure
     from .render import png_bytes, png_drawing, svg_document, svg_strip
 
     depth = spec.iterations
-    budget.check_iterations(spec, max_memory=max_memory)
-    drawn = list(compose.drawings(spec, depth + 1, max_memory=max_memory))
+    budget.check_iterations(spec, limits=limits)
+    drawn = list(compose.drawings(spec, depth + 1, limits=limits))
     drawings = [geometry for _, geometry in drawn]
     drawing = drawings[depth]
     style = spec.style.at(IMAGE_SIZE)
@@ -507,7 +509,7 @@ def _render_spec(spec: Spec, folder: Path, max_memory: int, extras: bool = True)
         from . import animate
 
         write_atomic(folder / f"{spec.name}-plot.png", _plot(spec, rows, metrics))
-        grown = drawings[: min(depth, animate.MAX_FRAMES - 1) + 1]
+        grown = drawings[: min(depth, DEFAULT.max_frames - 1) + 1]
         growth = animate.growth_gif(spec, grown, GROWTH_SIZE)
         write_atomic(folder / f"{spec.name}-growth.gif", growth)
     write_atomic(folder / "metrics.json", json.dumps(metrics, indent=2) + "\n")

@@ -19,6 +19,7 @@ import numpy as np
 from . import budget, compose, growth, predict, rewrite, turtle
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
+from .limits import DEFAULT, Limits
 from .model import Spec
 
 __all__ = [
@@ -197,37 +198,38 @@ def measure(
     spec: Spec,
     max_n: int | None = None,
     dimension: bool = False,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    *,
+    limits: Limits = DEFAULT,
     progress: Progress | None = None,
 ) -> list[Row]:
     """One :class:`Row` per iteration 0..max_n (default the spec's ``iterations``).
 
     Words longer than :data:`STREAM_ABOVE` symbols are followed in pieces in bounded memory
     (deterministic specs); the length ratio of the last row needs iteration max_n + 1, which
-    is measured when it is within ``max_symbols``.
+    is measured when it is within the limits.
     """
     last = spec.iterations if max_n is None else max_n
     if fixed_point_note(spec, last):  # more rows than lsyspipe iterates, all alike
         last = budget.fixed_point(spec) + 1  # type: ignore[operator]
-    budget.check_budget(spec, last, max_symbols)
+    budget.check_budget(spec, last, limits=limits)
     try:
-        budget.check_budget(spec, last + 1, max_symbols)
+        budget.check_budget(spec, last + 1, limits=limits)
         depths = last + 2
     except ExpansionLimitError:
         depths = last + 1
     streamable = spec.predictable and turtle.vectorised(spec)
     program = turtle.program_for(spec)
     # With context or parameters each word comes from the one before (nothing is streamed).
-    rewritten = compose.drawings(spec, depths - 1, max_symbols) if spec.general else None
+    rewritten = compose.drawings(spec, depths - 1, limits=limits) if spec.general else None
     drawings = []
     for n in range(depths):
         if streamable and growth.word_length(spec, n) > STREAM_ABOVE:
-            drawings.append(follow(spec, n, program, max_symbols, progress))
+            drawings.append(follow(spec, n, program, limits=limits, progress=progress))
             continue
         if rewritten is not None:
             symbols, geometry = next(rewritten)
         else:
-            symbols, geometry = compose.drawing(spec, n, max_symbols)
+            symbols, geometry = compose.drawing(spec, n, limits=limits)
         drawing = Drawing.of(symbols, geometry)
         # Keep the geometry only to fit dimensions: the rest is measured already.
         drawings.append(drawing if dimension else dataclasses.replace(drawing, geometry=None))
@@ -286,7 +288,8 @@ def follow(
     spec: Spec,
     n: int,
     program: turtle.Program | None = None,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    *,
+    limits: Limits = DEFAULT,
     progress: Progress | None = None,
     chunk: int = rewrite.DEFAULT_CHUNK,
 ) -> Drawing:
@@ -299,7 +302,7 @@ def follow(
     start = turtle.State(0.0, 0.0, spec.heading.value)
     totals = _Totals()
     state, followed = start, 0
-    for piece, is_last in _with_last(rewrite.expand_chunks(spec, n, chunk, max_symbols)):
+    for piece, is_last in _with_last(rewrite.expand_chunks(spec, n, chunk, limits=limits)):
         geometry, state = turtle.trace(
             program, piece, spec.step_at(n), state, closed=is_last, offset=followed
         )

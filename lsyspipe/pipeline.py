@@ -25,6 +25,7 @@ from .errors import (
     SpecValidationError,
 )
 from .files import write_atomic
+from .limits import DEFAULT, Limits
 from .model import Spec
 from .spec import find_spec_files, load_spec_text, schema
 
@@ -172,31 +173,24 @@ def _deepest_within_schema(path: Path, problem: Problem) -> int | None:
     except SpecError:
         return None
     most = schema()["properties"]["iterations"]["maximum"]
-    limits = (budget.DEFAULT_MAX_SYMBOLS, budget.DEFAULT_MAX_MEMORY, True)
-    return budget.deepest_fitting(spec, most + 1, *limits)
+    return budget.deepest_fitting(spec, most + 1)
 
 
-def _depth(
-    spec: Spec,
-    n: int | None,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
-    drawing: bool = True,
-) -> int:
+def _depth(spec: Spec, n: int | None, limits: Limits, drawing: bool = True) -> int:
     """``n``, or the spec's ``iterations`` where it is None, refused before any work where
     it is over the budget for drawing it (expanding it, without ``drawing``), naming the
     deepest that fits (located in the spec, for its ``iterations``)."""
     if n is not None:
-        budget.check_requested(spec, n, max_symbols, max_memory, drawing)
+        budget.check_requested(spec, n, limits=limits, drawing=drawing)
         return n
-    budget.check_iterations(spec, max_symbols, max_memory, drawing=drawing)
+    budget.check_iterations(spec, limits=limits, drawing=drawing)
     return spec.iterations
 
 
 def validate(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
     strict: bool = False,
 ) -> Validation:
     """Load every spec file named or found in the folders named, collecting all problems:
@@ -214,7 +208,7 @@ def validate(
     for file in files:
         try:
             spec, text = _load_text(file)
-            budget.check_iterations(spec, max_symbols, max_memory)
+            budget.check_iterations(spec, limits=limits)
         except SpecError as error:
             problems += error.problems
             failed.append(str(file))
@@ -230,19 +224,17 @@ def validate(
     return Validation(tuple(specs), tuple(problems), len(files), tuple(failed), tuple(notes))
 
 
-def expand(
-    spec: SpecLike, n: int | None = None, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
-) -> rewrite.Word:
+def expand(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) -> rewrite.Word:
     """The word after ``n`` iterations (default the spec's ``iterations``), refused past
-    ``max_symbols``."""
+    the limits."""
     spec = as_spec(spec)
     from . import rewrite
 
-    return rewrite.expand(spec, _depth(spec, n, max_symbols, drawing=False), max_symbols)
+    return rewrite.expand(spec, _depth(spec, n, limits, drawing=False), limits=limits)
 
 
 def word_pieces(
-    spec: SpecLike, n: int | None = None, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
+    spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT
 ) -> Iterator[bytes]:
     """The word after ``n`` iterations (default the spec's ``iterations``) as consecutive
     pieces of text, for writing: a deterministic context-free word as its derivation's
@@ -251,15 +243,15 @@ def word_pieces(
     spec = as_spec(spec)
     from . import rewrite
 
-    depth = _depth(spec, n, max_symbols, drawing=False)
+    depth = _depth(spec, n, limits, drawing=False)
     if spec.stochastic or spec.general:
-        word = rewrite.expand(spec, depth, max_symbols)
+        word = rewrite.expand(spec, depth, limits=limits)
         yield word if isinstance(word, bytes) else word.text().encode("ascii")
         return
-    yield from rewrite.expand_chunks(spec, depth, max_symbols=max_symbols, join=False)
+    yield from rewrite.expand_chunks(spec, depth, limits=limits, join=False)
 
 
-def counts(spec: SpecLike, n: int, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS) -> dict[str, int]:
+def counts(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> dict[str, int]:
     """How many of each symbol the word after ``n`` iterations holds.
 
     Deterministic context-free systems are answered exactly by the growth matrix, without
@@ -280,24 +272,19 @@ def counts(spec: SpecLike, n: int, max_symbols: int = budget.DEFAULT_MAX_SYMBOLS
                 advice=Advice("n"),
             )
         return {s: c for s, c in growth.symbol_counts(spec, depth).items() if c}
-    word = expand(spec, n, max_symbols)
+    word = expand(spec, n, limits=limits)
     symbols = word.decode("ascii") if isinstance(word, bytes) else word.symbols
     return dict(sorted(Counter(symbols).items()))
 
 
-def draw(
-    spec: SpecLike,
-    n: int,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
-) -> Geometry:
+def draw(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> Geometry:
     """The geometry of iteration ``n`` (composed from the iteration before where that
     applies, see :mod:`lsyspipe.compose`), refused before any work where the growth matrix
-    says it would take more than ``max_memory`` bytes."""
+    says it would take more than the limits allow."""
     spec = as_spec(spec)
     from . import compose
 
-    return compose.drawing(spec, n, max_symbols, max_memory)[1]
+    return compose.drawing(spec, n, limits=limits)[1]
 
 
 #: Past this many segments a notebook is shown a PNG, not an SVG (which grows heavy).
@@ -331,12 +318,12 @@ class Drawing:
         return png_drawing(self.geometry, self.spec.style, note)
 
 
-def show(spec: SpecLike, n: int | None = None) -> Drawing:
+def show(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) -> Drawing:
     """``spec`` drawn at ``n`` (default its iterations), to display in a notebook:
     ``lsyspipe.show("specs/koch-snowflake.yaml")``."""
     spec = as_spec(spec)
-    depth = _depth(spec, n)
-    return Drawing(spec, depth, draw(spec, depth))
+    depth = _depth(spec, n, limits)
+    return Drawing(spec, depth, draw(spec, depth, limits=limits))
 
 
 @dataclass(frozen=True)
@@ -350,7 +337,9 @@ class Strip:
         return self.svg
 
 
-def strip(spec: SpecLike, n: int | None = None, panel: int = 200) -> Strip:
+def strip(
+    spec: SpecLike, n: int | None = None, panel: int = 200, *, limits: Limits = DEFAULT
+) -> Strip:
     """Iterations 0..``n`` of ``spec`` side by side, each in a square of ``panel`` pixels;
     by default those of the gallery's strip (0 to the spec's iterations, at most six of
     them, evenly spaced)."""
@@ -359,8 +348,9 @@ def strip(spec: SpecLike, n: int | None = None, panel: int = 200) -> Strip:
     from .gallery import strip_depths
     from .render import svg_strip
 
-    shown = strip_depths(spec.iterations) if n is None else list(range(_depth(spec, n) + 1))
-    drawings = [g for _, g in compose.drawings(spec, shown[-1])]
+    last = _depth(spec, n, limits)
+    shown = strip_depths(last) if n is None else list(range(last + 1))
+    drawings = [g for _, g in compose.drawings(spec, last, limits=limits)]
     style = replace(spec.style, size=_checked_size(panel))
     return Strip(svg_strip([drawings[k] for k in shown], style, [f"n = {k}" for k in shown]))
 
@@ -410,9 +400,9 @@ def render(
     n: int | None = None,
     out_dir: str | Path = DEFAULT_RENDERS,
     formats: Sequence[str] = FORMATS,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
     size: int | None = None,
+    *,
+    limits: Limits = DEFAULT,
 ) -> Rendered:
     """Draw iteration ``n`` (default the spec's ``iterations``) into
     ``out_dir/NAME/NAME-nN.svg`` and ``.png``, ``size`` pixels on the longest side (default
@@ -425,8 +415,8 @@ def render(
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
     if size is not None:
         spec = replace(spec, style=replace(spec.style, size=_checked_size(size)))
-    depth = _depth(spec, n, max_symbols, max_memory)
-    geometry = draw(spec, depth, max_symbols, max_memory)
+    depth = _depth(spec, n, limits)
+    geometry = draw(spec, depth, limits=limits)
     note = spec.empty_note
     stem = Path(out_dir) / spec.name / f"{spec.name}-n{depth}"
     paths = []
@@ -454,7 +444,8 @@ def measure_spec(
     spec: SpecLike,
     max_n: int | None = None,
     dimension: bool = False,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
+    *,
+    limits: Limits = DEFAULT,
     progress: measure.Progress | None = None,
 ) -> list[measure.Row]:
     """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
@@ -462,8 +453,8 @@ def measure_spec(
     from . import measure
 
     if max_n is None:
-        budget.check_iterations(spec, max_symbols)
-    return measure.measure(spec, max_n, dimension, max_symbols, progress)
+        budget.check_iterations(spec, limits=limits)
+    return measure.measure(spec, max_n, dimension, limits=limits, progress=progress)
 
 
 def measure_notes(
@@ -498,7 +489,8 @@ def build_gallery(
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
     accept_failures: bool = False,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
     full: bool = False,
 ) -> gallery.GalleryResult:
     """Render the specs found in ``paths`` into the gallery ``out_dir``, keeping the entries
@@ -512,7 +504,7 @@ def build_gallery(
         jobs,
         progress,
         accept_failures=accept_failures,
-        max_memory=max_memory,
+        limits=limits,
         full=full,
     )
 
@@ -522,14 +514,15 @@ def check_gallery(
     baseline: str | Path = "outputs",
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
     full: bool = False,
 ) -> regress.CheckReport:
     """Compare the specs whose inputs changed (all of them with ``full``) with the gallery
     ``baseline`` (see :func:`lsyspipe.regress.check`)."""
     from . import regress
 
-    return regress.check(paths, baseline, jobs, progress, max_memory, full)
+    return regress.check(paths, baseline, jobs, progress, limits=limits, full=full)
 
 
 def animation(
@@ -540,7 +533,8 @@ def animation(
     fps: float | None = None,
     seconds: float | None = None,
     size: int | None = None,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
 ) -> Animation:
     """``spec`` growing to iteration ``n`` (default its ``iterations``), or iteration ``n``
     being drawn (``mode="drawing"``), as a GIF, an APNG or an animated SVG (see
@@ -548,9 +542,9 @@ def animation(
     spec = as_spec(spec)
     from . import animate as animation_stage
 
-    depth = _depth(spec, n, max_memory=max_memory)
+    depth = _depth(spec, n, limits)
     frame_size = animation_stage.DEFAULT_SIZE if size is None else _checked_size(size)
-    return animation_stage.animate(spec, depth, mode, fmt, fps, seconds, frame_size, max_memory)
+    return animation_stage.animate(spec, depth, mode, fmt, fps, seconds, frame_size, limits=limits)
 
 
 def animate(
@@ -562,13 +556,14 @@ def animate(
     fps: float | None = None,
     seconds: float | None = None,
     size: int | None = None,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
 ) -> Path:
     """:func:`animation` written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png`` for an
     APNG, ``.svg``)."""
     spec = as_spec(spec)
-    depth = _depth(spec, n, max_memory=max_memory)
-    made = animation(spec, depth, mode, fmt, fps, seconds, size, max_memory)
+    depth = _depth(spec, n, limits)
+    made = animation(spec, depth, mode, fmt, fps, seconds, size, limits=limits)
     path = Path(out_dir) / spec.name / f"{spec.name}-n{depth}-{mode}{made.suffix}"
     return write_atomic(path, made.data)
 
@@ -604,12 +599,12 @@ def import_fractint(
 
 def verify_paths(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
 ) -> tuple[list[verify.Check], Validation]:
     """Check the ``expect`` block of every spec found; specs that do not load are in the
     returned :class:`Validation`."""
     from . import verify
 
-    validation = validate(paths, max_symbols, max_memory)
-    return verify.verify_all(validation.specs, max_symbols, max_memory), validation
+    validation = validate(paths, limits=limits)
+    return verify.verify_all(validation.specs, limits=limits), validation

@@ -24,9 +24,10 @@ from html import escape
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import budget, gallery
+from . import gallery
 from .errors import LsysError
 from .files import not_found, read_input, write_atomic
+from .limits import DEFAULT, Limits
 
 if TYPE_CHECKING:
     import numpy as np
@@ -79,7 +80,8 @@ def check(
     baseline: str | Path = "outputs",
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
     full: bool = False,
 ) -> CheckReport:
     """Compare a fresh rendering with ``baseline``: the specs whose inputs differ from those
@@ -106,7 +108,7 @@ def check(
                 fresh_dir,
                 jobs,
                 progress,
-                max_memory=max_memory,
+                limits=limits,
                 full=True,
                 extras=False,
                 compare=functools.partial(_compare_pictures, base),  # in the workers

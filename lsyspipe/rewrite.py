@@ -30,9 +30,10 @@ from collections.abc import Iterator, Mapping
 
 import numpy as np
 
-from .budget import DEFAULT_MAX_SYMBOLS, check_budget, effective_depth
+from .budget import check_budget, effective_depth
 from .errors import Advice, ExpansionLimitError, ExpressionError
 from .growth import reachable_from
+from .limits import DEFAULT, Limits
 from .model import Rule, Spec
 from .modules import ModuleWord, Neighbours, Production, match_left, match_right
 
@@ -54,13 +55,13 @@ _GOLDEN = 0x9E3779B97F4A7C15
 _MASK = (1 << 64) - 1
 
 
-def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Word:
+def expand(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> Word:
     """The word of ``spec`` after ``n`` iterations."""
     if n < 0:
         raise ValueError("n must be at least 0")
-    check_budget(spec, n, max_symbols)
+    check_budget(spec, n, limits=limits)
     if spec.general:
-        return _general(spec, _expand_modules(spec, n, max_symbols))
+        return _general(spec, _expand_modules(spec, n, limits))
     n = effective_depth(spec, n)
     axiom = spec.axiom.encode("ascii")
     if spec.stochastic:
@@ -68,19 +69,19 @@ def expand(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Word:
     return expand_word(axiom, {s: r.successors[0] for s, r in spec.rules.items()}, n)
 
 
-def iterate(spec: Spec, n: int, max_symbols: int = DEFAULT_MAX_SYMBOLS) -> Iterator[Word]:
+def iterate(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> Iterator[Word]:
     """The words of iterations ``0..n`` in order (stochastic words as :func:`expand` gives)."""
-    check_budget(spec, n, max_symbols)
+    check_budget(spec, n, limits=limits)
     if spec.general:  # each word from the one before
         assert spec.axiom_word is not None
         word = spec.axiom_word
         yield _general(spec, word)
         for k in range(1, n + 1):
-            word = _rewrite_modules(spec, word, k, max_symbols)
+            word = _rewrite_modules(spec, word, k, limits)
             yield _general(spec, word)
         return
     for k in range(n + 1):
-        yield expand(spec, k, max_symbols)
+        yield expand(spec, k, limits=limits)
 
 
 def expand_word(word: bytes, rules: dict[str, str], n: int) -> bytes:
@@ -108,7 +109,8 @@ def expand_chunks(
     spec: Spec,
     n: int,
     chunk: int = DEFAULT_CHUNK,
-    max_symbols: int = DEFAULT_MAX_SYMBOLS,
+    *,
+    limits: Limits = DEFAULT,
     join: bool = True,
 ) -> Iterator[bytes]:
     """The word of a deterministic ``spec`` after ``n`` iterations, in consecutive pieces of
@@ -124,7 +126,7 @@ def expand_chunks(
         raise ValueError("only deterministic context-free words are expanded in pieces")
     if n < 0:
         raise ValueError("n must be at least 0")
-    check_budget(spec, n, max_symbols)
+    check_budget(spec, n, limits=limits)
     n = effective_depth(spec, n)
     text_rules = {s: r.successors[0] for s, r in spec.rules.items()}
     rules = {ord(s): successor.encode("ascii") for s, successor in text_rules.items()}
@@ -176,15 +178,15 @@ def _general(spec: Spec, word: ModuleWord) -> Word:
     return word if spec.parametric else word.symbols.encode("ascii")
 
 
-def _expand_modules(spec: Spec, n: int, max_symbols: int) -> ModuleWord:
+def _expand_modules(spec: Spec, n: int, limits: Limits) -> ModuleWord:
     assert spec.axiom_word is not None
     word = spec.axiom_word
     for k in range(1, n + 1):
-        word = _rewrite_modules(spec, word, k, max_symbols)
+        word = _rewrite_modules(spec, word, k, limits)
     return word
 
 
-def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> ModuleWord:
+def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, limits: Limits) -> ModuleWord:
     """Iteration ``k``: every module of ``word`` rewritten by the first production that
     applies to it (see the module's docstring), or kept."""
     table = _productions_by_symbol(spec.productions)
@@ -192,6 +194,7 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, max_symbols: int) -> 
     bound = len(word) + sum(
         (longest[c] - 1) * word.symbols.count(c) for c in longest if longest[c] > 1
     )
+    max_symbols = limits.max_symbols
     if bound > max_symbols:
         raise ExpansionLimitError(
             f"{spec.name}: the word at n={k} could have up to {bound:,} symbols (its "

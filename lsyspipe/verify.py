@@ -12,7 +12,8 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from . import budget, compose, measure, predict, rewrite, turtle
+from . import compose, measure, predict, rewrite, turtle
+from .limits import DEFAULT, Limits
 from .model import BoxDimension, Spec
 from .numbers import Expression, Number
 
@@ -27,6 +28,9 @@ RELATIVE = 1e-9
 
 @dataclass(frozen=True)
 class Check:
+    """One stated expectation of a spec: what was stated, what was measured, and whether
+    they agree."""
+
     spec: str
     check: str
     expected: str
@@ -34,60 +38,50 @@ class Check:
     ok: bool
 
 
-def verify_all(
-    specs: Iterable[Spec],
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
-) -> list[Check]:
+def verify_all(specs: Iterable[Spec], *, limits: Limits = DEFAULT) -> list[Check]:
     """The checks of every spec in ``specs``, one report each."""
-    return [check for spec in specs for check in verify(spec, max_symbols, max_memory)]
+    return [check for spec in specs for check in verify(spec, limits=limits)]
 
 
-def verify(
-    spec: Spec,
-    max_symbols: int = budget.DEFAULT_MAX_SYMBOLS,
-    max_memory: int = budget.DEFAULT_MAX_MEMORY,
-) -> list[Check]:
+def verify(spec: Spec, *, limits: Limits = DEFAULT) -> list[Check]:
     """One :class:`Check` per stated expectation of ``spec``, in the order of the format."""
     expect = spec.expect
     found: list[tuple[str, tuple[str, str, bool]]] = []
     if expect.length_ratio is not None:
-        found.append(("length_ratio", _length_ratio(spec, expect.length_ratio, max_symbols)))
+        found.append(("length_ratio", _length_ratio(spec, expect.length_ratio, limits)))
     if expect.segments is not None:
-        found.append(("segments", _segments(spec, expect.segments, max_symbols)))
+        found.append(("segments", _segments(spec, expect.segments, limits)))
     if expect.segments_at:
-        found.append(("segments", _segments_at(spec, expect.segments_at, max_symbols)))
+        found.append(("segments", _segments_at(spec, expect.segments_at, limits)))
     if expect.similarity_dimension is not None:
         found.append(("similarity_dimension", _similarity(spec, expect.similarity_dimension)))
     if expect.box_dimension is not None:
-        box = _box(spec, expect.box_dimension, max_symbols, max_memory)
+        box = _box(spec, expect.box_dimension, limits)
         found.append(("box_dimension", box))
     if expect.closed is not None:
-        found.append(("closed", _closed(spec, expect.closed, max_symbols, max_memory)))
+        found.append(("closed", _closed(spec, expect.closed, limits)))
     if expect.area_ratio is not None:
-        area = _area_ratio(spec, expect.area_ratio, max_symbols, max_memory)
+        area = _area_ratio(spec, expect.area_ratio, limits)
         found.append(("area_ratio", area))
     return [Check(spec.name, name, *result) for name, result in found]
 
 
-def _segments(spec: Spec, stated: Expression, max_symbols: int) -> tuple[str, str, bool]:
+def _segments(spec: Spec, stated: Expression, limits: Limits) -> tuple[str, str, bool]:
     """The stated count against the drawn one, exactly, at n = 0..6."""
     wrong = []
     for n in SEGMENT_DEPTHS:
         count = stated.evaluate(n=n)
-        drawn = turtle.segments_in(spec, rewrite.expand(spec, n, max_symbols))
+        drawn = turtle.segments_in(spec, rewrite.expand(spec, n, limits=limits))
         if count != drawn:
             wrong.append(f"n={n}: {drawn} (stated {_show(count)})")
     depths = f"n={SEGMENT_DEPTHS.start}..{SEGMENT_DEPTHS.stop - 1}"
     return stated.text, "; ".join(wrong) or f"equal at {depths}", not wrong
 
 
-def _segments_at(
-    spec: Spec, stated_at: Mapping[int, int], max_symbols: int
-) -> tuple[str, str, bool]:
+def _segments_at(spec: Spec, stated_at: Mapping[int, int], limits: Limits) -> tuple[str, str, bool]:
     """The counts stated at given depths against the drawn ones."""
     stated = dict(sorted(stated_at.items()))
-    words = list(rewrite.iterate(spec, max(stated), max_symbols))
+    words = list(rewrite.iterate(spec, max(stated), limits=limits))
     wrong = [
         f"n={n}: {drawn} (stated {count})"
         for n, count in stated.items()
@@ -106,10 +100,10 @@ def _similarity(spec: Spec, stated: Number) -> tuple[str, str, bool]:
     return _number(stated), f"{found.value:.10g}", ok
 
 
-def _box(spec: Spec, box: BoxDimension, max_symbols: int, max_memory: int) -> tuple[str, str, bool]:
+def _box(spec: Spec, box: BoxDimension, limits: Limits) -> tuple[str, str, bool]:
     """The stated box-counting dimension against the fit, within the stated tolerance."""
     depth = spec.iterations if box.iterations is None else box.iterations
-    geometry = compose.drawing(spec, depth, max_symbols, max_memory)[1]
+    geometry = compose.drawing(spec, depth, limits=limits)[1]
     fit = measure.box_dimension(geometry, largest=box.largest_box)
     expected = f"{_number(box.value)} ± {box.tolerance:g}"
     if fit is None:
@@ -121,16 +115,16 @@ def _box(spec: Spec, box: BoxDimension, max_symbols: int, max_memory: int) -> tu
     return expected, shown, ok
 
 
-def _closed(spec: Spec, stated: bool, max_symbols: int, max_memory: int) -> tuple[str, str, bool]:
+def _closed(spec: Spec, stated: bool, limits: Limits) -> tuple[str, str, bool]:
     """Whether the drawing at the spec's iterations ends where it began, as stated."""
-    geometry = compose.drawing(spec, spec.iterations, max_symbols, max_memory)[1]
+    geometry = compose.drawing(spec, spec.iterations, limits=limits)[1]
     closed = measure.is_closed(geometry)
     return str(stated).lower(), f"{str(closed).lower()} at n={spec.iterations}", closed == stated
 
 
-def _length_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, str, bool]:
+def _length_ratio(spec: Spec, stated: Number, limits: Limits) -> tuple[str, str, bool]:
     last = min(RATIO_DEPTH, max(spec.iterations, 1))
-    rows = measure.measure(spec, last, max_symbols=max_symbols)
+    rows = measure.measure(spec, last, limits=limits)
     ratios = [row.length_ratio for row in rows if row.length_ratio is not None]
     if not ratios:
         return _number(stated), "nothing is drawn", False
@@ -143,15 +137,13 @@ def _length_ratio(spec: Spec, stated: Number, max_symbols: int) -> tuple[str, st
     return _number(stated), f"{spread} at n=0..{last}", ok
 
 
-def _area_ratio(
-    spec: Spec, stated: Number, max_symbols: int, max_memory: int
-) -> tuple[str, str, bool]:
+def _area_ratio(spec: Spec, stated: Number, limits: Limits) -> tuple[str, str, bool]:
     """The area of iteration n over that of iteration 0 converges geometrically for the
     island curves; Aitken's delta-squared on the last three depths estimates the limit."""
     last = max(spec.iterations, 2)
     areas = []
     for n in (0, last - 2, last - 1, last):
-        geometry = compose.drawing(spec, n, max_symbols, max_memory)[1]
+        geometry = compose.drawing(spec, n, limits=limits)[1]
         areas.append(measure.area(geometry))
     if any(a is None or a == 0 for a in areas):
         return _number(stated), "the drawing is not one closed path at every depth", False

@@ -26,12 +26,9 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["DEFAULT_MEMORY", "DEFAULT_SECONDS", "NATIVE", "Failure", "run_isolated"]
+from .limits import DEFAULT, Limits
 
-#: Address space a worker may map: room for numpy, cairo and a large drawing.
-DEFAULT_MEMORY = 4 << 30
-#: Seconds one task may take.
-DEFAULT_SECONDS = 300.0
+__all__ = ["NATIVE", "Failure", "run_isolated"]
 #: The libraries that hold native state a task could depend on (fonts, caches, a drawing
 #: surface): a caller that has loaded one is not forked, its workers come from a server.
 NATIVE = ("cairocffi", "cairosvg", "PIL", "matplotlib", "numpy")
@@ -48,17 +45,19 @@ def run_isolated(
     function: Callable[..., Any],
     tasks: Iterable[tuple[Any, ...]],
     jobs: int,
-    seconds: float = DEFAULT_SECONDS,
-    memory: int = DEFAULT_MEMORY,
+    *,
+    limits: Limits = DEFAULT,
 ) -> Iterator[tuple[int, Any]]:
-    """``function(*task)`` for each task in ``jobs`` worker processes; yields ``(index,
-    result)`` as they finish (``index`` counts the tasks from 0 in the order taken), a
-    :class:`Failure` as the result of a task whose worker died or overran ``seconds`` (that
-    worker is replaced by a fresh one). Tasks are taken from ``tasks`` one ahead of the
+    """``function(*task)`` for each task in ``jobs`` worker processes, each held to the
+    limits' ``worker_memory`` (its address space); yields ``(index, result)`` as they finish
+    (``index`` counts the tasks from 0 in the order taken), a :class:`Failure` as the result
+    of a task whose worker died or overran ``worker_seconds`` (that worker is replaced by a
+    fresh one). Tasks are taken from ``tasks`` one ahead of the
     workers: the first once its worker has started, each other once the one before was
     sent, so that making them (in this process) overlaps the workers' start and work.
     Exceptions are the function's to catch: one that escapes is a failure too."""
     waiting = enumerate(tasks)
+    seconds, memory = limits.worker_seconds, limits.worker_memory
     upcoming: tuple[int, tuple[Any, ...]] | None = None
     exhausted = False
     alive: list[_Worker] = []  # each worker from its start to its stop, whatever it is doing

@@ -11,11 +11,13 @@ from pathlib import Path
 
 from lsyspipe import measure, pipeline, verify
 from lsyspipe.errors import LsysError
+from lsyspipe.limits import Limits
 from lsyspipe.model import Spec
 from lsyspipe.spec import loads
 
 #: Small budgets: a fuzz example must take milliseconds, not seconds.
 MAX_SYMBOLS = 20_000
+LIMITS = Limits(max_symbols=MAX_SYMBOLS, max_memory=1 << 30)
 MAX_N = 12
 DEEP = 10**9
 SIZE = 64
@@ -40,13 +42,13 @@ def run_stages(spec: Spec, out: Path) -> list[str]:
     n = min(spec.iterations, MAX_N)
     refused = []
     stages = {
-        "expand": lambda: pipeline.expand(small, n, MAX_SYMBOLS),
-        "counts": lambda: pipeline.counts(small, spec.iterations, MAX_SYMBOLS),
-        "render": lambda: pipeline.render(small, n, out, max_symbols=MAX_SYMBOLS),
-        "measure": lambda: measure.measure(small, n, True, MAX_SYMBOLS),
-        "verify": lambda: verify.verify(small, MAX_SYMBOLS),
+        "expand": lambda: pipeline.expand(small, n, limits=LIMITS),
+        "counts": lambda: pipeline.counts(small, spec.iterations, limits=LIMITS),
+        "render": lambda: pipeline.render(small, n, out, limits=LIMITS),
+        "measure": lambda: measure.measure(small, n, True, limits=LIMITS),
+        "verify": lambda: verify.verify(small, limits=LIMITS),
         # Far past the iteration limit: refused at once, or a fixed point drawn at once.
-        "deep": lambda: (pipeline.counts(small, DEEP), pipeline.draw(small, DEEP, MAX_SYMBOLS)),
+        "deep": lambda: (pipeline.counts(small, DEEP), pipeline.draw(small, DEEP, limits=LIMITS)),
     }
     for name, stage in stages.items():
         started = time.perf_counter()

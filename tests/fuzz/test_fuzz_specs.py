@@ -16,7 +16,7 @@ from lsyspipe import budget
 from lsyspipe.spec import load_spec
 
 from ..conftest import SPECS
-from .stages import MAX_N, MAX_SYMBOLS, run_stages, run_text
+from .stages import LIMITS, MAX_N, run_stages, run_text
 
 SPEC_FILES = sorted(SPECS.glob("*.yaml"))
 TEXTS = [p.read_text("utf-8") for p in SPEC_FILES]
@@ -200,9 +200,7 @@ def test_every_bundled_spec_runs_through_every_stage_within_small_budgets(path):
     # a box dimension's iterations) beyond the harness's small budget; test_specs checks
     # every expect block at the default budgets.
     spec = load_spec(path)
-    deepest = budget.deepest_fitting(
-        spec, min(spec.iterations, MAX_N) + 1, MAX_SYMBOLS, 2**30, True
-    )
+    deepest = budget.deepest_fitting(spec, min(spec.iterations, MAX_N) + 1, limits=LIMITS)
     assert deepest >= 0
     n = max(deepest - 1, 0)
     with tempfile.TemporaryDirectory() as folder:

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from lsyspipe import budget, cli
+from lsyspipe import cli
 from lsyspipe.spec import MAX_FILE_BYTES
 
 from ..conftest import BAD, ROOT, SPECS
@@ -115,8 +115,13 @@ def test_bad_usage_exits_2(argv):
     assert caught.value.code == 2
 
 
-def test_cli_default_budget_is_the_library_default():
-    assert cli.DEFAULT_MAX_SYMBOLS == budget.DEFAULT_MAX_SYMBOLS
+def test_the_cli_takes_its_defaults_and_builds_its_limits_from_the_one_home_of_limits(capsys):
+    from lsyspipe.limits import DEFAULT
+
+    help_text = cli._parser()._subparsers._group_actions[0].choices["render"].format_help()
+    assert f"(default: {DEFAULT.max_symbols:,})" in help_text
+    code, _, err = run(capsys, "expand", str(SPECS / "koch-curve.yaml"), "--max-symbols", "10")
+    assert code == 1 and "over the budget of 10;" in err
 
 
 @pytest.mark.skipif(shutil.which("lsyspipe") is None, reason="console script not installed")
@@ -604,7 +609,7 @@ def test_the_library_names_its_keywords_and_the_cli_its_flags(capsys):
     koch = pipeline.load(SPECS / "koch-curve.yaml")
     with pytest.raises(LsysError) as caught:
         pipeline.show(koch, n=13)
-    assert str(caught.value).endswith("; lower n to at most 12 or raise max_memory")
+    assert str(caught.value).endswith("; lower n to at most 12 or raise limits.max_memory")
     assert "--" not in str(caught.value)
     code, _, err = run(capsys, "render", str(SPECS / "koch-curve.yaml"), "-n", "13")
     assert code == 1 and err.endswith("; lower -n to at most 12 or raise --max-memory\n")

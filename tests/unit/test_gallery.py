@@ -13,6 +13,7 @@ import pytest
 
 from lsyspipe import digests, gallery, regress
 from lsyspipe.errors import LsysError
+from lsyspipe.limits import Limits
 
 from ..conftest import ROOT, SPECS
 
@@ -188,7 +189,8 @@ def test_a_spec_without_checks_says_so_on_the_page(few_specs, tmp_path):
 
 
 def test_a_spec_over_its_time_budget_fails_alone(few_specs, tmp_path):
-    result = gallery.build([few_specs], tmp_path / "out", jobs=2, seconds=0.001)
+    limits = Limits(worker_seconds=0.001)
+    result = gallery.build([few_specs], tmp_path / "out", jobs=2, limits=limits)
     assert all("time budget" in e.error for e in result.failed)
 
 
@@ -327,8 +329,9 @@ def test_a_gallery_worker_draws_from_the_text_its_caller_loaded_without_jsonsche
     script = (
         "import sys\n"
         "from lsyspipe import gallery\n"
+        "from lsyspipe.limits import DEFAULT\n"
         f"path = {str(SPECS / 'koch-curve.yaml')!r}\n"
-        f"entry = gallery._render_one(path, open(path).read(), {str(tmp_path)!r}, 4 << 30)\n"
+        f"entry = gallery._render_one(path, open(path).read(), {str(tmp_path)!r}, DEFAULT)\n"
         "assert entry.ok, entry.error\n"
         "assert 'jsonschema' not in sys.modules\n"
     )

@@ -5,6 +5,7 @@ import pytest
 from lsyspipe import rewrite
 from lsyspipe.budget import check_budget
 from lsyspipe.errors import ExpansionLimitError, ExpressionError, SpecValidationError
+from lsyspipe.limits import Limits
 from lsyspipe.rewrite import expand, expand_chunks, expand_word, iterate
 from lsyspipe.spec import loads
 
@@ -44,9 +45,9 @@ def test_koch_at_thirty_is_refused_with_its_predicted_size():
 
 
 def test_budget_is_settable():
-    assert check_budget(KOCH, 3, max_symbols=148) == 148
+    assert check_budget(KOCH, 3, limits=Limits(max_symbols=148)) == 148
     with pytest.raises(ExpansionLimitError):
-        check_budget(KOCH, 3, max_symbols=147)
+        check_budget(KOCH, 3, limits=Limits(max_symbols=147))
 
 
 def test_stochastic_words_depend_on_the_seed_only():
@@ -123,7 +124,7 @@ def test_chunks_are_refused_for_stochastic_rules_and_over_the_budget():
     with pytest.raises(ValueError, match="deterministic context-free"):
         next(expand_chunks(STOCHASTIC, 3))
     with pytest.raises(ExpansionLimitError):
-        next(expand_chunks(DRAGON, 40, max_symbols=10**9))
+        next(expand_chunks(DRAGON, 40, limits=Limits(max_symbols=10**9)))
 
 
 # --- context-sensitive and parametric rules --------------------------------------------
@@ -201,9 +202,9 @@ def test_parametric_context_binds_the_neighbours_parameters():
 
 def test_a_parametric_word_over_the_budget_is_refused_before_it_is_made():
     spec = loads('name: p\naxiom: A(1)\nrules:\n  "A(x)": A(x) A(x)\n')
-    expand(spec, 10, max_symbols=1024)
+    expand(spec, 10, limits=Limits(max_symbols=1024))
     with pytest.raises(ExpansionLimitError, match="could have up to 2,048 symbols"):
-        expand(spec, 11, max_symbols=1024)
+        expand(spec, 11, limits=Limits(max_symbols=1024))
 
 
 def test_a_bad_argument_value_is_a_clear_error():

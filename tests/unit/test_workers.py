@@ -14,6 +14,7 @@ import time
 
 import pytest
 
+from lsyspipe.limits import Limits
 from lsyspipe.workers import NATIVE, Failure, run_isolated
 
 
@@ -34,11 +35,17 @@ def crash(kind):
     return kind
 
 
+def worker_limits(budgets):
+    """The limits of workers given ``seconds`` and ``memory``."""
+    return Limits(**{f"worker_{name}": value for name, value in budgets.items()})
+
+
 def in_this_process(tasks, **budgets):
     """The results of the tasks, run from this process with numpy loaded: by a server."""
     import numpy  # noqa: F401
 
-    return dict(run_isolated(crash, [(t,) for t in tasks], jobs=2, **budgets))
+    limits = worker_limits(budgets)
+    return dict(run_isolated(crash, [(t,) for t in tasks], jobs=2, limits=limits))
 
 
 def in_a_clean_caller(tasks, **budgets):
@@ -47,8 +54,9 @@ def in_a_clean_caller(tasks, **budgets):
     script = (
         "import json, sys\n"
         "from lsyspipe.workers import Failure, run_isolated\n"
-        "from tests.unit.test_workers import crash\n"
-        f"got = run_isolated(crash, {[(t,) for t in tasks]!r}, jobs=2, **{budgets!r})\n"
+        "from tests.unit.test_workers import crash, worker_limits\n"
+        f"limits = worker_limits({budgets!r})\n"
+        f"got = run_isolated(crash, {[(t,) for t in tasks]!r}, jobs=2, limits=limits)\n"
         "out = {i: [isinstance(r, Failure), getattr(r, 'reason', r)] for i, r in got}\n"
         "print(json.dumps(out))\n"
         f"assert not any(name in sys.modules for name in {NATIVE!r})\n"

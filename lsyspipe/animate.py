@@ -46,9 +46,11 @@ __all__ = [
     "MODES",
     "SUFFIXES",
     "Animation",
+    "Frames",
+    "Request",
     "animate",
+    "frames",
     "growth_gif",
-    "plan",
 ]
 
 MODES = ("iterations", "drawing")
@@ -84,87 +86,83 @@ class Animation:
 
 
 @dataclass(frozen=True)
-class Plan:
+class Request:
+    """An animation as asked for: its ``mode`` (``iterations`` or ``drawing``), its
+    format, its rate and length (the defaults of its mode where None; a length only for the
+    drawing mode) and the pixels of a frame's longest side."""
+
+    mode: str = "iterations"
+    fmt: str = "gif"
+    fps: float | None = None
+    seconds: float | None = None
+    size: int = DEFAULT_SIZE
+
+
+@dataclass(frozen=True)
+class Frames:
     """An animation's frames, known before any drawing: its format, how many frames, how
     long each lasts."""
 
     fmt: str
-    frames: int
-    frame_seconds: float
+    count: int
+    seconds: float
 
 
-def plan(
-    spec: Spec,
-    n: int,
-    mode: str = "iterations",
-    fmt: str = "gif",
-    fps: float | None = None,
-    seconds: float | None = None,
-    size: int = DEFAULT_SIZE,
-    *,
-    limits: Limits = DEFAULT,
-) -> Plan:
+def frames(spec: Spec, n: int, request: Request, *, limits: Limits = DEFAULT) -> Frames:
     """The frames of the animation asked for, or the reason it is refused: an unknown mode
     or format, a rate or a length out of range, more frames or pixels than the limits."""
+    mode, fmt, size = request.mode, request.fmt, request.size
     if mode not in MODES:
         raise LsysError(f"unknown mode {mode!r} (modes: {', '.join(MODES)})")
     if fmt not in FORMATS:
         raise LsysError(f"unknown format {fmt!r} (formats: {', '.join(FORMATS)})")
-    rate = DEFAULT_FPS[mode] if fps is None else fps
+    rate = DEFAULT_FPS[mode] if request.fps is None else request.fps
     if not (math.isfinite(rate) and 0 < rate <= limits.max_fps):
         raise LsysError(
             f"{rate:g} frames a second: an animation shows more than 0, at most {limits.max_fps:g}",
             Advice(set="fps"),
         )
-    if seconds is not None and mode != "drawing":
+    if request.seconds is not None and mode != "drawing":
         raise LsysError(
             "a length in seconds is how long the drawing mode takes to draw; the iterations "
             "mode shows one iteration a frame",
             Advice(set="fps"),
         )
-    length = DEFAULT_SECONDS if seconds is None else seconds
+    length = DEFAULT_SECONDS if request.seconds is None else request.seconds
     if not (math.isfinite(length) and 0 < length <= limits.max_seconds):
         raise LsysError(
             f"{length:g} seconds: an animation takes more than 0, at most {limits.max_seconds:g}",
             Advice(set="seconds"),
         )
-    frames = n + 1 if mode == "iterations" else max(1, round(rate * length))
-    if frames > limits.max_frames:
+    count = n + 1 if mode == "iterations" else max(1, round(rate * length))
+    if count > limits.max_frames:
         what = (
-            f"n = {n} is {frames:,} iterations"
+            f"n = {n} is {count:,} iterations"
             if mode == "iterations"
-            else (f"{rate:g} frames a second for {length:g} s is {frames:,} frames")
+            else (f"{rate:g} frames a second for {length:g} s is {count:,} frames")
         )
         advice = Advice("n") if mode == "iterations" else None  # the rate and length said
         raise LsysError(f"{what}, over the budget of {limits.max_frames:,} frames", advice)
-    pixels = frames * size * (size + render.caption_height(size))  # a frame at the most
+    pixels = count * size * (size + render.caption_height(size))  # a frame at the most
     if pixels > limits.max_pixels:
         others = "" if mode == "iterations" else "a lower frame rate or a shorter length"
         raise LsysError(
-            f"{frames:,} frames of {size} pixels is {pixels:,} pixels, over the budget of "
+            f"{count:,} frames of {size} pixels is {pixels:,} pixels, over the budget of "
             f"{limits.max_pixels:,}",
             Advice("size", other=others),
         )
-    return Plan(fmt, frames, 1 / rate if mode == "iterations" else length / frames)
+    return Frames(fmt, count, 1 / rate if mode == "iterations" else length / count)
 
 
 def animate(
-    spec: Spec,
-    n: int,
-    mode: str = "iterations",
-    fmt: str = "gif",
-    fps: float | None = None,
-    seconds: float | None = None,
-    size: int = DEFAULT_SIZE,
-    *,
-    limits: Limits = DEFAULT,
+    spec: Spec, n: int, request: Request = Request(), *, limits: Limits = DEFAULT
 ) -> Animation:
     """``spec`` growing to iteration ``n`` (``iterations``) or iteration ``n`` being drawn
     (``drawing``), as a GIF, an APNG or an animated SVG; refused before any work where
-    :func:`plan` or the drawing's budget refuses it."""
-    chosen = plan(spec, n, mode, fmt, fps, seconds, size, limits=limits)
-    style = spec.style.at(size)
-    if mode == "iterations":
+    :func:`frames` or the drawing's budget refuses it."""
+    chosen = frames(spec, n, request, limits=limits)
+    style = spec.style.at(request.size)
+    if request.mode == "iterations":
         drawings = [g for _, g in compose.drawings(spec, n, limits=limits)]
         return _growth(spec, drawings, style, chosen)
     whole = compose.drawing(spec, n, limits=limits)[1]
@@ -173,15 +171,15 @@ def animate(
 
 def growth_gif(spec: Spec, drawings: Sequence[Geometry], size: int) -> bytes:
     """The ``iterations`` GIF of drawings already made (iterations 0, 1, ...): the gallery's."""
-    chosen = plan(spec, len(drawings) - 1, "iterations", "gif", size=size)
+    chosen = frames(spec, len(drawings) - 1, Request(size=size))
     return _growth(spec, drawings, spec.style.at(size), chosen).data
 
 
-def _growth(spec: Spec, drawings: Sequence[Geometry], style: Style, chosen: Plan) -> Animation:
+def _growth(spec: Spec, drawings: Sequence[Geometry], style: Style, chosen: Frames) -> Animation:
     labels = [_label(n, g) for n, g in enumerate(drawings)]
     bounds = _union(drawings) if spec.scale.value != 1 else None
-    times = [i * chosen.frame_seconds for i in range(len(drawings))]
-    period = len(drawings) * chosen.frame_seconds + HOLD_SECONDS
+    times = [i * chosen.seconds for i in range(len(drawings))]
+    period = len(drawings) * chosen.seconds + HOLD_SECONDS
     if chosen.fmt == "svg":
         svg = render.svg_growth(drawings, style, labels, times, period, bounds)
         return Animation(svg.encode("utf-8"), len(drawings), period, ".svg")
@@ -204,10 +202,10 @@ def _union(drawings: Sequence[Geometry]) -> Bounds | None:
     return functools.reduce(Bounds.union, boxes) if boxes else None
 
 
-def _drawn(whole: Geometry, style: Style, chosen: Plan) -> Animation:
-    parts = _parts(whole, chosen.frames)
-    times = [i * chosen.frame_seconds for i in range(len(parts))]
-    period = len(parts) * chosen.frame_seconds + HOLD_SECONDS
+def _drawn(whole: Geometry, style: Style, chosen: Frames) -> Animation:
+    parts = _parts(whole, chosen.count)
+    times = [i * chosen.seconds for i in range(len(parts))]
+    period = len(parts) * chosen.seconds + HOLD_SECONDS
     if chosen.fmt == "svg":
         svg = render.svg_drawn(whole, parts, style, times, period)
         return Animation(svg.encode("utf-8"), len(parts), period, ".svg")
@@ -263,7 +261,7 @@ def _arrival(whole: Geometry, points: np.ndarray) -> np.ndarray:
     return np.where(at < count, at, count - 1)  # an unreached point: with the last piece
 
 
-def _raster(frames: list[np.ndarray], chosen: Plan) -> Animation:
+def _raster(frames: list[np.ndarray], chosen: Frames) -> Animation:
     """GIF or APNG bytes of RGB frames, on one palette (:class:`_Palette`), the last frame
     held :data:`HOLD_SECONDS` longer."""
     from PIL import Image
@@ -276,7 +274,7 @@ def _raster(frames: list[np.ndarray], chosen: Plan) -> Animation:
         images.append(image)
     # A GIF counts hundredths of a second: each frame ends at its time rounded to one, so
     # the whole lasts what was asked (no frame shorter than the 20 ms browsers keep to).
-    durations = [chosen.frame_seconds] * len(frames)
+    durations = [chosen.seconds] * len(frames)
     durations[-1] += HOLD_SECONDS
     ends = [round(t * 100) * 10 for t in itertools.accumulate(durations)]
     milliseconds = [max(20, b - a) for a, b in itertools.pairwise([0, *ends])]

@@ -435,12 +435,12 @@ def _animate(arguments: argparse.Namespace) -> int:
         spec,
         arguments.n,
         Path(arguments.out),
-        arguments.mode,
-        arguments.fmt,
-        arguments.fps,
-        arguments.seconds,
-        arguments.size,
         limits=_limits(arguments),
+        mode=arguments.mode,
+        fmt=arguments.fmt,
+        fps=arguments.fps,
+        seconds=arguments.seconds,
+        size=arguments.size,
     )
     print(path)
     return 0

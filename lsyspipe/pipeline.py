@@ -11,7 +11,7 @@ from collections import Counter
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, TypedDict, Unpack
 
 # Only what every command needs: each function imports the stages it runs, so that
 # `lsyspipe validate` never loads numpy or cairo.
@@ -30,6 +30,7 @@ from .model import Spec
 from .spec import find_spec_files, load_spec_text, schema
 
 if TYPE_CHECKING:  # the types of the stages' results
+    from . import animate as animate_stage
     from . import fractint, gallery, measure, regress, rewrite, verify
     from .animate import Animation
     from .geometry import Geometry
@@ -38,6 +39,7 @@ __all__ = [
     "DEFAULT_RENDERS",
     "DEFAULT_SPECS",
     "FORMATS",
+    "AnimationOptions",
     "Drawing",
     "Rendered",
     "SpecLike",
@@ -525,16 +527,23 @@ def check_gallery(
     return regress.check(paths, baseline, jobs, progress, limits=limits, full=full)
 
 
+class AnimationOptions(TypedDict, total=False):
+    """What an animation may be asked for, by keyword (see :class:`lsyspipe.animate.Request`):
+    ``mode``, ``fmt``, ``fps``, ``seconds`` and ``size``."""
+
+    mode: str
+    fmt: str
+    fps: float | None
+    seconds: float | None
+    size: int | None
+
+
 def animation(
     spec: SpecLike,
     n: int | None = None,
-    mode: str = "iterations",
-    fmt: str = "gif",
-    fps: float | None = None,
-    seconds: float | None = None,
-    size: int | None = None,
     *,
     limits: Limits = DEFAULT,
+    **options: Unpack[AnimationOptions],
 ) -> Animation:
     """``spec`` growing to iteration ``n`` (default its ``iterations``), or iteration ``n``
     being drawn (``mode="drawing"``), as a GIF, an APNG or an animated SVG (see
@@ -543,28 +552,40 @@ def animation(
     from . import animate as animation_stage
 
     depth = _depth(spec, n, limits)
-    frame_size = animation_stage.DEFAULT_SIZE if size is None else _checked_size(size)
-    return animation_stage.animate(spec, depth, mode, fmt, fps, seconds, frame_size, limits=limits)
+    return animation_stage.animate(spec, depth, _request(options), limits=limits)
+
+
+def _request(options: AnimationOptions) -> animate_stage.Request:
+    """The animation ``options`` ask for, its size checked."""
+    from .animate import DEFAULT_SIZE, Request
+
+    size = options.get("size")
+    return Request(
+        options.get("mode", "iterations"),
+        options.get("fmt", "gif"),
+        options.get("fps"),
+        options.get("seconds"),
+        DEFAULT_SIZE if size is None else _checked_size(size),
+    )
 
 
 def animate(
     spec: SpecLike,
     n: int | None = None,
     out_dir: str | Path = DEFAULT_RENDERS,
-    mode: str = "iterations",
-    fmt: str = "gif",
-    fps: float | None = None,
-    seconds: float | None = None,
-    size: int | None = None,
     *,
     limits: Limits = DEFAULT,
+    **options: Unpack[AnimationOptions],
 ) -> Path:
     """:func:`animation` written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png`` for an
     APNG, ``.svg``)."""
+    from . import animate as animation_stage
+
     spec = as_spec(spec)
     depth = _depth(spec, n, limits)
-    made = animation(spec, depth, mode, fmt, fps, seconds, size, limits=limits)
-    path = Path(out_dir) / spec.name / f"{spec.name}-n{depth}-{mode}{made.suffix}"
+    request = _request(options)
+    made = animation_stage.animate(spec, depth, request, limits=limits)
+    path = Path(out_dir) / spec.name / f"{spec.name}-n{depth}-{request.mode}{made.suffix}"
     return write_atomic(path, made.data)
 
 

@@ -10,6 +10,7 @@ import pytest
 from PIL import Image
 
 from lsyspipe import animate, cli, compose, pipeline, render
+from lsyspipe.animate import Request
 from lsyspipe.errors import LsysError
 from lsyspipe.regress import RMS_TOLERANCE
 
@@ -40,7 +41,7 @@ def rms(a, b):
 @pytest.mark.parametrize("fmt", ["gif", "apng"])
 def test_each_frame_of_the_iterations_is_that_iterations_picture(fmt):
     spec = load("koch-snowflake")
-    made = animate.animate(spec, 4, "iterations", fmt, size=200)
+    made = animate.animate(spec, 4, Request("iterations", fmt, size=200))
     frames, durations = frames_of(made.data)
     drawings = [g for _, g in compose.drawings(spec, 4)]
     style = spec.style.at(200)
@@ -55,8 +56,8 @@ def test_each_frame_of_the_iterations_is_that_iterations_picture(fmt):
 
 
 def test_a_curve_that_grows_fills_each_frame_and_one_that_shrinks_stays_in_place():
-    grown = animate.animate(load("hogeweg-hesper-a"), 3, size=120)  # no scale: it grows
-    shrunk = animate.animate(load("koch-curve"), 3, size=120)  # scale 1/3: the same span
+    grown = animate.animate(load("hogeweg-hesper-a"), 3, Request(size=120))  # no scale: it grows
+    shrunk = animate.animate(load("koch-curve"), 3, Request(size=120))  # scale 1/3: the same span
     for made, fills in ((grown, True), (shrunk, False)):
         frames, _ = frames_of(made.data)
         extents = []
@@ -78,7 +79,7 @@ def test_the_drawing_is_cut_evenly_in_the_turtles_order_and_its_last_frame_is_th
     sizes = [p.segment_count for p in parts]
     assert len(parts) == 30 and max(sizes) - min(sizes) <= 1
     np.testing.assert_array_equal(np.concatenate([p.draws for p in parts]), whole.draws)
-    made = animate.animate(spec, 8, "drawing", "gif", fps=5, seconds=6, size=300)
+    made = animate.animate(spec, 8, Request("drawing", "gif", fps=5, seconds=6, size=300))
     frames, durations = frames_of(made.data)
     assert len(frames) == 30 and sum(durations) == 6000 + 1000 * animate.HOLD_SECONDS
     picture = Image.open(io.BytesIO(render.png_drawing(whole, spec.style.at(300))))
@@ -108,12 +109,12 @@ def test_there_are_never_more_frames_than_segments():
 )
 def test_the_same_spec_gives_the_same_bytes(mode, fmt):
     spec = load("fractal-plant")
-    first = animate.animate(spec, 3, mode, fmt, size=160)
-    assert animate.animate(spec, 3, mode, fmt, size=160).data == first.data
+    first = animate.animate(spec, 3, Request(mode, fmt, size=160))
+    assert animate.animate(spec, 3, Request(mode, fmt, size=160)).data == first.data
 
 
 def test_a_six_second_drawing_of_the_dragon_at_12_is_under_2_mb():
-    made = animate.animate(load("heighway-dragon"), 12, "drawing", "gif")
+    made = animate.animate(load("heighway-dragon"), 12, Request("drawing", "gif"))
     frames, durations = frames_of(made.data)
     assert len(made.data) < 2_000_000
     assert len(frames) == 90 and sum(durations) == 6000 + 1000 * animate.HOLD_SECONDS
@@ -126,7 +127,7 @@ def test_a_six_second_drawing_of_the_dragon_at_12_is_under_2_mb():
 
 
 def test_the_animated_svg_shows_each_part_from_its_time_and_repeats():
-    made = animate.animate(load("heighway-dragon"), 6, "drawing", "svg", fps=4, seconds=4)
+    made = animate.animate(load("heighway-dragon"), 6, Request("drawing", "svg", fps=4, seconds=4))
     root = ET.fromstring(made.data)
     ns = {"s": "http://www.w3.org/2000/svg"}
     timed = root.findall("s:g/s:animate", ns)
@@ -139,7 +140,7 @@ def test_the_animated_svg_shows_each_part_from_its_time_and_repeats():
 
 
 def test_the_iterations_svg_shows_one_panel_at_a_time():
-    made = animate.animate(load("koch-curve"), 3, "iterations", "svg")
+    made = animate.animate(load("koch-curve"), 3, Request("iterations", "svg"))
     root = ET.fromstring(made.data)
     ns = {"s": "http://www.w3.org/2000/svg"}
     values = [a.get("values") for a in root.findall("s:g/s:animate", ns)]
@@ -167,9 +168,10 @@ def test_limits_are_refused_before_any_drawing(monkeypatch, options, message):
 
     monkeypatch.setattr(compose, "drawing", no_drawing)
     monkeypatch.setattr(compose, "drawings", no_drawing)
-    arguments = {"n": 4, **options}
+    options = dict(options)
+    n = options.pop("n", 4)
     with pytest.raises(LsysError, match=message):
-        animate.animate(load("heighway-dragon"), **arguments)
+        animate.animate(load("heighway-dragon"), n, Request(**options))
 
 
 def test_the_command_writes_the_file_and_prints_its_path(capsys, tmp_path):

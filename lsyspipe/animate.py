@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from . import compose, render
+from . import drawer, render
 from .errors import Advice, LsysError
 from .geometry import Bounds, Geometry
 from .limits import DEFAULT, Limits
@@ -154,19 +154,17 @@ def frames(spec: Spec, n: int, request: Request, *, limits: Limits = DEFAULT) ->
     return Frames(fmt, count, 1 / rate if mode == "iterations" else length / count)
 
 
-def animate(
-    spec: Spec, n: int, request: Request = Request(), *, limits: Limits = DEFAULT
-) -> Animation:
-    """``spec`` growing to iteration ``n`` (``iterations``) or iteration ``n`` being drawn
-    (``drawing``), as a GIF, an APNG or an animated SVG; refused before any work where
-    :func:`frames` or the drawing's budget refuses it."""
-    chosen = frames(spec, n, request, limits=limits)
+def animate(planned: drawer.Plan, request: Request = Request()) -> Animation:
+    """The plan's spec growing to its depth (``iterations``) or that iteration being drawn
+    (``drawing``), as a GIF, an APNG or an animated SVG; refused before any drawing where
+    :func:`frames` refuses it."""
+    spec = planned.spec
+    chosen = frames(spec, planned.depth, request, limits=planned.limits)
     style = spec.style.at(request.size)
     if request.mode == "iterations":
-        drawings = [g for _, g in compose.drawings(spec, n, limits=limits)]
+        drawings = [g for _, g in drawer.drawings(planned)]
         return _growth(spec, drawings, style, chosen)
-    whole = compose.drawing(spec, n, limits=limits)[1]
-    return _drawn(whole, style, chosen)
+    return _drawn(drawer.draw(planned)[1], style, chosen)
 
 
 def growth_gif(spec: Spec, drawings: Sequence[Geometry], size: int) -> bytes:

@@ -107,22 +107,24 @@ def check_budget(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:
     )
 
 
-def check_depth(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool = True) -> None:
+def check_depth(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool = True) -> int:
     """Refuse to draw iteration ``n`` (or, without ``drawing``, to expand it) before any
-    work where it is over a budget: symbols, memory, the range of its step."""
+    work where it is over a budget: symbols, memory, the range of its step; the longest
+    word on the way, as :func:`check_budget` predicts it."""
     if not drawing:
-        check_budget(spec, n, limits=limits)
-        return
-    check_memory(spec, n, limits=limits)
+        return check_budget(spec, n, limits=limits)
+    symbols = check_memory(spec, n, limits=limits)
     check_step(spec, n)
+    return symbols
 
 
-def check_requested(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool = True) -> None:
+def check_requested(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool = True) -> int:
     """:func:`check_depth` of a depth asked for (``-n``), before any work, the refusal
     naming the deepest depth that fits: so that a stage that makes every iteration up to
-    ``n`` (an animation, a strip) never draws the first ones only to refuse a later one."""
+    ``n`` (an animation, a strip) never draws the first ones only to refuse a later one.
+    The longest word on the way, as :func:`check_budget` predicts it."""
     try:
-        check_depth(spec, n, limits=limits, drawing=drawing)
+        return check_depth(spec, n, limits=limits, drawing=drawing)
     except (ExpansionLimitError, InterpretError) as error:
         if error.advice is not None:
             fits = deepest_fitting(spec, n, limits=limits, drawing=drawing)
@@ -130,19 +132,21 @@ def check_requested(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bo
         raise
 
 
-def check_iterations(spec: Spec, *, limits: Limits = DEFAULT, drawing: bool = True) -> None:
+def check_iterations(spec: Spec, *, limits: Limits = DEFAULT, drawing: bool = True) -> int:
     """Refuse the depths the spec itself names where drawing them (or, without
     ``drawing``, expanding them) is over a budget: its ``iterations``, and the depth of its
     box-dimension check. Each is a problem located where the depth is written, naming the
-    deepest that fits."""
-    problems = []
+    deepest that fits. The longest word on the way to its ``iterations``, as
+    :func:`check_budget` predicts it."""
+    problems, symbols = [], 0
     depths: list[tuple[tuple[str, ...], int, bool]] = [(("iterations",), spec.iterations, True)]
     box = spec.expect.box_dimension
     if drawing and box is not None and box.iterations is not None:
         depths.append((("expect", "box_dimension", "iterations"), box.iterations, False))
     for path, depth, default in depths:
         try:
-            check_depth(spec, depth, limits=limits, drawing=drawing)
+            predicted = check_depth(spec, depth, limits=limits, drawing=drawing)
+            symbols = predicted if default else symbols
         except (ExpansionLimitError, InterpretError) as error:
             fits = deepest_fitting(spec, depth, limits=limits, drawing=drawing)
             advice = replace(error.advice or Advice("n"), fits=fits, raised=(), other="")
@@ -153,6 +157,7 @@ def check_iterations(spec: Spec, *, limits: Limits = DEFAULT, drawing: bool = Tr
             problems.append(spec.problem(path, reason))
     if problems:
         raise SpecValidationError(problems)
+    return symbols
 
 
 def deepest_fitting(
@@ -199,10 +204,10 @@ def shown_count(count: int) -> str:
     return f"about 10^{exponent}"
 
 
-def check_memory(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> None:
+def check_memory(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:
     """Refuse a drawing whose geometry and pictures would take over ``max_memory`` bytes,
     estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each); the word's
-    own budget is checked on the way."""
+    own budget is checked on the way. The longest word on the way."""
     symbols = check_budget(spec, n, limits=limits)
     needed, max_memory = symbols * BYTES_PER_SYMBOL, limits.max_memory
     if needed > max_memory:
@@ -214,6 +219,7 @@ def check_memory(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> None:
             budget=max_memory,
             advice=Advice("n", raised=("max_memory",)),
         )
+    return symbols
 
 
 def check_step(spec: Spec, n: int) -> None:

@@ -14,30 +14,24 @@ Headings are counted in whole units of the program's angle (see :mod:`lsyspipe.t
 they are exact and a part is turned by a complex unit from a table; positions are complex
 numbers. :func:`draw` returns None where this does not apply (stochastic, context or
 parametric rules, drawing state that the pen keeps, angles without a unit, unbalanced
-successors); the word is then drawn by :func:`lsyspipe.turtle.interpret`.
+successors); the word is then drawn (:mod:`lsyspipe.drawer` chooses).
 """
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from . import budget, growth, rewrite, turtle
-from .actions import Action, actions_for, turn
-from .budget import MAX_COORDINATE
-from .errors import Advice, InterpretError
+from . import budget, growth, turtle
+from .actions import Action, actions_for, needs_pen, turn
 from .geometry import Geometry
-from .limits import DEFAULT, Limits
 from .model import Spec
 
 __all__ = [
     "applies",
     "draw",
-    "drawing",
-    "drawings",
-    "in_range",
 ]
 
 
@@ -56,16 +50,16 @@ class _Part:
 
 def applies(spec: Spec) -> bool:
     """Whether :func:`draw` can draw ``spec``."""
-    return _plan(spec) is not None
+    return _composition(spec) is not None
 
 
 def draw(spec: Spec, n: int) -> Geometry | None:
     """The geometry of iteration ``n`` of ``spec``, the same as interpreting its word, or
     None where composition does not apply."""
-    plan = _plan(spec)
-    if plan is None:
+    composition = _composition(spec)
+    if composition is None:
         return None
-    steps, directions, first = plan
+    steps, directions, first = composition
     table = np.exp(2j * np.pi * np.arange(directions) / directions)
     table.real[np.abs(table.real) < 1e-15] = 0.0  # cos 90 is 0, not 6e-17
     table.imag[np.abs(table.imag) < 1e-15] = 0.0
@@ -93,63 +87,17 @@ def draw(spec: Spec, n: int) -> Geometry | None:
     )
 
 
-def drawing(
-    spec: Spec,
-    n: int,
-    *,
-    limits: Limits = DEFAULT,
-) -> tuple[int, Geometry]:
-    """The length of the word of iteration ``n`` and its geometry: composed where that
-    applies (the word is never made), else the word expanded and drawn. Refused before any
-    work past ``max_symbols`` or ``max_memory`` (see :func:`check_memory`)."""
-    budget.check_depth(spec, n, limits=limits)
-    composed = draw(spec, n)
-    if composed is not None:
-        length = growth.word_length(spec, budget.effective_depth(spec, n))  # the same word
-        return length, in_range(spec, n, composed)
-    word = rewrite.expand(spec, n, limits=limits)
-    return len(word), in_range(spec, n, turtle.interpret(spec, word, n))
-
-
-def drawings(
-    spec: Spec,
-    last: int,
-    *,
-    limits: Limits = DEFAULT,
-) -> Iterator[tuple[int, Geometry]]:
-    """:func:`drawing` of iterations 0..last, one at a time; with context or parameters each
-    word is rewritten from the one before rather than from the axiom."""
-    if spec.general:
-        for n, word in enumerate(rewrite.iterate(spec, last, limits=limits)):
-            budget.check_step(spec, n)
-            yield len(word), in_range(spec, n, turtle.interpret(spec, word, n))
-    else:
-        for n in range(last + 1):
-            yield drawing(spec, n, limits=limits)
-
-
-def in_range(spec: Spec, n: int, geometry: Geometry) -> Geometry:
-    """``geometry``, refused if a point is not finite or beyond :data:`MAX_COORDINATE`."""
-    if not geometry.within_range():
-        raise InterpretError(
-            f"{spec.name}: the drawing at n={n} reaches coordinates beyond "
-            f"{MAX_COORDINATE:g} (or not finite numbers)",
-            Advice("n", other="a step, a scale or a module's argument"),
-        )
-    return geometry
-
-
 #: What a symbol does, as composition needs it: ("draw" | "move" | "push" | "pop" | "leaf",
 #: 0) or ("turn", units).
 _Steps = dict[str, list[tuple[str, int]]]
 
 
-def _plan(spec: Spec) -> tuple[_Steps, int, int] | None:
+def _composition(spec: Spec) -> tuple[_Steps, int, int] | None:
     """What composition needs: what each symbol does, the directions in a full turn and the
     start heading in units; None where it does not apply."""
     if not spec.predictable:
         return None
-    if not turtle.vectorised(spec):
+    if needs_pen(spec):
         return None
     actions = actions_for(spec)
     unit = turtle.program_for(spec).unit

@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from . import growth, predict, turtle
+from . import drawer, growth, predict
 from .actions import DEFAULT_ACTIONS
 from .errors import Advice, LsysError
 from .files import excerpt, read_input, write_atomic
@@ -355,7 +355,7 @@ def _decimal(text: str) -> str:
 
 def _iterations(spec: Spec) -> int:
     """The deepest iteration up to :data:`MOST_ITERATIONS` whose drawing stays small."""
-    most = MOST_SEGMENTS if turtle.vectorised(spec) else MOST_PEN_SEGMENTS
+    most = MOST_SEGMENTS if drawer.vectorised(spec) else MOST_PEN_SEGMENTS
     best = 1
     for n in range(1, MOST_ITERATIONS + 1):
         if predict.drawn_segments(spec, n) > most or growth.word_length(spec, n) > 50 * most:

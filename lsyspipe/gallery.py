@@ -27,7 +27,7 @@ from typing import TYPE_CHECKING, Any
 
 # Only what a build needs to know what to make: the drawing stages are imported where a
 # spec is rendered (in the workers), so a build or a check with nothing to render is light.
-from . import __version__, budget, digests, workers
+from . import __version__, digests, workers
 from .errors import LsysError, OutputError
 from .files import os_reason, read_input, write_atomic
 from .limits import DEFAULT, Limits
@@ -483,12 +483,11 @@ def _render_one(
 def _render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -> dict[str, Any]:
     """Every file of one spec's entry (the SVG, the plot and the animation only with
     ``extras``); its metrics, which hold everything the page shows of it."""
-    from . import compose, measure
+    from . import drawer, measure
     from .render import png_bytes, png_drawing, svg_document, svg_strip
 
     depth = spec.iterations
-    budget.check_iterations(spec, limits=limits)
-    drawn = list(compose.drawings(spec, depth + 1, limits=limits))
+    drawn = list(drawer.drawings(drawer.plan(spec, limits=limits, ahead=1)))
     drawings = [geometry for _, geometry in drawn]
     drawing = drawings[depth]
     style = spec.style.at(IMAGE_SIZE)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from . import budget, compose, growth, predict, rewrite, turtle
+from . import budget, drawer, growth, predict, rewrite, turtle
 from .errors import ExpansionLimitError, InterpretError
 from .geometry import Bounds, Geometry
 from .limits import DEFAULT, Limits
@@ -217,23 +217,33 @@ def measure(
         depths = last + 2
     except ExpansionLimitError:
         depths = last + 1
-    streamable = spec.predictable and turtle.vectorised(spec)
+    streamed = [n for n in range(depths) if _drawer(spec, n) == "stream"]
+    held = [n for n in range(depths) if n not in streamed]
+    chosen = drawer.plan(spec, max(held), limits=limits) if held else None
     program = turtle.program_for(spec)
     # With context or parameters each word comes from the one before (nothing is streamed).
-    rewritten = compose.drawings(spec, depths - 1, limits=limits) if spec.general else None
+    rewritten = drawer.drawings(chosen) if chosen and spec.general else None
     drawings = []
     for n in range(depths):
-        if streamable and growth.word_length(spec, n) > STREAM_ABOVE:
+        if n in streamed:
             drawings.append(follow(spec, n, program, limits=limits, progress=progress))
             continue
+        assert chosen is not None
         if rewritten is not None:
             symbols, geometry = next(rewritten)
         else:
-            symbols, geometry = compose.drawing(spec, n, limits=limits)
+            symbols, geometry = drawer.draw(chosen, n)
         drawing = Drawing.of(symbols, geometry)
         # Keep the geometry only to fit dimensions: the rest is measured already.
         drawings.append(drawing if dimension else dataclasses.replace(drawing, geometry=None))
     return _rows(spec, drawings, dimension, last)
+
+
+def _drawer(spec: Spec, n: int) -> str:
+    """How iteration ``n`` is measured: ``stream`` where its word is over
+    :data:`STREAM_ABOVE` symbols and can be followed in pieces, else drawn."""
+    symbols = growth.word_length(spec, n) if spec.predictable else None
+    return drawer.choose(spec, symbols, STREAM_ABOVE)
 
 
 def measure_drawings(

@@ -281,12 +281,11 @@ def counts(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> dict[str, int
 
 def draw(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> Geometry:
     """The geometry of iteration ``n`` (composed from the iteration before where that
-    applies, see :mod:`lsyspipe.compose`), refused before any work where the growth matrix
+    applies, see :mod:`lsyspipe.drawer`), refused before any work where the growth matrix
     says it would take more than the limits allow."""
-    spec = as_spec(spec)
-    from . import compose
+    from . import drawer
 
-    return compose.drawing(spec, n, limits=limits)[1]
+    return drawer.draw(drawer.plan(as_spec(spec), n, limits=limits))[1]
 
 
 #: Past this many segments a notebook is shown a PNG, not an SVG (which grows heavy).
@@ -323,9 +322,10 @@ class Drawing:
 def show(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) -> Drawing:
     """``spec`` drawn at ``n`` (default its iterations), to display in a notebook:
     ``lsyspipe.show("specs/koch-snowflake.yaml")``."""
-    spec = as_spec(spec)
-    depth = _depth(spec, n, limits)
-    return Drawing(spec, depth, draw(spec, depth, limits=limits))
+    from . import drawer
+
+    planned = drawer.plan(as_spec(spec), n, limits=limits)
+    return Drawing(planned.spec, planned.depth, drawer.draw(planned)[1])
 
 
 @dataclass(frozen=True)
@@ -345,14 +345,16 @@ def strip(
     """Iterations 0..``n`` of ``spec`` side by side, each in a square of ``panel`` pixels;
     by default those of the gallery's strip (0 to the spec's iterations, at most six of
     them, evenly spaced)."""
+    from . import drawer
+
     spec = as_spec(spec)
-    from . import compose
     from .gallery import strip_depths
     from .render import svg_strip
 
-    last = _depth(spec, n, limits)
+    planned = drawer.plan(spec, n, limits=limits)
+    last = planned.depth
     shown = strip_depths(last) if n is None else list(range(last + 1))
-    drawings = [g for _, g in compose.drawings(spec, last, limits=limits)]
+    drawings = [g for _, g in drawer.drawings(planned)]
     style = replace(spec.style, size=_checked_size(panel))
     return Strip(svg_strip([drawings[k] for k in shown], style, [f"n = {k}" for k in shown]))
 
@@ -409,6 +411,8 @@ def render(
     """Draw iteration ``n`` (default the spec's ``iterations``) into
     ``out_dir/NAME/NAME-nN.svg`` and ``.png``, ``size`` pixels on the longest side (default
     the spec's ``render.size``)."""
+    from . import drawer
+
     spec = as_spec(spec)
     from .render import svg_document, write_png, write_svg
 
@@ -417,8 +421,8 @@ def render(
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
     if size is not None:
         spec = replace(spec, style=replace(spec.style, size=_checked_size(size)))
-    depth = _depth(spec, n, limits)
-    geometry = draw(spec, depth, limits=limits)
+    planned = drawer.plan(spec, n, limits=limits)
+    depth, geometry = planned.depth, drawer.draw(planned)[1]
     note = spec.empty_note
     stem = Path(out_dir) / spec.name / f"{spec.name}-n{depth}"
     paths = []
@@ -548,11 +552,12 @@ def animation(
     """``spec`` growing to iteration ``n`` (default its ``iterations``), or iteration ``n``
     being drawn (``mode="drawing"``), as a GIF, an APNG or an animated SVG (see
     :mod:`lsyspipe.animate`); a notebook plays it."""
+    from . import drawer
+
     spec = as_spec(spec)
     from . import animate as animation_stage
 
-    depth = _depth(spec, n, limits)
-    return animation_stage.animate(spec, depth, _request(options), limits=limits)
+    return animation_stage.animate(drawer.plan(spec, n, limits=limits), _request(options))
 
 
 def _request(options: AnimationOptions) -> animate_stage.Request:
@@ -580,12 +585,13 @@ def animate(
     """:func:`animation` written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png`` for an
     APNG, ``.svg``)."""
     from . import animate as animation_stage
+    from . import drawer
 
     spec = as_spec(spec)
-    depth = _depth(spec, n, limits)
-    request = _request(options)
-    made = animation_stage.animate(spec, depth, request, limits=limits)
-    path = Path(out_dir) / spec.name / f"{spec.name}-n{depth}-{request.mode}{made.suffix}"
+    planned, request = drawer.plan(spec, n, limits=limits), _request(options)
+    made = animation_stage.animate(planned, request)
+    stem = f"{spec.name}-n{planned.depth}-{request.mode}"
+    path = Path(out_dir) / spec.name / f"{stem}{made.suffix}"
     return write_atomic(path, made.data)
 
 

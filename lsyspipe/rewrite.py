@@ -40,6 +40,7 @@ from .modules import ModuleWord, Neighbours, Production, match_left, match_right
 __all__ = [
     "DEFAULT_CHUNK",
     "expand",
+    "expand_checked",
     "expand_chunks",
     "expand_word",
     "iterate",
@@ -56,10 +57,18 @@ _MASK = (1 << 64) - 1
 
 
 def expand(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> Word:
-    """The word of ``spec`` after ``n`` iterations."""
+    """The word of ``spec`` after ``n`` iterations, refused before any work past the
+    limits."""
+    check_budget(spec, n, limits=limits)
+    return expand_checked(spec, n, limits)
+
+
+def expand_checked(spec: Spec, n: int, limits: Limits) -> Word:
+    """:func:`expand` where the budget was checked already (a drawing's plan, see
+    :mod:`lsyspipe.drawer`): words with context or parameters are still held to
+    ``limits`` as they are made, which no prediction bounds."""
     if n < 0:
         raise ValueError("n must be at least 0")
-    check_budget(spec, n, limits=limits)
     if spec.general:
         return _general(spec, _expand_modules(spec, n, limits))
     n = effective_depth(spec, n)

@@ -16,16 +16,8 @@ Words:
   stack carried to the next;
 - *branch*: what stands between a ``[`` and its ``]``.
 
-Which drawer draws what (:func:`vectorised` says, from :func:`lsyspipe.actions.needs_pen`):
-
-====================================  ==============================================
-words                                 drawn by
-====================================  ==============================================
-deterministic, context-free, on a     :mod:`lsyspipe.compose`, from the drawings of
-unit grid, balanced rules             the iteration before, without the word
-any other word of plain operations    this module, a few numpy passes per piece
-parameters, ABOP's drawing state      :mod:`lsyspipe.pen`, one module at a time
-====================================  ==============================================
+Which words it draws is :func:`lsyspipe.drawer.choose`'s to say: those of plain operations
+(draw, move, turn, branch, leaf) that composition does not draw without the word.
 
 A word becomes its operations by one ``bytes.translate`` (when no symbol stands for more
 than one; else by ``np.repeat``), symbols that do nothing dropped on the way. Without
@@ -62,8 +54,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from . import pen
-from .actions import Action, actions_for, needs_pen, turn, uses
+from .actions import Action, actions_for, turn
 from .errors import InterpretError
 from .geometry import Geometry
 from .model import Spec
@@ -72,13 +63,11 @@ from .modules import ModuleWord
 __all__ = [
     "Program",
     "State",
-    "interpret",
+    "count_segments",
     "primitive",
     "program_for",
     "run",
-    "segments_in",
     "trace",
-    "vectorised",
 ]
 
 # Operation kinds. JUMP only starts a piece of a word at a carried state (see _carried).
@@ -307,37 +296,10 @@ def _unit(angles: Iterable[Fraction | None]) -> Fraction | None:
     return unit
 
 
-def vectorised(spec: Spec) -> bool:
-    """Whether this module draws the words of ``spec``; the others (parameters, ABOP's
-    drawing state) go to :mod:`lsyspipe.pen`. The one place the drawer is chosen."""
-    return not needs_pen(spec)
-
-
-def interpret(
-    spec: Spec,
-    word: bytes | ModuleWord,
-    n: int,
-    *,
-    heading: float | None = None,
-    origin: tuple[float, float] = (0.0, 0.0),
-) -> Geometry:
-    """Draw ``word``, the word of iteration ``n``, with the step ``spec.step_at(n)``.
-
-    ``heading`` and ``origin`` override where the turtle starts (the spec's heading, (0, 0)).
-    """
-    start_heading = spec.heading.value if heading is None else heading
-    if isinstance(word, ModuleWord) or not vectorised(spec):
-        return pen.draw(spec, actions_for(spec), word, spec.step_at(n), start_heading, origin)
-    return run(program_for(spec), word, spec.step_at(n), start_heading, origin)
-
-
-def segments_in(spec: Spec, word: bytes | ModuleWord) -> int:
-    """How many segments ``word`` draws: counted without drawing it, unless a ``%`` may cut
-    some of them off."""
-    actions = actions_for(spec)
-    if uses(spec, ("cut",)):
-        return interpret(spec, word, 0).segment_count
-    per_symbol = {s: sum(a.kind == "draw" for a in program) for s, program in actions.items()}
+def count_segments(spec: Spec, word: bytes | ModuleWord) -> int:
+    """How many segments ``word`` draws, counted from its symbols, without drawing it (a
+    ``%`` that cuts branches off is not counted: see :func:`lsyspipe.drawer.segments_in`)."""
+    per_symbol = {s: sum(a.kind == "draw" for a in p) for s, p in actions_for(spec).items()}
     symbols = word.symbols.encode("ascii") if isinstance(word, ModuleWord) else word
     tally = np.bincount(np.frombuffer(symbols, dtype=np.uint8), minlength=256)
     return int(sum(int(tally[ord(s)]) * count for s, count in per_symbol.items() if count))

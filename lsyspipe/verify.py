@@ -12,7 +12,7 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from . import compose, measure, predict, rewrite, turtle
+from . import drawer, measure, predict, rewrite
 from .limits import DEFAULT, Limits
 from .model import BoxDimension, Spec
 from .numbers import Expression, Number
@@ -71,7 +71,7 @@ def _segments(spec: Spec, stated: Expression, limits: Limits) -> tuple[str, str,
     wrong = []
     for n in SEGMENT_DEPTHS:
         count = stated.evaluate(n=n)
-        drawn = turtle.segments_in(spec, rewrite.expand(spec, n, limits=limits))
+        drawn = drawer.segments_in(spec, rewrite.expand(spec, n, limits=limits))
         if count != drawn:
             wrong.append(f"n={n}: {drawn} (stated {_show(count)})")
     depths = f"n={SEGMENT_DEPTHS.start}..{SEGMENT_DEPTHS.stop - 1}"
@@ -85,7 +85,7 @@ def _segments_at(spec: Spec, stated_at: Mapping[int, int], limits: Limits) -> tu
     wrong = [
         f"n={n}: {drawn} (stated {count})"
         for n, count in stated.items()
-        if (drawn := turtle.segments_in(spec, words[n])) != count
+        if (drawn := drawer.segments_in(spec, words[n])) != count
     ]
     shown = ", ".join(f"{count} at n={n}" for n, count in stated.items())
     return shown, "; ".join(wrong) or "equal", not wrong
@@ -103,7 +103,7 @@ def _similarity(spec: Spec, stated: Number) -> tuple[str, str, bool]:
 def _box(spec: Spec, box: BoxDimension, limits: Limits) -> tuple[str, str, bool]:
     """The stated box-counting dimension against the fit, within the stated tolerance."""
     depth = spec.iterations if box.iterations is None else box.iterations
-    geometry = compose.drawing(spec, depth, limits=limits)[1]
+    geometry = drawer.draw(drawer.plan(spec, depth, limits=limits))[1]
     fit = measure.box_dimension(geometry, largest=box.largest_box)
     expected = f"{_number(box.value)} ± {box.tolerance:g}"
     if fit is None:
@@ -117,7 +117,7 @@ def _box(spec: Spec, box: BoxDimension, limits: Limits) -> tuple[str, str, bool]
 
 def _closed(spec: Spec, stated: bool, limits: Limits) -> tuple[str, str, bool]:
     """Whether the drawing at the spec's iterations ends where it began, as stated."""
-    geometry = compose.drawing(spec, spec.iterations, limits=limits)[1]
+    geometry = drawer.draw(drawer.plan(spec, limits=limits))[1]
     closed = measure.is_closed(geometry)
     return str(stated).lower(), f"{str(closed).lower()} at n={spec.iterations}", closed == stated
 
@@ -143,7 +143,7 @@ def _area_ratio(spec: Spec, stated: Number, limits: Limits) -> tuple[str, str, b
     last = max(spec.iterations, 2)
     areas = []
     for n in (0, last - 2, last - 1, last):
-        geometry = compose.drawing(spec, n, limits=limits)[1]
+        geometry = drawer.draw(drawer.plan(spec, n, limits=limits))[1]
         areas.append(measure.area(geometry))
     if any(a is None or a == 0 for a in areas):
         return _number(stated), "the drawing is not one closed path at every depth", False

@@ -3,8 +3,8 @@
 import pytest
 
 from lsyspipe import pipeline
+from lsyspipe.drawer import interpret
 from lsyspipe.rewrite import expand
-from lsyspipe.turtle import interpret
 from lsyspipe.verify import verify
 
 from .conftest import SPECS

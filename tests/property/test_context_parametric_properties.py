@@ -8,7 +8,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from lsyspipe import turtle
+from lsyspipe import drawer
 from lsyspipe.rewrite import expand
 from lsyspipe.spec import loads
 
@@ -83,8 +83,8 @@ def test_parametric_system_with_constant_parameters_equals_its_plain_counterpart
     assert word.symbols == expand(plain, n).decode()
     expected = [(0.0,) if s == "P" else (1.0,) if s.isalpha() else () for s in word.symbols]
     assert list(word.args) == expected
-    drawn = turtle.interpret(parametric, word, n)
-    reference = turtle.interpret(plain, expand(plain, n), n)
+    drawn = drawer.interpret(parametric, word, n)
+    reference = drawer.interpret(plain, expand(plain, n), n)
     assert drawn.segment_count == reference.segment_count
     np.testing.assert_allclose(drawn.segments, reference.segments, atol=1e-9)
 

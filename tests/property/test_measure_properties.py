@@ -7,9 +7,9 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from lsyspipe import measure, predict
+from lsyspipe.drawer import interpret
 from lsyspipe.rewrite import expand
 from lsyspipe.spec import loads
-from lsyspipe.turtle import interpret
 
 from ..strategies import specs
 

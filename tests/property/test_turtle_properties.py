@@ -5,8 +5,9 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
+from lsyspipe.drawer import interpret
 from lsyspipe.rewrite import expand
-from lsyspipe.turtle import State, interpret, program_for, run, trace
+from lsyspipe.turtle import State, program_for, run, trace
 
 from ..conftest import assert_same_drawing
 from ..reference import turtle_naive

@@ -2,7 +2,7 @@
 
 import pytest
 
-from lsyspipe import actions, compose, pen, rewrite, turtle
+from lsyspipe import actions, compose, drawer, pen, rewrite
 from lsyspipe.spec import loads, schema
 
 from ..conftest import assert_same_drawing
@@ -46,7 +46,7 @@ def _drawn_by_all_three(name):
     )
     word = rewrite.expand(spec, 2)
     return (
-        turtle.interpret(spec, word, 2),
+        drawer.interpret(spec, word, 2),
         pen.draw(spec, actions.actions_for(spec), word, spec.step_at(2), spec.heading.value),
         compose.draw(spec, 2),
     )

@@ -9,9 +9,10 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from lsyspipe import animate, cli, compose, pipeline, render
+from lsyspipe import animate, cli, drawer, pipeline, render
 from lsyspipe.animate import Request
 from lsyspipe.errors import LsysError
+from lsyspipe.limits import Limits
 from lsyspipe.regress import RMS_TOLERANCE
 
 from ..conftest import SPECS
@@ -41,9 +42,9 @@ def rms(a, b):
 @pytest.mark.parametrize("fmt", ["gif", "apng"])
 def test_each_frame_of_the_iterations_is_that_iterations_picture(fmt):
     spec = load("koch-snowflake")
-    made = animate.animate(spec, 4, Request("iterations", fmt, size=200))
+    made = animate.animate(drawer.plan(spec, 4), Request("iterations", fmt, size=200))
     frames, durations = frames_of(made.data)
-    drawings = [g for _, g in compose.drawings(spec, 4)]
+    drawings = [g for _, g in drawer.drawings(drawer.plan(spec, 4))]
     style = spec.style.at(200)
     bounds = animate._union(drawings)  # the snowflake shrinks its step: one frame for all
     assert len(frames) == made.frames == 5
@@ -56,8 +57,12 @@ def test_each_frame_of_the_iterations_is_that_iterations_picture(fmt):
 
 
 def test_a_curve_that_grows_fills_each_frame_and_one_that_shrinks_stays_in_place():
-    grown = animate.animate(load("hogeweg-hesper-a"), 3, Request(size=120))  # no scale: it grows
-    shrunk = animate.animate(load("koch-curve"), 3, Request(size=120))  # scale 1/3: the same span
+    grown = animate.animate(
+        drawer.plan(load("hogeweg-hesper-a"), 3), Request(size=120)
+    )  # no scale: it grows
+    shrunk = animate.animate(
+        drawer.plan(load("koch-curve"), 3), Request(size=120)
+    )  # scale 1/3: the same span
     for made, fills in ((grown, True), (shrunk, False)):
         frames, _ = frames_of(made.data)
         extents = []
@@ -79,7 +84,9 @@ def test_the_drawing_is_cut_evenly_in_the_turtles_order_and_its_last_frame_is_th
     sizes = [p.segment_count for p in parts]
     assert len(parts) == 30 and max(sizes) - min(sizes) <= 1
     np.testing.assert_array_equal(np.concatenate([p.draws for p in parts]), whole.draws)
-    made = animate.animate(spec, 8, Request("drawing", "gif", fps=5, seconds=6, size=300))
+    made = animate.animate(
+        drawer.plan(spec, 8), Request("drawing", "gif", fps=5, seconds=6, size=300)
+    )
     frames, durations = frames_of(made.data)
     assert len(frames) == 30 and sum(durations) == 6000 + 1000 * animate.HOLD_SECONDS
     picture = Image.open(io.BytesIO(render.png_drawing(whole, spec.style.at(300))))
@@ -109,12 +116,12 @@ def test_there_are_never_more_frames_than_segments():
 )
 def test_the_same_spec_gives_the_same_bytes(mode, fmt):
     spec = load("fractal-plant")
-    first = animate.animate(spec, 3, Request(mode, fmt, size=160))
-    assert animate.animate(spec, 3, Request(mode, fmt, size=160)).data == first.data
+    first = animate.animate(drawer.plan(spec, 3), Request(mode, fmt, size=160))
+    assert animate.animate(drawer.plan(spec, 3), Request(mode, fmt, size=160)).data == first.data
 
 
 def test_a_six_second_drawing_of_the_dragon_at_12_is_under_2_mb():
-    made = animate.animate(load("heighway-dragon"), 12, Request("drawing", "gif"))
+    made = animate.animate(drawer.plan(load("heighway-dragon"), 12), Request("drawing", "gif"))
     frames, durations = frames_of(made.data)
     assert len(made.data) < 2_000_000
     assert len(frames) == 90 and sum(durations) == 6000 + 1000 * animate.HOLD_SECONDS
@@ -127,7 +134,9 @@ def test_a_six_second_drawing_of_the_dragon_at_12_is_under_2_mb():
 
 
 def test_the_animated_svg_shows_each_part_from_its_time_and_repeats():
-    made = animate.animate(load("heighway-dragon"), 6, Request("drawing", "svg", fps=4, seconds=4))
+    made = animate.animate(
+        drawer.plan(load("heighway-dragon"), 6), Request("drawing", "svg", fps=4, seconds=4)
+    )
     root = ET.fromstring(made.data)
     ns = {"s": "http://www.w3.org/2000/svg"}
     timed = root.findall("s:g/s:animate", ns)
@@ -140,7 +149,7 @@ def test_the_animated_svg_shows_each_part_from_its_time_and_repeats():
 
 
 def test_the_iterations_svg_shows_one_panel_at_a_time():
-    made = animate.animate(load("koch-curve"), 3, Request("iterations", "svg"))
+    made = animate.animate(drawer.plan(load("koch-curve"), 3), Request("iterations", "svg"))
     root = ET.fromstring(made.data)
     ns = {"s": "http://www.w3.org/2000/svg"}
     values = [a.get("values") for a in root.findall("s:g/s:animate", ns)]
@@ -153,7 +162,7 @@ def test_the_iterations_svg_shows_one_panel_at_a_time():
     [
         ({"mode": "drawing", "fps": 50, "seconds": 100}, "5,000 frames, over the budget"),
         ({"mode": "drawing", "size": 8000}, "over the budget of 100,000,000"),
-        ({"n": 1000}, "1,001 iterations, over the budget of 1,000 frames"),
+        ({"max_frames": 4}, "n = 4 is 5 iterations, over the budget of 4 frames; lower n"),
         ({"fps": 0.0}, "0 frames a second: an animation shows more than 0, at most 50; set fps"),
         ({"fps": 51}, "at most 50"),
         ({"seconds": 3}, "a length in seconds is how long the drawing mode takes to draw"),
@@ -166,12 +175,12 @@ def test_limits_are_refused_before_any_drawing(monkeypatch, options, message):
     def no_drawing(*args, **kwargs):
         raise AssertionError("drew before refusing")
 
-    monkeypatch.setattr(compose, "drawing", no_drawing)
-    monkeypatch.setattr(compose, "drawings", no_drawing)
+    monkeypatch.setattr(drawer, "draw", no_drawing)
+    monkeypatch.setattr(drawer, "drawings", no_drawing)
     options = dict(options)
-    n = options.pop("n", 4)
+    limits = Limits(max_frames=options.pop("max_frames", Limits().max_frames))
     with pytest.raises(LsysError, match=message):
-        animate.animate(load("heighway-dragon"), n, Request(**options))
+        animate.animate(drawer.plan(load("heighway-dragon"), 4, limits=limits), Request(**options))
 
 
 def test_the_command_writes_the_file_and_prints_its_path(capsys, tmp_path):

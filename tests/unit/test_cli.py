@@ -529,12 +529,13 @@ def test_expand_streams_a_word_larger_than_what_it_holds():
 def test_a_depth_asked_for_is_refused_before_any_drawing_naming_the_deepest_that_fits(
     capsys, tmp_path, monkeypatch
 ):
-    from lsyspipe import compose
+    from lsyspipe import drawer
 
     def never(*_, **__):
         raise AssertionError("drew before refusing")
 
-    monkeypatch.setattr(compose, "drawings", never)
+    monkeypatch.setattr(drawer, "draw", never)
+    monkeypatch.setattr(drawer, "drawings", never)
     koch = str(SPECS / "koch-curve.yaml")
     for command, n in (("animate", 40), ("render", 100)):
         code, _, err = run(capsys, command, koch, "-n", str(n), "-o", str(tmp_path))

@@ -1,6 +1,6 @@
 import pytest
 
-from lsyspipe import compose, pipeline, turtle
+from lsyspipe import compose, drawer, pipeline
 from lsyspipe.spec import loads
 
 from ..conftest import SPECS
@@ -15,7 +15,7 @@ def test_composing_draws_what_interpreting_the_word_draws(path):
         return
     for n in range(min(spec.iterations, 5) + 1):
         word = pipeline.expand(spec, n)
-        same_drawing(compose.draw(spec, n), turtle.interpret(spec, word, n))
+        same_drawing(compose.draw(spec, n), drawer.interpret(spec, word, n))
 
 
 def test_the_bundled_plants_and_curves_are_composed():
@@ -46,7 +46,7 @@ def test_symbols_that_push_and_pop_on_their_own_are_composed():
     )
     assert compose.applies(spec)
     for n in range(7):
-        same_drawing(compose.draw(spec, n), turtle.interpret(spec, pipeline.expand(spec, n), n))
+        same_drawing(compose.draw(spec, n), drawer.interpret(spec, pipeline.expand(spec, n), n))
 
 
 def test_a_joined_drawing_stays_one_path():

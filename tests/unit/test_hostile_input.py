@@ -9,7 +9,7 @@ import stat
 import numpy as np
 import pytest
 
-from lsyspipe import cli
+from lsyspipe import cli, drawer
 from lsyspipe.errors import SpecError
 from lsyspipe.numbers import parse_expression
 from lsyspipe.spec import load_spec, loads
@@ -358,13 +358,13 @@ def test_context_matching_skips_many_finished_branches_at_once():
 def test_a_turn_of_many_full_turns_draws_as_its_remainder_composed_or_interpreted(angle):
     from fractions import Fraction
 
-    from lsyspipe import compose, pipeline, rewrite, turtle
+    from lsyspipe import compose, pipeline, rewrite
 
     spec = spec_of(f"name: x\naxiom: F+F+F\nrules: {{F: F-F}}\nangle: {angle}\n")
     rest = float(spec.angle.exact % 360) if spec.angle.exact else spec.angle.value % 360
     reduced = spec_of(f"name: x\naxiom: F+F+F\nrules: {{F: F-F}}\nangle: '{Fraction(rest)}'\n")
     composed = compose.draw(spec, 3)
-    interpreted = turtle.interpret(spec, rewrite.expand(spec, 3), 3)
+    interpreted = drawer.interpret(spec, rewrite.expand(spec, 3), 3)
     expected = pipeline.draw(reduced, 3)
     assert composed is not None
     for drawing in (composed, interpreted):

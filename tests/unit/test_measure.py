@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from lsyspipe import measure, pipeline, predict
+from lsyspipe.drawer import interpret
 from lsyspipe.geometry import Geometry
 from lsyspipe.spec import load_spec, loads
-from lsyspipe.turtle import interpret
 
 from ..conftest import SPECS
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from lsyspipe import pipeline, turtle
+from lsyspipe import drawer, pipeline
 from lsyspipe.errors import InterpretError, SpecError
 from lsyspipe.modules import ModuleWord
 from lsyspipe.render import png_drawing, svg_document
@@ -12,7 +12,7 @@ from lsyspipe.spec import loads
 
 def draw(text, word=None, n=0):
     spec = loads(text)
-    return turtle.interpret(spec, pipeline.expand(spec, n) if word is None else word, n)
+    return drawer.interpret(spec, pipeline.expand(spec, n) if word is None else word, n)
 
 
 def test_parametric_steps_and_turns_take_their_arguments():
@@ -94,7 +94,7 @@ def test_the_svg_has_a_stroke_per_width_and_colour_and_fills_polygons():
         "render: {palette: ['#112233', '#445566', '#778899']}\n"
     )
     spec = loads(text)
-    geometry = turtle.interpret(spec, pipeline.expand(spec, 0), 0)
+    geometry = drawer.interpret(spec, pipeline.expand(spec, 0), 0)
     svg = svg_document(geometry, spec.style)
     assert svg.count('fill="none"') == 3
     assert 'stroke="#112233" stroke-width="10"' in svg

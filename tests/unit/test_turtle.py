@@ -1,10 +1,11 @@
 import numpy as np
 import pytest
 
+from lsyspipe.drawer import interpret
 from lsyspipe.errors import InterpretError
 from lsyspipe.rewrite import expand
 from lsyspipe.spec import loads
-from lsyspipe.turtle import _stretch_sums, interpret, program_for, run
+from lsyspipe.turtle import _stretch_sums, program_for, run
 
 from ..reference import turtle_naive
 

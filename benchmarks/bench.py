@@ -456,7 +456,7 @@ def run_case(
     # Drawing by composition (what render, measure and the gallery use where it applies),
     # against the same turtle loop: the geometry of iteration n, from the spec.
     if compose.applies(spec):
-        drawing, composed, _ = ours("drawing", lambda: compose.draw(spec, n), turtle_baseline)
+        drawing, composed, _ = ours("drawing", lambda: compose.compose(spec, n), turtle_baseline)
         drawing.note = "composed from the drawings of n - 1, without the word"
         if segments is not None:
             agreement(drawing, segments, composed)

@@ -164,7 +164,7 @@ def animate(planned: drawer.Plan, request: Request = Request()) -> Animation:
     if request.mode == "iterations":
         drawings = [g for _, g in drawer.drawings(planned)]
         return _growth(spec, drawings, style, chosen)
-    return _drawn(drawer.draw(planned)[1], style, chosen)
+    return _drawn(drawer.drawing(planned)[1], style, chosen)
 
 
 def growth_gif(spec: Spec, drawings: Sequence[Geometry], size: int) -> bytes:

@@ -12,7 +12,7 @@ its brackets.
 
 Headings are counted in whole units of the program's angle (see :mod:`lsyspipe.turtle`), so
 they are exact and a part is turned by a complex unit from a table; positions are complex
-numbers. :func:`draw` returns None where this does not apply (stochastic, context or
+numbers. :func:`compose` returns None where this does not apply (stochastic, context or
 parametric rules, drawing state that the pen keeps, angles without a unit, unbalanced
 successors); the word is then drawn (:mod:`lsyspipe.drawer` chooses).
 """
@@ -31,7 +31,7 @@ from .model import Spec
 
 __all__ = [
     "applies",
-    "draw",
+    "compose",
 ]
 
 
@@ -49,11 +49,11 @@ class _Part:
 
 
 def applies(spec: Spec) -> bool:
-    """Whether :func:`draw` can draw ``spec``."""
+    """Whether :func:`compose` can draw ``spec``."""
     return _composition(spec) is not None
 
 
-def draw(spec: Spec, n: int) -> Geometry | None:
+def compose(spec: Spec, n: int) -> Geometry | None:
     """The geometry of iteration ``n`` of ``spec``, the same as interpreting its word, or
     None where composition does not apply."""
     composition = _composition(spec)

@@ -18,7 +18,7 @@ only (:func:`lsyspipe.measure.follow`)  (deterministic words of plain operations
 :func:`choose` decides, and nothing else does. :func:`plan` is a drawing's plan: the depth
 resolved (the one asked for, or the spec's ``iterations``), checked against the limits once
 (:mod:`lsyspipe.budget`: the word's length, the memory, the step's range), refused with the
-deepest depth that fits, and the drawer chosen; :func:`draw` and :func:`drawings` trust it.
+deepest depth that fits, and the drawer chosen; :func:`drawing` and :func:`drawings` trust it.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ __all__ = [
     "DRAWERS",
     "Plan",
     "choose",
-    "draw",
+    "drawing",
     "drawings",
     "in_range",
     "interpret",
@@ -100,13 +100,13 @@ def plan(spec: Spec, n: int | None = None, *, limits: Limits = DEFAULT, ahead: i
     return Plan(spec, depth, symbols, choose(spec), limits, ahead)
 
 
-def draw(chosen: Plan, n: int | None = None) -> tuple[int, Geometry]:
+def drawing(chosen: Plan, n: int | None = None) -> tuple[int, Geometry]:
     """The length of the word of iteration ``n`` (default the plan's depth, or one below
     it) and its geometry, by the plan's drawer: composed where that applies (the word is
     never made), else the word expanded and followed."""
     spec, depth = chosen.spec, chosen.depth if n is None else n
     if chosen.drawer == "compose":
-        composed = compose.draw(spec, depth)
+        composed = compose.compose(spec, depth)
         assert composed is not None  # choose said it applies
         length = growth.word_length(spec, budget.effective_depth(spec, depth))  # the same word
         return length, in_range(spec, depth, composed)
@@ -115,13 +115,13 @@ def draw(chosen: Plan, n: int | None = None) -> tuple[int, Geometry]:
 
 
 def drawings(chosen: Plan) -> Iterator[tuple[int, Geometry]]:
-    """:func:`draw` of iterations 0 to the plan's depth and those ahead, one at a time;
+    """:func:`drawing` of iterations 0 to the plan's depth and those ahead, one at a time;
     with context or parameters each word is rewritten from the one before rather than from
     the axiom."""
     spec, last = chosen.spec, chosen.depth + chosen.ahead
     if not spec.general:
         for n in range(last + 1):
-            yield draw(chosen, n)
+            yield drawing(chosen, n)
         return
     for n, word in enumerate(rewrite.iterate(spec, last, limits=chosen.limits)):
         budget.check_step(spec, n)  # a module's argument may grow the step as it is made
@@ -143,7 +143,7 @@ def interpret(
     """
     start_heading = spec.heading.value if heading is None else heading
     if isinstance(word, ModuleWord) or not vectorised(spec):
-        return pen.draw(spec, actions_for(spec), word, spec.step_at(n), start_heading, origin)
+        return pen.run(spec, actions_for(spec), word, spec.step_at(n), start_heading, origin)
     return turtle.run(turtle.program_for(spec), word, spec.step_at(n), start_heading, origin)
 
 

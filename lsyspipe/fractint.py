@@ -42,7 +42,7 @@ from .files import excerpt, read_input, write_atomic
 from .model import Spec
 from .spec import loads
 
-__all__ = ["Entry", "Imported", "import_file", "parse", "spec_name", "translate"]
+__all__ = ["Imported", "System", "import_file", "parse", "spec_name", "translate"]
 
 #: Symbols Fractint refuses a rule for.
 RESERVED = "+-/\\@|!c<>]["
@@ -63,7 +63,7 @@ _FRESH = "abcdefghijklmnopqrstuvwxyz"
 
 
 @dataclass
-class Entry:
+class System:
     """One entry of a ``.l`` file as Fractint reads it (lower-cased), with what was wrong."""
 
     name: str
@@ -86,10 +86,10 @@ class Imported:
     error: str = ""
 
 
-def parse(text: str) -> list[Entry]:
+def parse(text: str) -> list[System]:
     """The entries of a ``.l`` file, in order."""
-    entries: list[Entry] = []
-    current: Entry | None = None
+    entries: list[System] = []
+    current: System | None = None
     # Lines end at "\n" only: splitlines() would also end one at a form feed or U+0085.
     for number, raw in enumerate(text.replace("\r\n", "\n").split("\n"), start=1):
         if current is None:
@@ -97,7 +97,7 @@ def parse(text: str) -> list[Entry]:
             if "{" not in code:
                 continue
             head, rest = code.split("{", 1)
-            current = Entry(head.strip(), number)
+            current = System(head.strip(), number)
             raw = rest + raw[len(code) :]  # what follows the {, comment included
             entries.append(current)
         code, _, comment = raw.partition(";")
@@ -112,7 +112,7 @@ def parse(text: str) -> list[Entry]:
     return entries
 
 
-def _read_line(entry: Entry, code: str, number: int) -> bool:
+def _read_line(entry: System, code: str, number: int) -> bool:
     """Read one line of an entry as Fractint does; True at its closing ``}``."""
     first, rest = _token(code, " =\t")
     if first == "}":
@@ -189,7 +189,9 @@ def spec_name(name: str) -> str:
     return kebab[:63].rstrip("-") or "entry"
 
 
-def translate(entry: Entry, source: str, name: str | None = None, schema: str | None = None) -> str:
+def translate(
+    entry: System, source: str, name: str | None = None, schema: str | None = None
+) -> str:
     """The YAML text of the spec for ``entry``; raise :class:`LsysError` saying why there is
     none. ``schema``: the path of the schema from where the spec is written, for editors
     (the first line of the file names it)."""
@@ -407,7 +409,7 @@ def _hex(r: int, g: int, b: int) -> str:
 
 
 def _yaml(
-    entry: Entry,
+    entry: System,
     source: str,
     name: str,
     axiom: str,

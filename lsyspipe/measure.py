@@ -28,7 +28,7 @@ __all__ = [
     "MIN_DIVIDER_R_SQUARED",
     "STREAM_ABOVE",
     "DimensionFit",
-    "Drawing",
+    "Measured",
     "Row",
     "area",
     "box_dimension",
@@ -165,7 +165,7 @@ class Row:
 
 
 @dataclass(frozen=True)
-class Drawing:
+class Measured:
     """What is measured of one iteration's drawing. ``geometry`` is kept when dimensions are
     to be fitted from it; a ``streamed`` word was never drawn whole (it has an area when it
     is one closed path, and no dimension)."""
@@ -180,7 +180,7 @@ class Drawing:
     streamed: bool = False
 
     @classmethod
-    def of(cls, symbols: int, geometry: Geometry) -> Drawing:
+    def of(cls, symbols: int, geometry: Geometry) -> Measured:
         """The measures of one iteration's drawing, of a word of ``symbols`` symbols."""
         closed = is_closed(geometry)
         return cls(
@@ -232,8 +232,8 @@ def measure(
         if rewritten is not None:
             symbols, geometry = next(rewritten)
         else:
-            symbols, geometry = drawer.draw(chosen, n)
-        drawing = Drawing.of(symbols, geometry)
+            symbols, geometry = drawer.drawing(chosen, n)
+        drawing = Measured.of(symbols, geometry)
         # Keep the geometry only to fit dimensions: the rest is measured already.
         drawings.append(drawing if dimension else dataclasses.replace(drawing, geometry=None))
     return _rows(spec, drawings, dimension, last)
@@ -254,11 +254,11 @@ def measure_drawings(
 ) -> list[Row]:
     """The rows of iterations 0..len(symbols) - 2 from their word lengths and drawings (the
     last one only serves the length ratio of the one before)."""
-    drawings = [Drawing.of(k, g) for k, g in zip(symbols, geometries, strict=True)]
+    drawings = [Measured.of(k, g) for k, g in zip(symbols, geometries, strict=True)]
     return _rows(spec, drawings, dimension, len(symbols) - 2)
 
 
-def _rows(spec: Spec, drawings: Sequence[Drawing], dimension: bool, last: int) -> list[Row]:
+def _rows(spec: Spec, drawings: Sequence[Measured], dimension: bool, last: int) -> list[Row]:
     rows: list[Row] = []
     predicted_figures = predict.predictions(spec)
     counts, lengths = predicted_figures.counts, predicted_figures.lengths
@@ -302,7 +302,7 @@ def follow(
     limits: Limits = DEFAULT,
     progress: Progress | None = None,
     chunk: int = rewrite.DEFAULT_CHUNK,
-) -> Drawing:
+) -> Measured:
     """Measure iteration ``n`` of a deterministic spec without holding its word or drawing:
     the word is expanded in pieces and the turtle follows them one after another, carrying
     its state and stack across, while the totals are added up."""
@@ -364,15 +364,17 @@ class _Totals:
             self.first = geometry.first_point().copy()
         self.last = geometry.last_point().copy()
 
-    def drawing(self, symbols: int) -> Drawing:
+    def drawing(self, symbols: int) -> Measured:
         if not np.isfinite(self.low).all():
-            return Drawing(symbols, 0, 0.0, None, False, None, streamed=True)
+            return Measured(symbols, 0, 0.0, None, False, None, streamed=True)
         bounds = Bounds(*self.low.tolist(), *self.high.tolist())
         closed = False
         if self.first is not None and self.last is not None:
             closed = _returns(self.first, self.last, bounds)
         enclosed = abs(self.shoelace) / 2 if closed and self.one_path else None
-        return Drawing(symbols, self.segments, self.length, bounds, closed, enclosed, streamed=True)
+        return Measured(
+            symbols, self.segments, self.length, bounds, closed, enclosed, streamed=True
+        )
 
 
 def fixed_point_note(spec: Spec, max_n: int | None = None) -> str:

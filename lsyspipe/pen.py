@@ -28,7 +28,7 @@ from .geometry import Geometry, Polygon
 from .model import Spec
 from .modules import ModuleWord
 
-__all__ = ["draw"]
+__all__ = ["run"]
 
 #: The largest colour index (an index into the palette, counted round it).
 MAX_COLOR = 2**31 - 1
@@ -45,7 +45,7 @@ class _State:
     swapped: bool = False  # Fractint's !: left and right (and the signs of turns) swapped
 
 
-def draw(
+def run(
     spec: Spec,
     actions: Mapping[str, tuple[Action, ...]],
     word: bytes | ModuleWord,

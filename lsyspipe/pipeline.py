@@ -285,7 +285,7 @@ def draw(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> Geometry:
     says it would take more than the limits allow."""
     from . import drawer
 
-    return drawer.draw(drawer.plan(as_spec(spec), n, limits=limits))[1]
+    return drawer.drawing(drawer.plan(as_spec(spec), n, limits=limits))[1]
 
 
 #: Past this many segments a notebook is shown a PNG, not an SVG (which grows heavy).
@@ -325,7 +325,7 @@ def show(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) -> D
     from . import drawer
 
     planned = drawer.plan(as_spec(spec), n, limits=limits)
-    return Drawing(planned.spec, planned.depth, drawer.draw(planned)[1])
+    return Drawing(planned.spec, planned.depth, drawer.drawing(planned)[1])
 
 
 @dataclass(frozen=True)
@@ -422,7 +422,7 @@ def render(
     if size is not None:
         spec = replace(spec, style=replace(spec.style, size=_checked_size(size)))
     planned = drawer.plan(spec, n, limits=limits)
-    depth, geometry = planned.depth, drawer.draw(planned)[1]
+    depth, geometry = planned.depth, drawer.drawing(planned)[1]
     note = spec.empty_note
     stem = Path(out_dir) / spec.name / f"{spec.name}-n{depth}"
     paths = []

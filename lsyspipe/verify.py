@@ -103,7 +103,7 @@ def _similarity(spec: Spec, stated: Number) -> tuple[str, str, bool]:
 def _box(spec: Spec, box: BoxDimension, limits: Limits) -> tuple[str, str, bool]:
     """The stated box-counting dimension against the fit, within the stated tolerance."""
     depth = spec.iterations if box.iterations is None else box.iterations
-    geometry = drawer.draw(drawer.plan(spec, depth, limits=limits))[1]
+    geometry = drawer.drawing(drawer.plan(spec, depth, limits=limits))[1]
     fit = measure.box_dimension(geometry, largest=box.largest_box)
     expected = f"{_number(box.value)} ± {box.tolerance:g}"
     if fit is None:
@@ -117,7 +117,7 @@ def _box(spec: Spec, box: BoxDimension, limits: Limits) -> tuple[str, str, bool]
 
 def _closed(spec: Spec, stated: bool, limits: Limits) -> tuple[str, str, bool]:
     """Whether the drawing at the spec's iterations ends where it began, as stated."""
-    geometry = drawer.draw(drawer.plan(spec, limits=limits))[1]
+    geometry = drawer.drawing(drawer.plan(spec, limits=limits))[1]
     closed = measure.is_closed(geometry)
     return str(stated).lower(), f"{str(closed).lower()} at n={spec.iterations}", closed == stated
 
@@ -143,7 +143,7 @@ def _area_ratio(spec: Spec, stated: Number, limits: Limits) -> tuple[str, str, b
     last = max(spec.iterations, 2)
     areas = []
     for n in (0, last - 2, last - 1, last):
-        geometry = drawer.draw(drawer.plan(spec, n, limits=limits))[1]
+        geometry = drawer.drawing(drawer.plan(spec, n, limits=limits))[1]
         areas.append(measure.area(geometry))
     if any(a is None or a == 0 for a in areas):
         return _number(stated), "the drawing is not one closed path at every depth", False

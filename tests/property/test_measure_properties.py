@@ -78,7 +78,7 @@ def test_snowflake_area_ratio_tends_to_eight_fifths():
 @given(specs(), st.integers(0, 4), st.integers(1, 64))
 def test_measuring_a_word_in_pieces_equals_measuring_it_whole(spec, n, chunk):
     word = expand(spec, n)
-    whole = measure.Drawing.of(len(word), interpret(spec, word, n))
+    whole = measure.Measured.of(len(word), interpret(spec, word, n))
     pieces = measure.follow(spec, n, chunk=chunk)
     assert pieces.streamed and (pieces.symbols, pieces.segments) == (len(word), whole.segments)
     assert math.isclose(pieces.length, whole.length, rel_tol=1e-9, abs_tol=1e-12)

@@ -95,7 +95,7 @@ def test_following_a_word_in_pieces_draws_what_the_whole_word_draws(spec, n, cut
 def test_composing_equals_interpreting_the_word(spec, n):
     from lsyspipe import compose
 
-    composed = compose.draw(spec, n)
+    composed = compose.compose(spec, n)
     if composed is None:
         return
     drawn = interpret(spec, expand(spec, n), n)

@@ -47,8 +47,8 @@ def _drawn_by_all_three(name):
     word = rewrite.expand(spec, 2)
     return (
         drawer.interpret(spec, word, 2),
-        pen.draw(spec, actions.actions_for(spec), word, spec.step_at(2), spec.heading.value),
-        compose.draw(spec, 2),
+        pen.run(spec, actions.actions_for(spec), word, spec.step_at(2), spec.heading.value),
+        compose.compose(spec, 2),
     )
 
 

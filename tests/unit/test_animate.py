@@ -175,7 +175,7 @@ def test_limits_are_refused_before_any_drawing(monkeypatch, options, message):
     def no_drawing(*args, **kwargs):
         raise AssertionError("drew before refusing")
 
-    monkeypatch.setattr(drawer, "draw", no_drawing)
+    monkeypatch.setattr(drawer, "drawing", no_drawing)
     monkeypatch.setattr(drawer, "drawings", no_drawing)
     options = dict(options)
     limits = Limits(max_frames=options.pop("max_frames", Limits().max_frames))

@@ -534,7 +534,7 @@ def test_a_depth_asked_for_is_refused_before_any_drawing_naming_the_deepest_that
     def never(*_, **__):
         raise AssertionError("drew before refusing")
 
-    monkeypatch.setattr(drawer, "draw", never)
+    monkeypatch.setattr(drawer, "drawing", never)
     monkeypatch.setattr(drawer, "drawings", never)
     koch = str(SPECS / "koch-curve.yaml")
     for command, n in (("animate", 40), ("render", 100)):

@@ -11,11 +11,11 @@ from ..conftest import assert_same_drawing as same_drawing
 def test_composing_draws_what_interpreting_the_word_draws(path):
     spec = pipeline.load(path)
     if not compose.applies(spec):
-        assert compose.draw(spec, 1) is None
+        assert compose.compose(spec, 1) is None
         return
     for n in range(min(spec.iterations, 5) + 1):
         word = pipeline.expand(spec, n)
-        same_drawing(compose.draw(spec, n), drawer.interpret(spec, word, n))
+        same_drawing(compose.compose(spec, n), drawer.interpret(spec, word, n))
 
 
 def test_the_bundled_plants_and_curves_are_composed():
@@ -46,11 +46,11 @@ def test_symbols_that_push_and_pop_on_their_own_are_composed():
     )
     assert compose.applies(spec)
     for n in range(7):
-        same_drawing(compose.draw(spec, n), drawer.interpret(spec, pipeline.expand(spec, n), n))
+        same_drawing(compose.compose(spec, n), drawer.interpret(spec, pipeline.expand(spec, n), n))
 
 
 def test_a_joined_drawing_stays_one_path():
     spec = pipeline.load(SPECS / "koch-snowflake.yaml")
-    geometry = compose.draw(spec, 6)
+    geometry = compose.compose(spec, 6)
     assert geometry.path() is not None
     assert geometry.vertices.shape[0] == geometry.segment_count + 1  # every vertex shared

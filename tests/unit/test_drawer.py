@@ -42,7 +42,7 @@ def test_a_plan_is_checked_once_and_the_drawing_trusts_it(monkeypatch):
 
     for name in ("check_budget", "check_depth", "check_memory", "check_requested"):
         monkeypatch.setattr(budget, name, checked)
-    assert drawer.draw(planned)[1].segment_count == 4**6
+    assert drawer.drawing(planned)[1].segment_count == 4**6
     plant = load_spec(SPECS / "fractal-plant.yaml")
     monkeypatch.undo()
     planned = drawer.plan(plant, 4)

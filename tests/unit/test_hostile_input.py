@@ -220,7 +220,7 @@ def test_a_drawing_over_the_memory_budget_is_refused_before_it_is_drawn(monkeypa
     def never(*_):
         raise AssertionError("drawn despite the budget")
 
-    for module, name in ((compose, "draw"), (rewrite, "expand")):
+    for module, name in ((compose, "compose"), (rewrite, "expand"), (rewrite, "expand_checked")):
         monkeypatch.setattr(module, name, never)
     koch = load_spec("specs/koch-curve.yaml")
     with pytest.raises(ExpansionLimitError, match=r"over the memory budget of 2\.0 GiB"):
@@ -363,7 +363,7 @@ def test_a_turn_of_many_full_turns_draws_as_its_remainder_composed_or_interprete
     spec = spec_of(f"name: x\naxiom: F+F+F\nrules: {{F: F-F}}\nangle: {angle}\n")
     rest = float(spec.angle.exact % 360) if spec.angle.exact else spec.angle.value % 360
     reduced = spec_of(f"name: x\naxiom: F+F+F\nrules: {{F: F-F}}\nangle: '{Fraction(rest)}'\n")
-    composed = compose.draw(spec, 3)
+    composed = compose.compose(spec, 3)
     interpreted = drawer.interpret(spec, rewrite.expand(spec, 3), 3)
     expected = pipeline.draw(reduced, 3)
     assert composed is not None

@@ -102,7 +102,7 @@ def test_measuring_an_empty_drawing_says_so_with_nothing_invented():
 def test_a_streamed_drawing_that_jumps_is_closed_but_encloses_no_area():
     # Out along two steps, then back by a move and a step: it ends where it began.
     spec = loads("name: j\naxiom: FF|fF\nrules: {}")
-    whole = measure.Drawing.of(5, interpret(spec, b"FF|fF", 0))
+    whole = measure.Measured.of(5, interpret(spec, b"FF|fF", 0))
     streamed = measure.follow(spec, 0, chunk=1)
     assert whole.closed and streamed.closed
     assert whole.area is None and streamed.area is None

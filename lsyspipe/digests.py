@@ -40,8 +40,14 @@ def code_digest() -> str:
     """A digest of lsyspipe's own files: its modules, the page's template and the schema."""
     digest = hashlib.sha256()
     package = resources.files("lsyspipe")
+    modules = [p.name for p in package.iterdir() if p.name.endswith(".py")]
+    for folder in package.iterdir():  # the subpackages' modules (gallery/...)
+        if folder.is_dir() and folder.joinpath("__init__.py").is_file():
+            modules += [
+                f"{folder.name}/{p.name}" for p in folder.iterdir() if p.name.endswith(".py")
+            ]
     names = sorted(
-        [p.name for p in package.iterdir() if p.name.endswith(".py")]
+        modules
         + ["lsystem.schema.json"]
         + [f"templates/{p.name}" for p in package.joinpath("templates").iterdir()]
     )

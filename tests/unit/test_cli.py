@@ -203,6 +203,7 @@ def test_gallery_check_and_update_through_the_cli(capsys, tmp_path):
     assert run(capsys, "gallery", str(specs), "-o", out, "--check")[0] == 0
 
 
+@pytest.mark.slow
 def test_a_spec_failing_its_checks_fails_every_gallery_command_until_restored(capsys, tmp_path):
     specs = tmp_path / "specs"
     specs.mkdir()

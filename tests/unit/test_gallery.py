@@ -93,7 +93,7 @@ def test_an_interrupted_gallery_leaves_the_previous_one_intact(
     def interrupted(*_, **__):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(gallery, "_write_index", interrupted)
+    monkeypatch.setattr(gallery.make, "_write_index", interrupted)
     (few_specs / "algae.yaml").unlink()
     with pytest.raises(KeyboardInterrupt):
         gallery.build([few_specs], out, jobs=1)
@@ -209,7 +209,7 @@ def test_scratch_folders_of_a_killed_build_are_removed_by_the_next(few_specs, tm
 
 def test_a_second_build_into_the_same_folder_is_refused_while_one_runs(few_specs, tmp_path):
     out = tmp_path / "out"
-    with gallery._locked(out), pytest.raises(LsysError, match="another build is writing"):
+    with gallery.folder.locked(out), pytest.raises(LsysError, match="another build is writing"):
         gallery.build([few_specs], out, jobs=1)
 
 
@@ -331,7 +331,7 @@ def test_a_gallery_worker_draws_from_the_text_its_caller_loaded_without_jsonsche
         "from lsyspipe import gallery\n"
         "from lsyspipe.limits import DEFAULT\n"
         f"path = {str(SPECS / 'koch-curve.yaml')!r}\n"
-        f"entry = gallery._render_one(path, open(path).read(), {str(tmp_path)!r}, DEFAULT)\n"
+        f"entry = gallery.entry.render_one(path, open(path).read(), {str(tmp_path)!r}, DEFAULT)\n"
         "assert entry.ok, entry.error\n"
         "assert 'jsonschema' not in sys.modules\n"
     )
@@ -386,7 +386,7 @@ def test_the_plots_are_readable_and_draw_no_fit_where_a_measure_does_not_apply(
         metrics = json.loads((tmp_path / "out" / name / "metrics.json").read_text())
         rows = [SimpleNamespace(**row) for row in metrics["rows"]]
         drawn.clear()
-        gallery._plot(load_spec(few_specs / f"{name}.yaml"), rows, metrics)
+        gallery.entry.plot(load_spec(few_specs / f"{name}.yaml"), rows, metrics)
         if name == "binary-tree":  # no connected path: no divider panel at all
             assert [p.title for p in drawn["panels"]] == ["length over the iterations"]
             continue

@@ -13,25 +13,37 @@ def _table_order():
     text = (ROOT / "docs" / "code.md").read_text()
     table = text[text.index("| module | what it does |") :].split("\n\n", 1)[0]
     return [
-        m for row in table.splitlines()[2:] for m in re.findall(r"`(\w+)\.py`", row.split("|")[1])
+        m
+        for row in table.splitlines()[2:]
+        for m in re.findall(r"`([\w/]+)\.py`", row.split("|")[1])
     ]
 
 
 def _imports(module):
-    """The package's modules that ``module`` imports (at run time, not for types alone)."""
+    """The package's modules that ``module`` (``gallery/entry`` for a subpackage's) imports
+    at run time, not for types alone, named as the table names them."""
     tree = ast.parse((PACKAGE / f"{module}.py").read_text())
     found = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.If) and "TYPE_CHECKING" in ast.unparse(node.test):
             node.body = []  # imports for annotations only: never run
+    package = module.split("/")[:-1]
     for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom) and node.level == 1:
-            found |= {node.module} if node.module else {a.name for a in node.names}
-    return found - {None}
+        if isinstance(node, ast.ImportFrom) and node.level >= 1:
+            base = package[: len(package) - (node.level - 1)]
+            if node.module:
+                found.add("/".join([*base, *node.module.split(".")]))
+            else:
+                found |= {"/".join([*base, alias.name]) for alias in node.names}
+    return found
 
 
 def test_every_module_of_the_package_is_in_the_readme_table():
-    modules = {p.stem for p in PACKAGE.glob("*.py")} - {"__init__", "__main__", "cli"}
+    modules = {
+        str(p.relative_to(PACKAGE).with_suffix(""))
+        for p in PACKAGE.rglob("*.py")
+        if p.name != "__init__.py"
+    } - {"__main__", "cli"}
     assert set(_table_order()) == modules
 
 

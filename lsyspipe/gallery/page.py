@@ -1,0 +1,79 @@
+"""The gallery's page, from its Jinja2 templates: the whole page, and what it shows of one
+spec (its row and its card), which ``gallery --check`` compares."""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+from .. import __version__
+from .entry import Entry
+
+if TYPE_CHECKING:
+    import jinja2
+
+__all__ = ["index_html", "page_differences", "spec_html"]
+
+
+def index_html(entries: Sequence[Entry]) -> str:
+    """The gallery page, from ``templates/index.html``: a summary table, then one card per
+    spec that rendered (those failing a check marked so), then the specs that did not."""
+    return _page_template().render(
+        specs=[e.metrics for e in entries if e.metrics],
+        failed=[e for e in entries if not e.rendered],
+        version=__version__,
+    )
+
+
+def spec_html(metrics: dict[str, Any]) -> str:
+    """What the page shows of one spec (its row of the table and its card), from its
+    metrics: what ``gallery --check`` compares besides the pictures."""
+    macros = _page_template().environment.get_template("spec.html").module
+    return str(macros.row(metrics)) + str(macros.card(metrics))  # type: ignore[attr-defined]
+
+
+def page_differences(before: dict[str, Any], after: dict[str, Any]) -> list[str]:
+    """The fields of a spec's metrics whose change alters what the page shows of it (a
+    field of ``summary`` by its own name): empty where the page shows the same."""
+    shown = spec_html(before)
+    if spec_html(after) == shown:
+        return []
+    fields = []
+    for key in sorted(set(before) | set(after)):
+        if key == "summary" and isinstance(before.get(key), dict):
+            parts = set(before[key]) | set(after.get(key) or {})
+            for part in sorted(parts):
+                summary = {**before[key], part: (after.get(key) or {}).get(part)}
+                if spec_html({**before, key: summary}) != shown:
+                    fields.append(part)
+        elif spec_html({**before, key: after.get(key)}) != shown:
+            fields.append(key)
+    return fields or ["the page"]
+
+
+@functools.cache
+def _page_template() -> jinja2.Template:
+    """The page's template, escaping every value it is given (jinja2's autoescape)."""
+    import jinja2
+
+    environment = jinja2.Environment(
+        loader=jinja2.PackageLoader("lsyspipe", "templates"),
+        autoescape=True,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+        undefined=jinja2.StrictUndefined,
+    )
+    environment.filters.update(num=_num, stated=_stated_text, thousands="{:,}".format)
+    return environment.get_template("index.html")
+
+
+def _num(value: float | None, digits: int = 4) -> str:
+    """A measured number to ``digits`` significant digits, or ``-``."""
+    return "-" if value is None else f"{value:.{digits}g}"
+
+
+def _stated_text(stated: dict[str, Any] | None) -> str:
+    """A stated number as the spec wrote it, or ``-``."""
+    return "-" if stated is None else str(stated["text"])

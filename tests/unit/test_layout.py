@@ -35,15 +35,13 @@ def _imports(module):
                 found.add("/".join([*base, *node.module.split(".")]))
             else:
                 found |= {"/".join([*base, alias.name]) for alias in node.names}
-    return found
+    # A subpackage is its __init__ as the table names it.
+    return {f"{name}/__init__" if (PACKAGE / name).is_dir() else name for name in found}
 
 
 def test_every_module_of_the_package_is_in_the_readme_table():
-    modules = {
-        str(p.relative_to(PACKAGE).with_suffix(""))
-        for p in PACKAGE.rglob("*.py")
-        if p.name != "__init__.py"
-    } - {"__main__", "cli"}
+    modules = {str(p.relative_to(PACKAGE).with_suffix("")) for p in PACKAGE.rglob("*.py")}
+    modules -= {"__init__", "__main__", "cli", "gallery/__init__"}  # gallery's only re-exports
     assert set(_table_order()) == modules
 
 

@@ -1,38 +1,21 @@
-"""Load a spec: YAML text -> checked data -> :class:`~lsyspipe.model.Spec`.
-
-Three passes, each reporting *every* mistake it finds, located at a line and column:
-
-1. YAML, read by a composer that refuses aliases and anchors (a 562-byte alias bomb expands to
-   9^9 strings when walked), tags other than the plain YAML types, duplicate keys and keys that
-   are not strings, and files over :data:`MAX_FILE_BYTES`;
-2. the JSON Schema in ``schemas/lsystem.schema.json`` (the one source of truth of the format);
-3. what a schema cannot say: one-character ASCII symbols, numeric expressions, rule keys
-   with contexts and parameters (:mod:`lsyspipe.modules`), the file stem equal to ``name``.
-
-Typed objects are built only once all three passes found nothing.
-"""
+"""Pass 3 of loading a spec: what a schema cannot say (one-character ASCII symbols, numeric
+expressions, rule keys with contexts and parameters, branches that close, the file stem
+equal to ``name``), and the typed objects, built only once nothing was found."""
 
 from __future__ import annotations
 
-import difflib
-import json
 import math
 import types
 import unicodedata
-from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field, replace
-from functools import cache
-from importlib import resources
-from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping
+from dataclasses import replace
+from typing import Any
 
-import yaml
-
-from .actions import DEFAULT_ACTIONS, Action
-from .errors import ExpressionError, InputError, Problem, SpecSyntaxError, SpecValidationError
-from .files import EXCERPT, excerpt, not_found, read_input
-from .model import BoxDimension, Expectations, Rule, Spec, Style, frozen_map
-from .modules import (
+from ..actions import DEFAULT_ACTIONS, Action
+from ..errors import ExpressionError, Problem
+from ..files import excerpt
+from ..model import BoxDimension, Expectations, Rule, Spec, Style, frozen_map
+from ..modules import (
     ModuleWord,
     Pattern,
     Production,
@@ -42,408 +25,10 @@ from .modules import (
     parse_predecessor,
     parse_successor,
 )
-from .numbers import Number, parse_expression, parse_number
+from ..numbers import Number, parse_expression, parse_number
+from .document import Document, Key
 
-if TYPE_CHECKING:
-    import jsonschema
-
-__all__ = [
-    "MAX_FILE_BYTES",
-    "MAX_NESTING",
-    "find_spec_files",
-    "load_spec",
-    "loads",
-    "schema",
-]
-
-MAX_FILE_BYTES = 1 << 20
-#: How deep YAML collections may nest (a spec needs four or five levels).
-MAX_NESTING = 32
-
-# Tags a plain YAML document resolves to; anything else (``!!python/object``, ``!custom``,
-# ``!!binary``) is refused rather than constructed.
-_TIMESTAMP = "tag:yaml.org,2002:timestamp"
-_PLAIN_TAGS = {
-    f"tag:yaml.org,2002:{t}" for t in ("str", "int", "float", "bool", "null", "map", "seq")
-} | {_TIMESTAMP}
-
-Path_ = tuple[str | int, ...]
-
-
-@cache
-def schema() -> dict[str, Any]:
-    """The JSON Schema of a spec, as shipped inside the package."""
-    text = resources.files("lsyspipe").joinpath("lsystem.schema.json").read_text("utf-8")
-    data: dict[str, Any] = json.loads(text)
-    return data
-
-
-@cache
-def _validator() -> jsonschema.Draft202012Validator:
-    """The schema's validator, made when a spec is first checked: a command that loads no
-    spec (``gallery --check`` deciding what changed) never imports jsonschema."""
-    import jsonschema
-
-    return jsonschema.Draft202012Validator(schema())
-
-
-def load_spec(path: str | Path) -> Spec:
-    """Read, check and build the spec in ``path``; its stem must equal its ``name``."""
-    return load_spec_text(path)[0]
-
-
-def load_spec_text(path: str | Path) -> tuple[Spec, str]:
-    """:func:`load_spec`, and the text the spec was built from."""
-    path = Path(path)
-    shown = str(path)
-    try:
-        raw = read_input(path, MAX_FILE_BYTES, "spec file")
-    except InputError as error:
-        raise SpecSyntaxError([Problem(shown, 0, 0, (), f"cannot read: {error.reason}")]) from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise SpecSyntaxError(
-            [Problem(shown, 1, 1, (), f"not UTF-8 text (byte {error.start})")]
-        ) from None
-    return loads(text, file=shown, stem=path.stem), text
-
-
-def loads(
-    text: str, file: str = "<string>", stem: str | None = None, schema_checked: bool = False
-) -> Spec:
-    """Check and build a spec from YAML ``text``; ``stem``, if given, must equal ``name``.
-    ``schema_checked`` says that this very text was loaded before, so that the schema need
-    not be asked again (a gallery's worker, whose caller loaded the spec, never imports
-    jsonschema)."""
-    size = len(text.encode("utf-8", "surrogatepass"))
-    if size > MAX_FILE_BYTES:
-        raise SpecSyntaxError([Problem(file, 1, 1, (), _too_large(size))])
-    document = _Document.parse(text, file)
-    problems = list(document.problems)
-    data = document.data
-    # A value already refused by the YAML pass (a tag) is not reported again by the schema.
-    schema_problems = (
-        [p for p in _schema_problems(document) if p.field not in document.refused]
-        if (data is not None or not document.problems) and not schema_checked
-        else []
-    )
-    problems += schema_problems
-    if isinstance(data, dict):
-        builder = _Builder(document, stem, typed=not schema_problems and not document.refused)
-        spec = builder.build()
-        problems += builder.problems
-    else:
-        spec = None
-    if problems or spec is None:
-        problems.sort(key=lambda p: (p.line, p.column))
-        raise SpecValidationError(_unique(problems))
-    return spec
-
-
-def find_spec_files(paths: Iterable[str | Path]) -> list[Path]:
-    """The ``*.yaml``/``*.yml`` files named or found (not recursively) in the folders named."""
-    found: list[Path] = []
-    for entry in map(Path, paths):
-        if not entry.exists() and not entry.is_symlink():
-            raise InputError(entry, not_found(entry))
-        if entry.is_dir():
-            found += sorted(p for p in entry.iterdir() if p.suffix in (".yaml", ".yml"))
-        else:
-            found.append(entry)
-    return found
-
-
-def _too_large(size: int) -> str:
-    return f"file is {size:,} bytes, over the limit of {MAX_FILE_BYTES:,} bytes (1 MiB)"
-
-
-def _unique(problems: list[Problem]) -> list[Problem]:
-    return list(dict.fromkeys(problems))
-
-
-# --- pass 1: YAML --------------------------------------------------------------------------
-
-
-class _Composer(yaml.SafeLoader):
-    """Composes the node tree only, refusing aliases and anchors before anything is walked,
-    and collections nested deeper than :data:`MAX_NESTING` (the composer recurses: 400
-    nested ``[`` would exhaust Python's stack)."""
-
-    depth = 0
-
-    def compose_node(self, parent: yaml.Node | None, index: int) -> yaml.Node | None:
-        event = self.peek_event()  # type: ignore[no-untyped-call]
-        if isinstance(event, yaml.AliasEvent):
-            raise _Refused(event.start_mark, "YAML aliases (*name) are not allowed in a spec")
-        if getattr(event, "anchor", None):
-            raise _Refused(event.start_mark, "YAML anchors (&name) are not allowed in a spec")
-        if self.depth >= MAX_NESTING:
-            raise _Refused(
-                event.start_mark, f"collections are nested deeper than {MAX_NESTING} levels"
-            )
-        self.depth += 1
-        try:
-            return super().compose_node(parent, index)
-        finally:
-            self.depth -= 1
-
-
-class _Refused(Exception):
-    def __init__(self, mark: Any, message: str) -> None:
-        self.mark = mark
-        self.message = message
-
-
-@dataclass
-class _Document:
-    """Plain data from the YAML, with the position of every key and value in it."""
-
-    file: str
-    data: Any = None
-    values: dict[Path_, tuple[int, int]] = field(default_factory=dict)
-    keys: dict[Path_, tuple[int, int]] = field(default_factory=dict)
-    problems: list[Problem] = field(default_factory=list)
-    refused: set[tuple[str, ...]] = field(default_factory=set)
-
-    @classmethod
-    def parse(cls, text: str, file: str) -> _Document:
-        document = cls(file)
-        try:
-            loader = _Composer(text)
-        except yaml.reader.ReaderError as error:  # the reader checks the whole text at once
-            raise SpecSyntaxError([document.reader_problem(text, error)]) from None
-        try:
-            node = loader.get_single_node()
-        except _Refused as refused:
-            raise SpecSyntaxError(
-                [document.problem_at(refused.mark, (), refused.message)]
-            ) from None
-        except yaml.MarkedYAMLError as error:
-            mark, message = _yaml_message(error)
-            raise SpecSyntaxError([document.problem_at(mark, (), f"YAML: {message}")]) from None
-        except yaml.reader.ReaderError as error:  # a control character, before any token
-            raise SpecSyntaxError([document.reader_problem(text, error)]) from None
-        except yaml.YAMLError as error:
-            raise SpecSyntaxError([Problem(file, 1, 1, (), f"YAML: {error}")]) from None
-        finally:
-            loader.dispose()
-        if node is None:
-            document.problems.append(Problem(file, 1, 1, (), "the file is empty"))
-            return document
-        document.data = document.convert(node, (), loader)
-        return document
-
-    def reader_problem(self, text: str, error: yaml.reader.ReaderError) -> Problem:
-        """Where a character YAML does not allow stands, and which it is."""
-        before = text[: error.position]
-        line, column = before.count("\n") + 1, error.position - (before.rfind("\n") + 1) + 1
-        code = error.character if isinstance(error.character, int) else ord(error.character)
-        name = unicodedata.name(chr(code), "a control character")
-        message = f"YAML: the character U+{code:04X} ({name}) is not allowed in a YAML file"
-        return Problem(self.file, line, column, (), message)
-
-    def problem_at(self, mark: Any, path: Path_, message: str) -> Problem:
-        line, column = (mark.line + 1, mark.column + 1) if mark else (1, 1)
-        return Problem(self.file, line, column, tuple(map(str, path)), message)
-
-    def convert(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> Any:
-        self.values[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
-        if node.tag not in _PLAIN_TAGS:
-            tag = node.tag.replace("tag:yaml.org,2002:", "!!")
-            return self.refuse(node, path, f"the YAML tag {excerpt(tag)} is not allowed in a spec")
-        if isinstance(node, yaml.MappingNode):
-            result: dict[str, Any] = {}
-            for key_node, value_node in node.value:
-                key = self.key(key_node, path, loader)
-                if key is None:
-                    continue
-                if key in result:
-                    first = self.keys[(*path, key)][0]
-                    message = f"duplicate key (first at line {first})"
-                    self.problems.append(
-                        self.problem_at(key_node.start_mark, (*path, key), message)
-                    )
-                    continue
-                mark = key_node.start_mark
-                self.keys[(*path, key)] = (mark.line + 1, mark.column + 1)
-                result[key] = self.convert(value_node, (*path, key), loader)
-            return result
-        if isinstance(node, yaml.SequenceNode):
-            return [self.convert(item, (*path, i), loader) for i, item in enumerate(node.value)]
-        if node.tag == _TIMESTAMP:
-            return str(node.value)  # a date-like title stays the text that was written
-        return self.scalar(node, path, loader)
-
-    def scalar(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> Any:
-        """The value of a scalar, or None after a problem: a value its tag cannot read
-        (``!!int abc``, ``!!bool 5``, an integer of 5,000 digits), or a float that is not
-        finite (``.nan`` passes a schema's ``minimum``, ``.inf`` wrecks a drawing)."""
-        try:
-            value = loader.construct_object(node)
-        except Exception:  # PyYAML's constructors raise many types (!!float on "" an IndexError)
-            tag = node.tag.replace("tag:yaml.org,2002:", "!!")
-            message = f"{excerpt(str(node.value))!r} is not a valid {tag}"
-            return self.refuse(node, path, message)
-        if isinstance(value, float) and not math.isfinite(value):
-            return self.refuse(node, path, f"{node.value} is not a finite number")
-        return value
-
-    def refuse(self, node: yaml.Node, path: Path_, message: str) -> None:
-        """Report ``message`` at ``node``; the schema says nothing more of that value."""
-        self.problems.append(self.problem_at(node.start_mark, path, message))
-        self.refused.add(tuple(map(str, path)))
-
-    def key(self, node: yaml.Node, path: Path_, loader: yaml.SafeLoader) -> str | None:
-        if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:str":
-            value: str = loader.construct_object(node)
-            return value
-        shown = node.value if isinstance(node, yaml.ScalarNode) else "(a collection)"
-        self.problems.append(
-            self.problem_at(
-                node.start_mark,
-                path,
-                f'key {shown} is not a string: quote it, as "{shown}"',
-            )
-        )
-        return None
-
-    def locate(self, path: Path_, key: bool = False) -> tuple[int, int]:
-        """Line and column of the value (or key) at ``path``, else of its nearest ancestor."""
-        table = self.keys if key else self.values
-        if path in table:
-            return table[path]
-        while path and path not in self.values:
-            path = path[:-1]
-        return self.values.get(path, (1, 1))
-
-    def problem(self, path: Path_, message: str, key: bool = False) -> Problem:
-        line, column = self.locate(path, key)
-        return Problem(self.file, line, column, tuple(map(str, path)), message)
-
-
-# --- pass 2: the schema --------------------------------------------------------------------
-
-
-def _schema_problems(document: _Document) -> list[Problem]:
-    """What the schema says of the document, each located and, where the schema's own
-    words would puzzle, said plainly (with a guess at what was meant)."""
-    problems = []
-    for error in _validator().iter_errors(document.data):
-        path: Path_ = tuple(error.absolute_path)
-        if error.validator == "additionalProperties" and isinstance(error.instance, dict):
-            allowed = sorted(error.schema.get("properties", {}))
-            for extra in sorted(set(error.instance) - set(allowed)):
-                hint = _did_you_mean(extra, allowed)
-                hint += f" (expected one of: {', '.join(allowed)})" if allowed else ""
-                if not path and len(extra) == 1:
-                    hint += "; a rule? indent it under 'rules:'"
-                problems.append(document.problem((*path, extra), "unknown field" + hint, key=True))
-        elif error.validator == "required" and isinstance(error.instance, dict):
-            for missing in error.validator_value:
-                if missing in error.instance:
-                    continue
-                known = error.schema.get("properties", {})
-                unknown = [k for k in error.instance if k not in known]
-                if difflib.get_close_matches(missing, unknown, n=1, cutoff=0.7):
-                    continue  # the unknown field's own problem asks whether it was meant
-                message = f"the required field {missing!r} is missing"
-                problems.append(document.problem(path, message))
-        elif error.validator == "enum" and isinstance(error.instance, str):
-            choices = [str(c) for c in error.validator_value]
-            message = f"{excerpt(repr(error.instance))} is not one of: {', '.join(choices)}"
-            message += _did_you_mean(error.instance, choices)
-            problems.append(document.problem(path, message))
-        elif error.validator == "pattern" and path[-1:] == ("name",):
-            problems.append(
-                document.problem(
-                    path,
-                    (
-                        f"{error.instance!r} is not a valid name: use lower-case letters, "
-                        "digits and hyphens, starting with a letter or digit, at most 63 characters"
-                    ),
-                )
-            )
-        elif error.validator == "type" and error.validator_value == "object" and len(path) < 2:
-            problems.append(document.problem(path, _not_a_mapping(path, error.instance)))
-        elif error.validator == "type" and error.validator_value == "object" and _choice(path):
-            message = (
-                f"{excerpt(repr(error.instance))} is not a choice of a stochastic rule: write "
-                "each as {successor: ..., weight: ...}, or the rule as 'symbol: successor' "
-                "where there is one"
-            )
-            problems.append(document.problem(path, message))
-        elif error.validator == "maximum" and path == ("iterations",):
-            message = (
-                f"{excerpt(str(error.instance), 20)} is more iterations than a spec may ask "
-                f"for (at most {error.validator_value})"
-            )
-            problems.append(document.problem(path, message))
-        elif error.validator == "exclusiveMinimum":
-            message = f"{error.instance} must be greater than {error.validator_value}"
-            problems.append(document.problem(path, message))
-        elif error.validator == "pattern" and _is_colour(path):
-            problems.append(
-                document.problem(
-                    path, f"{error.instance!r} is not a colour: write it as #rgb or #rrggbb"
-                )
-            )
-        else:
-            problems.append(document.problem(path, _shorten(error.message, error.instance)))
-    return problems
-
-
-def _choice(path: Path_) -> bool:
-    """Whether ``path`` is a choice of a stochastic rule (``rules -> F -> 0``)."""
-    return len(path) == 3 and path[0] == "rules" and isinstance(path[2], int)
-
-
-def _not_a_mapping(path: Path_, instance: Any) -> str:
-    """What to write where a mapping (the spec itself, ``rules``, ``render``, ``expect``...)
-    is something else: nothing (its entries not indented under it), a list, or a value."""
-    if not path:
-        shown = "a list" if isinstance(instance, list) else excerpt(repr(instance))
-        fields = "name: ..., axiom: ..., rules: ..."
-        return f"a spec is a mapping of field to value ({fields}), not {shown}"
-    field = str(path[0])
-    example = "F: F+F" if field == "rules" else "key: value"
-    what = "symbol to successor" if field == "rules" else "field to value"
-    if instance is None:
-        return (
-            f"nothing is under {field}: write each entry ('{example}') on a line of its own, "
-            f"indented under '{field}:'" + (", or 'rules: {}' for none" if field == "rules" else "")
-        )
-    if isinstance(instance, list):
-        return (
-            f"{field} is a mapping of {what}, not a list: write '{example}' indented under "
-            f"'{field}:', without the '-'"
-        )
-    return f"{field} is a mapping of {what}, not {excerpt(repr(instance))}: write '{example}'"
-
-
-def _did_you_mean(word: str, choices: list[str]) -> str:
-    """``; did you mean 'axiom'?`` where one of ``choices`` is close to ``word``."""
-    close = difflib.get_close_matches(word, choices, n=1, cutoff=0.7)
-    return f"; did you mean {close[0]!r}?" if close else ""
-
-
-def _is_colour(path: Path_) -> bool:
-    """Whether the value at ``path`` is one of the style's colours."""
-    return path[:1] == ("render",) and (
-        path[-1:] in (("stroke",), ("background",), ("leaf_color",)) or "palette" in path
-    )
-
-
-def _shorten(message: str, instance: Any) -> str:
-    """A schema message with the value it quotes cut to an excerpt: a file that is not a
-    spec (``/etc/passwd`` behind a link) is not printed whole."""
-    shown = repr(instance)
-    if len(shown) <= 2 * EXCERPT or shown not in message:
-        return message
-    return message.replace(shown, excerpt(shown))
-
-
-# --- pass 3: meaning, and the typed objects ------------------------------------------------
+__all__ = ["Builder"]
 
 
 class _Checks:
@@ -451,19 +36,19 @@ class _Checks:
     values have the types it promises and typed objects may be built), and the problems
     found so far, one list for all sections."""
 
-    def __init__(self, document: _Document, typed: bool, problems: list[Problem]) -> None:
+    def __init__(self, document: Document, typed: bool, problems: list[Problem]) -> None:
         """Checks on ``document``'s data, adding to ``problems``; ``typed``: whether the
         schema passed."""
         self.document = document
         self.typed = typed
-        self.shapes: list[tuple[Path_, str, str]] = []  # words to check for branches
+        self.shapes: list[tuple[Key, str, str]] = []  # words to check for branches
         self.problems = problems
 
-    def fail(self, path: Path_, message: str, key: bool = False) -> None:
+    def fail(self, path: Key, message: str, key: bool = False) -> None:
         """Report ``message`` at the value (or, with ``key``, the key) at ``path``."""
         self.problems.append(self.document.problem(path, message, key))
 
-    def number(self, raw: Any, path: Path_) -> Number | None:
+    def number(self, raw: Any, path: Key) -> Number | None:
         """A number or numeric expression, or None (the schema has reported a wrong type;
         an expression that does not parse is reported here)."""
         if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
@@ -474,7 +59,7 @@ class _Checks:
             self.fail(path, str(error))
             return None
 
-    def word(self, raw: Any, path: Path_) -> str | None:
+    def word(self, raw: Any, path: Key) -> str | None:
         """The symbols of ``raw`` with white space removed, or None after a problem."""
         if not isinstance(raw, str):
             return None
@@ -486,7 +71,7 @@ class _Checks:
             return None
         return word
 
-    def symbol(self, key: str, path: Path_, what: str) -> str | None:
+    def symbol(self, key: str, path: Key, what: str) -> str | None:
         """The one symbol a key names (white space aside), or None after a problem."""
         symbol = "".join(key.split())
         if len(symbol) == 1 and self.word(symbol, path) is not None:
@@ -594,7 +179,7 @@ class _RuleChecks(_Checks):
         productions.sort(key=lambda p: not p.has_context)  # stable: file order within each
         return (rules, productions) if self.conflicts(productions) else None
 
-    def predecessor(self, key: str, path: Path_, parametric: bool) -> Production | None:
+    def predecessor(self, key: str, path: Key, parametric: bool) -> Production | None:
         """A rule's key as a production without successors: its symbol, its contexts,
         parameters and condition."""
         compact = "".join(key.split())
@@ -612,7 +197,7 @@ class _RuleChecks(_Checks):
             return None
         return production
 
-    def successor_texts(self, value: Any, path: Path_) -> list[tuple[str, Path_, float]] | None:
+    def successor_texts(self, value: Any, path: Key) -> list[tuple[str, Key, float]] | None:
         """Each successor's text, where it is written, and its weight."""
         if isinstance(value, str):
             return [(value, path, 1.0)]
@@ -630,7 +215,7 @@ class _RuleChecks(_Checks):
         return None
 
     def successor(
-        self, text: str, path: Path_, variables: tuple[str, ...], parametric: bool
+        self, text: str, path: Key, variables: tuple[str, ...], parametric: bool
     ) -> str | tuple[Template, ...] | None:
         """A successor: its symbols, or as templates in a parametric spec."""
         if not parametric:
@@ -693,7 +278,7 @@ class _DrawingChecks(_Checks):
             actions[symbol] = tuple(a for a in program if a is not None and a.kind != "none")
         return actions if ok else None
 
-    def action(self, raw: Any, path: Path_) -> Action | None:
+    def action(self, raw: Any, path: Key) -> Action | None:
         """One action: a name, or ``{kind: number}`` (colours by whole numbers)."""
         if isinstance(raw, str):
             return Action(raw)
@@ -790,11 +375,11 @@ class _DrawingChecks(_Checks):
         )
 
 
-class _Builder(_RuleChecks, _DrawingChecks):
+class Builder(_RuleChecks, _DrawingChecks):
     """Checks what the schema cannot and builds the :class:`Spec`, collecting every problem:
     each section checks its part of the document."""
 
-    def __init__(self, document: _Document, stem: str | None, typed: bool) -> None:
+    def __init__(self, document: Document, stem: str | None, typed: bool) -> None:
         """A builder of the spec in ``document`` (``stem``: its file's name); ``typed``:
         whether the schema passed."""
         super().__init__(document, typed, [])
@@ -877,7 +462,7 @@ class _Builder(_RuleChecks, _DrawingChecks):
 
     def where(self) -> dict[tuple[str, ...], tuple[int, int]]:
         """Where the top-level fields and the rules' keys are written, for later errors."""
-        paths: list[Path_] = [(key,) for key in self.data]
+        paths: list[Key] = [(key,) for key in self.data]
         rules = self.data.get("rules")
         paths += [("rules", key) for key in rules] if isinstance(rules, dict) else []
         paths.append(("expect", "box_dimension", "iterations"))
@@ -904,31 +489,6 @@ def _unclosed(symbols: str, actions: Mapping[str, tuple[Action, ...]], unit: str
         i = opened[0]
         return f"opens a branch at {unit} {i + 1} ({symbols[i]!r}) that it never closes"
     return ""
-
-
-def _yaml_message(error: yaml.MarkedYAMLError) -> tuple[Any, str]:
-    """Where to point at for PyYAML's ``error``, and what to say. Where it names a context
-    (``while scanning a quoted scalar``), that is where the mistake was made: a quote left
-    open is found only at the end of the file, so the context is located and the problem's
-    place said in words."""
-    problem = error.problem or "invalid YAML"
-    if "'\\t'" in problem or "\t" in problem:
-        problem += " (indent with spaces: YAML does not allow tabs there)"
-    context, mark, at = error.context, error.context_mark, error.problem_mark
-    if (
-        context
-        and mark is not None
-        and at is not None
-        and (mark.line, mark.column)
-        != (
-            at.line,
-            at.column,
-        )
-    ):
-        return mark, f"{context} here: {problem} at line {at.line + 1}, column {at.column + 1}"
-    if context and at is None:
-        return mark, f"{context}: {problem}"
-    return at or mark, problem
 
 
 def _float(value: int | float) -> float:

@@ -283,7 +283,7 @@ def test_progress_is_a_bar_with_a_rate_on_a_terminal_and_a_line_a_spec_in_a_log(
 
     terminal, log = _Terminal(), io.StringIO()
     for stream in (terminal, log):
-        progress = cli._Progress(stream)
+        progress = cli.options.Progress(stream)
         for done in (1, 2):
             progress(Entry(), done, 2)
         progress.close()
@@ -295,7 +295,7 @@ def test_progress_is_a_bar_with_a_rate_on_a_terminal_and_a_line_a_spec_in_a_log(
 def test_a_long_word_shows_a_bar_for_each_depth_on_a_terminal_only():
     terminal, log = _Terminal(), io.StringIO()
     for stream in (terminal, log):
-        progress = cli._WordProgress(stream)
+        progress = cli.options.WordProgress(stream)
         progress(13, 500_000, 1_000_000)
         progress(13, 1_000_000, 1_000_000)
         progress(14, 1_000_000, 4_000_000)
@@ -624,8 +624,8 @@ def test_no_string_of_the_library_names_a_flag():
 
     flags = tuple(cli.FLAGS.values())
     found = []
-    for path in sorted((ROOT / "lsyspipe").glob("*.py")):
-        if path.name == "cli.py":
+    for path in sorted((ROOT / "lsyspipe").rglob("*.py")):
+        if path.parent.name == "cli":
             continue
         tree = ast.parse(path.read_text())
         parts = {id(v) for n in ast.walk(tree) if isinstance(n, ast.JoinedStr) for v in n.values}

@@ -40,8 +40,12 @@ def _imports(module):
 
 
 def test_every_module_of_the_package_is_in_the_readme_table():
-    modules = {str(p.relative_to(PACKAGE).with_suffix("")) for p in PACKAGE.rglob("*.py")}
-    modules -= {"__init__", "__main__", "cli", "gallery/__init__"}  # gallery's only re-exports
+    modules = {
+        str(p.relative_to(PACKAGE).with_suffix(""))
+        for p in PACKAGE.rglob("*.py")
+        if p.parent.name != "cli"  # the CLI stands above every module: it is none of them
+    }
+    modules -= {"__init__", "__main__", "gallery/__init__"}  # gallery's only re-exports
     assert set(_table_order()) == modules
 
 

@@ -23,13 +23,13 @@ from .commands import (
     animate_command,
     expand_command,
     export_command,
-    gallery_command,
     import_command,
     measure_command,
     render_command,
     validate_command,
     verify_command,
 )
+from .gallery import gallery_command
 from .options import count
 
 __all__ = ["FLAGS", "main"]

@@ -253,12 +253,12 @@ def test_module_arguments_that_overflow_are_refused_where_they_are_made():
 
 
 def test_measurements_of_degenerate_drawings_are_bounded(monkeypatch):
-    from lsyspipe import measure
+    from lsyspipe import dimensions, measure
     from lsyspipe.geometry import Geometry
 
     # The bounds at a hundredth of their size, so that the test takes a tenth of a second.
-    monkeypatch.setattr(measure, "MAX_DIVIDER_STEPS", measure.MAX_DIVIDER_STEPS // 100)
-    monkeypatch.setattr(measure, "MAX_SAMPLES", measure.MAX_SAMPLES // 100)
+    monkeypatch.setattr(dimensions, "MAX_DIVIDER_STEPS", dimensions.MAX_DIVIDER_STEPS // 100)
+    monkeypatch.setattr(dimensions, "MAX_SAMPLES", dimensions.MAX_SAMPLES // 100)
     # One long segment after many tiny ones: a ruler twice the median segment would walk
     # 10^12 steps, and boxes as small would need as many samples.
     x = np.concatenate([np.arange(1001) * 1e-9, [1000.0]])

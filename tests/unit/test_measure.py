@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from lsyspipe import measure, pipeline, predict
+from lsyspipe import dimensions, measure, pipeline, predict
 from lsyspipe.drawer import interpret
 from lsyspipe.geometry import Geometry
 from lsyspipe.spec import load_spec, loads
@@ -155,28 +155,28 @@ SPANNING = polyline(
 
 def test_the_box_count_of_a_drawing_of_many_scales_is_bounded_before_counting(monkeypatch):
     counted = []
-    boxes = measure._boxes
+    boxes = dimensions._boxes
 
     def spied(points, eps, extent):
         counted.append(len(points))
         return boxes(points, eps, extent)
 
-    monkeypatch.setattr(measure, "_boxes", spied)
+    monkeypatch.setattr(dimensions, "_boxes", spied)
     fit = measure.box_dimension(SPANNING)
     assert fit is not None and fit.value == pytest.approx(1, abs=0.01)
-    assert 0 < sum(counted) <= measure.MAX_BOX_WORK
-    assert fit.smallest >= measure.FINEST_BOX * 1  # the drawing's size is 1
+    assert 0 < sum(counted) <= dimensions.MAX_BOX_WORK
+    assert fit.smallest >= dimensions.FINEST_BOX * 1  # the drawing's size is 1
 
 
 def test_the_divider_walks_of_a_drawing_of_many_scales_take_at_most_their_budget(monkeypatch):
     walked = []
-    walk = measure._divider_walk
+    walk = dimensions._divider_walk
 
     def spied(path, ruler):
         steps = walk(path, ruler)
         walked.append(steps)
         return steps
 
-    monkeypatch.setattr(measure, "_divider_walk", spied)
+    monkeypatch.setattr(dimensions, "_divider_walk", spied)
     measure.divider_lengths(SPANNING)
-    assert 0 < sum(walked) <= measure.MAX_DIVIDER_STEPS
+    assert 0 < sum(walked) <= dimensions.MAX_DIVIDER_STEPS

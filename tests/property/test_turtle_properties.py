@@ -121,9 +121,9 @@ def test_a_word_run_in_pieces_of_any_size_draws_what_the_reference_turtle_draws(
     st.sampled_from([np.uint8, np.int32, np.int64]),
 )
 def test_running_totals_of_whole_numbers_are_numpys_cumsum(values, dtype):
-    from lsyspipe.turtle import _running_total
+    from lsyspipe.branches import running_total
 
     array = np.asarray(values, dtype=np.uint8)
     expected = np.cumsum(array, dtype=dtype)  # bytes wrap around modulo 256
-    assert np.array_equal(_running_total(array, dtype), expected)
-    assert _running_total(array, dtype).dtype == dtype
+    assert np.array_equal(running_total(array, dtype), expected)
+    assert running_total(array, dtype).dtype == dtype

@@ -1,11 +1,12 @@
 import numpy as np
 import pytest
 
+from lsyspipe.branches import stretch_sums
 from lsyspipe.drawer import interpret
 from lsyspipe.errors import InterpretError
 from lsyspipe.rewrite import expand
 from lsyspipe.spec import loads
-from lsyspipe.turtle import _stretch_sums, program_for, run
+from lsyspipe.turtle import program_for, run
 
 from ..reference import turtle_naive
 
@@ -91,10 +92,10 @@ def test_a_long_bracketed_word_keeps_its_digits():
 
 def test_stretch_sums_with_empty_stretches_anywhere():
     values = np.array([1.0, 2.0, 3.0, 4.0])
-    assert _stretch_sums(values, np.array([0, 2, 2, 4, 4])).tolist() == [0, 3, 0, 7, 0]
-    assert _stretch_sums(values, np.array([1, 4]), np.array([1, 3])).tolist() == [0, 4]
-    assert _stretch_sums(values, np.array([0, 0])).tolist() == [0, 0]
-    assert _stretch_sums(values, np.zeros(0, dtype=np.int64)).size == 0
+    assert stretch_sums(values, np.array([0, 2, 2, 4, 4])).tolist() == [0, 3, 0, 7, 0]
+    assert stretch_sums(values, np.array([1, 4]), np.array([1, 3])).tolist() == [0, 4]
+    assert stretch_sums(values, np.array([0, 0])).tolist() == [0, 0]
+    assert stretch_sums(values, np.zeros(0, dtype=np.int64)).size == 0
 
 
 def test_branches_that_only_turn_and_move_are_dropped_and_errors_keep_their_positions():

@@ -27,6 +27,7 @@ from .errors import (
 from .files import write_atomic
 from .limits import DEFAULT, Limits
 from .model import Spec
+from .results import Drawing, Rendered, Strip
 from .spec import find_spec_files, load_spec_text, schema
 
 if TYPE_CHECKING:  # the types of the stages' results
@@ -288,37 +289,6 @@ def draw(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> Geometry:
     return drawer.drawing(drawer.plan(as_spec(spec), n, limits=limits))[1]
 
 
-#: Past this many segments a notebook is shown a PNG, not an SVG (which grows heavy).
-MAX_SVG_SEGMENTS = 50_000
-
-
-@dataclass(frozen=True)
-class Drawing:
-    """A spec drawn at iteration ``n``, as a notebook (Jupyter) displays it: an SVG, or a
-    PNG instead for a drawing of more than :data:`MAX_SVG_SEGMENTS` segments."""
-
-    spec: Spec
-    n: int
-    geometry: Geometry
-
-    def _repr_svg_(self) -> str | None:
-        from .render import svg_document
-
-        if self.geometry.segment_count > MAX_SVG_SEGMENTS:
-            return None  # the notebook asks for the PNG instead
-        title = f"{self.spec.display_title}, n = {self.n}"
-        note = self.spec.empty_note
-        return svg_document(self.geometry, self.spec.style, title=title, empty_note=note)
-
-    def _repr_png_(self) -> bytes | None:
-        from .render import png_drawing
-
-        if self.geometry.segment_count <= MAX_SVG_SEGMENTS:
-            return None  # shown as the SVG: one picture, not two
-        note = self.spec.empty_note
-        return png_drawing(self.geometry, self.spec.style, note)
-
-
 def show(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) -> Drawing:
     """``spec`` drawn at ``n`` (default its iterations), to display in a notebook:
     ``lsyspipe.show("specs/koch-snowflake.yaml")``."""
@@ -326,17 +296,6 @@ def show(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) -> D
 
     planned = drawer.plan(as_spec(spec), n, limits=limits)
     return Drawing(planned.spec, planned.depth, drawer.drawing(planned)[1])
-
-
-@dataclass(frozen=True)
-class Strip:
-    """The construction step by step: iterations 0..n side by side, each captioned, as the
-    gallery's strip draws them; a notebook displays it."""
-
-    svg: str
-
-    def _repr_svg_(self) -> str:
-        return self.svg
 
 
 def strip(
@@ -362,7 +321,7 @@ def strip(
 def displays(shell: object) -> None:
     """Teach an IPython shell (a Jupyter kernel) to display a :class:`~lsyspipe.model.Spec`
     as its drawing at its iterations and a :class:`~lsyspipe.geometry.Geometry` in the
-    default style, as SVG (PNG past :data:`MAX_SVG_SEGMENTS` segments). ``import lsyspipe``
+    default style, as SVG (PNG past :data:`lsyspipe.results.MAX_SVG_SEGMENTS` segments). ``import lsyspipe``
     in a notebook does this; the data model itself knows nothing of drawing."""
     from .geometry import Geometry
     from .model import Style
@@ -383,20 +342,6 @@ def displays(shell: object) -> None:
     for kind in (Spec, Geometry):
         formatters["image/svg+xml"].for_type(kind, lambda x: drawn(x)._repr_svg_())
         formatters["image/png"].for_type(kind, lambda x: drawn(x)._repr_png_())
-
-
-@dataclass(frozen=True)
-class Rendered(Drawing):
-    """What :func:`render` drew and wrote; it displays in a notebook as its drawing does."""
-
-    paths: tuple[Path, ...] = ()
-
-    @property
-    def note(self) -> str:
-        """A word for the user where the picture alone would puzzle, else empty."""
-        if self.geometry.is_empty:
-            return f"{self.spec.name} draws nothing at n={self.n}: its word has no drawing symbols"
-        return ""
 
 
 def render(

@@ -2,7 +2,7 @@
 ``_repr_png_`` where the SVG declines."""
 
 import lsyspipe
-from lsyspipe import pipeline
+from lsyspipe import pipeline, results
 
 from ..conftest import SPECS
 
@@ -17,7 +17,7 @@ def test_show_gives_a_drawing_a_notebook_displays_as_one_svg():
 
 def test_a_drawing_too_large_for_an_svg_is_shown_as_a_png():
     drawing = lsyspipe.show(SPECS / "heighway-dragon.yaml", n=16)  # 65,536 segments
-    assert drawing.geometry.segment_count > pipeline.MAX_SVG_SEGMENTS
+    assert drawing.geometry.segment_count > results.MAX_SVG_SEGMENTS
     assert drawing._repr_svg_() is None
     assert drawing._repr_png_().startswith(b"\x89PNG")
 

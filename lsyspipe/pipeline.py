@@ -321,8 +321,8 @@ def strip(
 def displays(shell: object) -> None:
     """Teach an IPython shell (a Jupyter kernel) to display a :class:`~lsyspipe.model.Spec`
     as its drawing at its iterations and a :class:`~lsyspipe.geometry.Geometry` in the
-    default style, as SVG (PNG past :data:`lsyspipe.results.MAX_SVG_SEGMENTS` segments). ``import lsyspipe``
-    in a notebook does this; the data model itself knows nothing of drawing."""
+    default style, as SVG (PNG past :data:`lsyspipe.results.MAX_SVG_SEGMENTS` segments).
+    ``import lsyspipe`` in a notebook does this; the data model knows nothing of drawing."""
     from .geometry import Geometry
     from .model import Style
 

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING, Any, TypedDict, Unpack
 
 # Only what every command needs: each function imports the stages it runs, so that
 # `lsyspipe validate` never loads numpy or cairo.
-from . import budget
+from . import budget, folders
 from .errors import (
     Advice,
     ExpansionLimitError,
@@ -69,9 +69,9 @@ __all__ = [
     "word_pieces",
 ]
 
-DEFAULT_SPECS = Path("specs")
+DEFAULT_SPECS = Path(folders.SPECS)
 #: Where ``render`` writes by default: not the gallery, which is rebuilt as a whole.
-DEFAULT_RENDERS = Path("renders")
+DEFAULT_RENDERS = Path(folders.RENDERS)
 FORMATS = ("svg", "png")
 #: Exact counts are printed in full: at most this many digits (Python prints 4,300 at most).
 MAX_COUNT_DIGITS = 4_000
@@ -436,7 +436,7 @@ def measure_notes(
 
 def build_gallery(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
-    out_dir: str | Path = "outputs",
+    out_dir: str | Path = folders.GALLERY,
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
     accept_failures: bool = False,
@@ -462,7 +462,7 @@ def build_gallery(
 
 def check_gallery(
     paths: Iterable[str | Path] = (DEFAULT_SPECS,),
-    baseline: str | Path = "outputs",
+    baseline: str | Path = folders.GALLERY,
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
     *,
@@ -560,7 +560,7 @@ def export(spec: SpecLike, n: int | None = None, to: str = "python-turtle") -> s
 
 
 def import_fractint(
-    path: str | Path, out_dir: str | Path = "fractint", only: Sequence[str] = ()
+    path: str | Path, out_dir: str | Path = folders.FRACTINT, only: Sequence[str] = ()
 ) -> list[fractint.Imported]:
     """Write a spec for each entry of the Fractint ``.l`` file ``path`` (or those in
     ``only``) into ``out_dir``; see :mod:`lsyspipe.fractint`."""

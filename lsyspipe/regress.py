@@ -24,7 +24,7 @@ from html import escape
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import gallery
+from . import folders, gallery
 from .errors import LsysError
 from .files import not_found, read_input, write_atomic
 from .limits import DEFAULT, Limits
@@ -76,8 +76,8 @@ class CheckReport:
 
 
 def check(
-    paths: Iterable[str | Path] = ("specs",),
-    baseline: str | Path = "outputs",
+    paths: Iterable[str | Path] = (folders.SPECS,),
+    baseline: str | Path = folders.GALLERY,
     jobs: int | None = None,
     progress: gallery.Progress | None = None,
     *,

@@ -10,6 +10,7 @@ import sys
 from collections.abc import Iterable
 from pathlib import Path
 
+from .. import folders
 from .options import (
     Commands,
     WordProgress,
@@ -22,6 +23,7 @@ from .options import (
     fps_value,
     limits_of,
     natural,
+    out_option,
     paths_argument,
     picture_formats,
     pixels,
@@ -149,9 +151,7 @@ def render_command(commands: Commands) -> None:
     )
     spec_argument(render)
     depth_option(render)
-    render.add_argument(
-        "-o", "--out", default="renders", metavar="DIR", help="output folder (default: renders/)"
-    )
+    out_option(render, folders.RENDERS)
     render.add_argument(
         "--size",
         type=pixels,
@@ -208,9 +208,7 @@ def animate_command(commands: Commands) -> None:
     )
     spec_argument(animate)
     depth_option(animate)
-    animate.add_argument(
-        "-o", "--out", default="renders", metavar="DIR", help="output folder (default: renders/)"
-    )
+    out_option(animate, folders.RENDERS)
     animate.add_argument(
         "--format",
         dest="fmt",
@@ -383,9 +381,7 @@ def import_command(commands: Commands) -> None:
         "the reason and the others are written; exit 1 if any was not.",
     )
     fractint.add_argument("file", metavar="FILE", help="a Fractint .l file")
-    fractint.add_argument(
-        "-o", "--out", default="fractint", metavar="DIR", help="output folder (default: fractint/)"
-    )
+    out_option(fractint, folders.FRACTINT)
     fractint.add_argument(
         "--only",
         action="append",

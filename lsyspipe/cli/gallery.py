@@ -6,6 +6,7 @@ import argparse
 import sys
 from typing import Any
 
+from .. import folders
 from .options import (
     Commands,
     Progress,
@@ -14,6 +15,7 @@ from .options import (
     count,
     limits_of,
     natural,
+    out_option,
     paths_argument,
 )
 
@@ -37,13 +39,7 @@ def gallery_command(commands: Commands) -> None:
         "with DIR instead.",
     )
     paths_argument(gallery, "SPECS")
-    gallery.add_argument(
-        "-o",
-        "--out",
-        default="outputs",
-        metavar="DIR",
-        help="the gallery folder (default: outputs/)",
-    )
+    out_option(gallery, folders.GALLERY, "the gallery folder")
     gallery.add_argument(
         "--jobs",
         type=natural,

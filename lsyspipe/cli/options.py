@@ -10,6 +10,7 @@ import math
 from collections.abc import Sequence
 from typing import Any, TextIO
 
+from .. import folders
 from ..limits import DEFAULT, Limits  # imports nothing: --help stays instant
 
 Commands = Any  # argparse's subparsers action, which it does not name publicly
@@ -56,9 +57,16 @@ def paths_argument(parser: argparse.ArgumentParser, metavar: str = "PATH") -> No
     parser.add_argument(
         "paths",
         nargs="*",
-        default=["specs"],
+        default=[folders.SPECS],
         metavar=metavar,
-        help="spec files or folders of them (default: specs/)",
+        help=f"spec files or folders of them (default: {folders.SPECS}/)",
+    )
+
+
+def out_option(parser: argparse.ArgumentParser, folder: str, what: str = "output folder") -> None:
+    """``-o DIR``: where the command writes, by default ``folder`` (:mod:`lsyspipe.folders`)."""
+    parser.add_argument(
+        "-o", "--out", default=folder, metavar="DIR", help=f"{what} (default: {folder}/)"
     )
 
 

@@ -13,7 +13,7 @@ from typing import Any
 
 # Only what a build needs to know what to make: the drawing stages are imported where a
 # spec is rendered (in the workers), so a build or a check with nothing to render is light.
-from .. import __version__, digests, workers
+from .. import __version__, digests, folders, workers
 from ..errors import LsysError, OutputError
 from ..files import os_reason, write_atomic
 from ..limits import DEFAULT, Limits
@@ -61,8 +61,8 @@ class GalleryResult:
 
 
 def build(
-    paths: Iterable[str | Path] = ("specs",),
-    out_dir: str | Path = "outputs",
+    paths: Iterable[str | Path] = (folders.SPECS,),
+    out_dir: str | Path = folders.GALLERY,
     jobs: int | None = None,
     progress: Progress | None = None,
     accept_failures: bool = False,

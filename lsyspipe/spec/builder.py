@@ -399,12 +399,14 @@ class Builder(_RuleChecks, _DrawingChecks):
         axiom, axiom_word = self.axiom(data.get("axiom"), parametric)
         ignore = self.ignore(data.get("ignore", ""))
         found = self.rules(data.get("rules"), parametric)
+        # What the file leaves out keeps the Spec's own defaults (their one home).
         numbers = {
-            key: self.number(data.get(key, default), (key,))
-            for key, default in (("angle", 90), ("heading", 0), ("step", 1), ("scale", 1))
+            key: self.number(data[key], (key,))
+            for key in ("angle", "heading", "step", "scale")
+            if key in data
         }
         for key in ("step", "scale"):
-            value = numbers[key]
+            value = numbers.get(key)
             if value is not None and value.value <= 0:
                 self.fail((key,), f"{value.text} must be greater than 0")
         actions = self.actions(data.get("actions"))
@@ -423,19 +425,17 @@ class Builder(_RuleChecks, _DrawingChecks):
         self.branches({**DEFAULT_ACTIONS, **actions}, "module" if parametric else "position")
         if self.problems:
             return None
+        written: dict[str, Any] = {
+            key: data[key] for key in ("title", "description") if key in data
+        }
+        # JSON Schema's integers include 2.0: the values are made ints here.
+        written.update({key: int(data[key]) for key in ("iterations", "seed") if key in data})
         return Spec(
             name=name,
-            title=data.get("title", ""),
-            description=data.get("description", ""),
             axiom=axiom,
             rules=frozen_map(rules),
-            angle=numbers["angle"],  # type: ignore[arg-type]
-            heading=numbers["heading"],  # type: ignore[arg-type]
-            step=numbers["step"],  # type: ignore[arg-type]
-            scale=numbers["scale"],  # type: ignore[arg-type]
-            # JSON Schema's integers include 2.0: the values are made ints here.
-            iterations=int(data.get("iterations", 4)),
-            seed=int(data.get("seed", 0)),
+            **numbers,  # type: ignore[arg-type]
+            **written,
             actions=frozen_map(actions),
             style=style,
             expect=expect,

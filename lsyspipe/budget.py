@@ -13,7 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from .errors import Advice, ExpansionLimitError, InterpretError, SpecValidationError
+from .errors import Advice, ExpansionLimitError, InterpretError, Problem, SpecValidationError
 from .growth import max_word_length, word_length
 from .limits import DEFAULT, Limits
 from .model import Spec
@@ -26,6 +26,7 @@ __all__ = [
     "check_depth",
     "check_iterations",
     "check_memory",
+    "check_spec_depths",
     "check_step",
     "effective_depth",
     "fixed_point",
@@ -133,31 +134,46 @@ def check_requested(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bo
 
 
 def check_iterations(spec: Spec, *, limits: Limits = DEFAULT, drawing: bool = True) -> int:
-    """Refuse the depths the spec itself names where drawing them (or, without
-    ``drawing``, expanding them) is over a budget: its ``iterations``, and the depth of its
-    box-dimension check. Each is a problem located where the depth is written, naming the
-    deepest that fits. The longest word on the way to its ``iterations``, as
+    """Refuse the spec's ``iterations`` where drawing it (or, without ``drawing``,
+    expanding it) is over a budget, located where it is written (or said to be the
+    default), naming the deepest that fits; the longest word on the way, as
     :func:`check_budget` predicts it."""
-    problems, symbols = [], 0
-    depths: list[tuple[tuple[str, ...], int, bool]] = [(("iterations",), spec.iterations, True)]
+    return _check_named(spec, ("iterations",), spec.iterations, limits, drawing)
+
+
+def check_spec_depths(spec: Spec, *, limits: Limits = DEFAULT) -> None:
+    """Refuse every depth the spec itself names where drawing it is over a budget: its
+    ``iterations``, and the depth of its box-dimension check (what ``validate`` reports,
+    each a located problem, all of them at once)."""
+    depths: list[tuple[tuple[str, ...], int]] = [(("iterations",), spec.iterations)]
     box = spec.expect.box_dimension
-    if drawing and box is not None and box.iterations is not None:
-        depths.append((("expect", "box_dimension", "iterations"), box.iterations, False))
-    for path, depth, default in depths:
+    if box is not None and box.iterations is not None:
+        depths.append((("expect", "box_dimension", "iterations"), box.iterations))
+    problems: list[Problem] = []
+    for path, depth in depths:
         try:
-            predicted = check_depth(spec, depth, limits=limits, drawing=drawing)
-            symbols = predicted if default else symbols
-        except (ExpansionLimitError, InterpretError) as error:
-            fits = deepest_fitting(spec, depth, limits=limits, drawing=drawing)
-            advice = replace(error.advice or Advice("n"), fits=fits, raised=(), other="")
-            words = advice.words({"n": ".".join(path)})
-            reason = f"{error.message.removeprefix(f'{spec.name}: ')}; {words}"
-            if default and path not in spec.where:
-                reason = f"iterations (by default {depth}): {reason}"
-            problems.append(spec.problem(path, reason))
+            _check_named(spec, path, depth, limits, True)
+        except SpecValidationError as error:
+            problems += error.problems
     if problems:
         raise SpecValidationError(problems)
-    return symbols
+
+
+def _check_named(
+    spec: Spec, path: tuple[str, ...], depth: int, limits: Limits, drawing: bool
+) -> int:
+    """:func:`check_depth` of a depth the spec names at ``path``, refused as a problem
+    located there."""
+    try:
+        return check_depth(spec, depth, limits=limits, drawing=drawing)
+    except (ExpansionLimitError, InterpretError) as error:
+        fits = deepest_fitting(spec, depth, limits=limits, drawing=drawing)
+        advice = replace(error.advice or Advice("n"), fits=fits, raised=(), other="")
+        words = advice.words({"n": ".".join(path)})
+        reason = f"{error.message.removeprefix(f'{spec.name}: ')}; {words}"
+        if path == ("iterations",) and path not in spec.where:
+            reason = f"iterations (by default {depth}): {reason}"
+        raise SpecValidationError([spec.problem(path, reason)]) from None
 
 
 def deepest_fitting(

@@ -211,7 +211,7 @@ def validate(
     for file in files:
         try:
             spec, text = _load_text(file)
-            budget.check_iterations(spec, limits=limits)
+            budget.check_spec_depths(spec, limits=limits)
         except SpecError as error:
             problems += error.problems
             failed.append(str(file))
@@ -233,7 +233,7 @@ def expand(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) ->
     spec = as_spec(spec)
     from . import rewrite
 
-    return rewrite.expand(spec, _depth(spec, n, limits, drawing=False), limits=limits)
+    return rewrite.expand_checked(spec, _depth(spec, n, limits, drawing=False), limits)
 
 
 def word_pieces(
@@ -248,7 +248,7 @@ def word_pieces(
 
     depth = _depth(spec, n, limits, drawing=False)
     if spec.stochastic or spec.general:
-        word = rewrite.expand(spec, depth, limits=limits)
+        word = rewrite.expand_checked(spec, depth, limits)
         yield word if isinstance(word, bytes) else word.text().encode("ascii")
         return
     yield from rewrite.expand_chunks(spec, depth, limits=limits, join=False)

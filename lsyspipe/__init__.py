@@ -43,6 +43,7 @@ _PUBLIC = {
     "Style": "lsyspipe.model",
     "Geometry": "lsyspipe.geometry",
     "LsysError": "lsyspipe.errors",
+    "Limits": "lsyspipe.limits",
     "Advice": "lsyspipe.errors",
 }
 

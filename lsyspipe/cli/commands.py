@@ -34,6 +34,7 @@ from .options import (
 
 
 def validate_command(commands: Commands) -> None:
+    """Declare ``lsyspipe validate``."""
     validate = command(
         commands,
         "validate",
@@ -85,6 +86,7 @@ def _validate(arguments: argparse.Namespace) -> int:
 
 
 def expand_command(commands: Commands) -> None:
+    """Declare ``lsyspipe expand``."""
     expand = command(
         commands,
         "expand",
@@ -137,6 +139,7 @@ def _write_word(pieces: Iterable[bytes]) -> None:
 
 
 def render_command(commands: Commands) -> None:
+    """Declare ``lsyspipe render``."""
     render = command(
         commands,
         "render",
@@ -191,6 +194,7 @@ def _render(arguments: argparse.Namespace) -> int:
 
 
 def animate_command(commands: Commands) -> None:
+    """Declare ``lsyspipe animate``."""
     animate = command(
         commands,
         "animate",
@@ -273,6 +277,7 @@ def _animate(arguments: argparse.Namespace) -> int:
 
 
 def measure_command(commands: Commands) -> None:
+    """Declare ``lsyspipe measure``."""
     measure = command(
         commands,
         "measure",
@@ -317,6 +322,7 @@ def _measure(arguments: argparse.Namespace) -> int:
 
 
 def verify_command(commands: Commands) -> None:
+    """Declare ``lsyspipe verify``."""
     verify = command(
         commands,
         "verify",
@@ -355,6 +361,7 @@ def _verify(arguments: argparse.Namespace) -> int:
 
 
 def import_command(commands: Commands) -> None:
+    """Declare ``lsyspipe import`` and its formats."""
     importer = command(
         commands,
         "import",
@@ -407,6 +414,7 @@ def _import(arguments: argparse.Namespace) -> int:
 
 
 def export_command(commands: Commands) -> None:
+    """Declare ``lsyspipe export``."""
     export = command(
         commands,
         "export",

@@ -21,6 +21,7 @@ from .options import (
 
 
 def gallery_command(commands: Commands) -> None:
+    """Declare ``lsyspipe gallery``."""
     gallery = command(
         commands,
         "gallery",

@@ -50,10 +50,12 @@ def count(number: int, noun: str) -> str:
 
 
 def spec_argument(parser: argparse.ArgumentParser) -> None:
+    """``SPEC``: the one spec file a command takes."""
     parser.add_argument("spec", metavar="SPEC", help="a spec file")
 
 
 def paths_argument(parser: argparse.ArgumentParser, metavar: str = "PATH") -> None:
+    """``PATH ...``: spec files or folders of them, by default the specs folder."""
     parser.add_argument(
         "paths",
         nargs="*",
@@ -73,6 +75,7 @@ def out_option(parser: argparse.ArgumentParser, folder: str, what: str = "output
 def depth_option(
     parser: argparse.ArgumentParser, what: str = "the iteration", dest: str = "n"
 ) -> None:
+    """``-n N``: the depth, by default the spec's iterations."""
     parser.add_argument(
         "-n",
         dest=dest,
@@ -90,6 +93,7 @@ def limits_of(arguments: argparse.Namespace) -> Limits:
 
 
 def add_memory(parser: argparse.ArgumentParser) -> None:
+    """``--max-memory SIZE``: what a drawing may take."""
     parser.add_argument(
         "--max-memory",
         type=size_in_bytes,
@@ -100,6 +104,7 @@ def add_memory(parser: argparse.ArgumentParser) -> None:
 
 
 def add_budget(parser: argparse.ArgumentParser) -> None:
+    """``--max-symbols N``: the longest word."""
     parser.add_argument(
         "--max-symbols",
         type=natural,
@@ -110,6 +115,7 @@ def add_budget(parser: argparse.ArgumentParser) -> None:
 
 
 def natural(text: str) -> int:
+    """A whole number, 0 or more (``1_000`` allowed)."""
     try:
         value = int(text.replace("_", ""))
     except ValueError:
@@ -120,6 +126,7 @@ def natural(text: str) -> int:
 
 
 def positive(text: str) -> float:
+    """A finite number above 0."""
     try:
         value = float(text)
     except ValueError:
@@ -183,6 +190,7 @@ def entry_names(text: str) -> list[str]:
 
 
 def picture_formats(text: str) -> list[str]:
+    """Comma-separated picture formats: svg, png."""
     formats = [f.strip().lower() for f in text.split(",") if f.strip()]
     unknown = sorted(set(formats) - {"svg", "png"})
     if unknown or not formats:

@@ -54,6 +54,7 @@ def check_unique_names(files: Sequence[Path]) -> None:
 
 
 def scratch(out: Path, kind: str) -> Path:
+    """A new scratch folder of ``kind`` beside the gallery ``out``."""
     try:
         return Path(tempfile.mkdtemp(prefix=f"{SCRATCH}{kind}-{out.name}-", dir=out.parent))
     except OSError as error:

@@ -48,7 +48,9 @@ def test_a_spec_and_a_geometry_print_as_one_line():
 
 def test_the_package_lists_its_public_api():
     names = dir(lsyspipe)
-    assert {"load", "loads", "draw", "show", "Spec", "Geometry", "Limits", "LsysError"} <= set(names)
+    assert {"load", "loads", "draw", "show", "Spec", "Geometry", "Limits", "LsysError"} <= set(
+        names
+    )
     assert not [n for n in names if n.startswith("_") and n != "__version__"]
     assert all(getattr(lsyspipe, n) is not None for n in names)
     assert isinstance(lsyspipe.loads(TEXT), Spec)

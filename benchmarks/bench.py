@@ -41,10 +41,14 @@ from typing import Any
 
 import numpy as np
 
-from lsyspipe import compose, pipeline, regress, render, rewrite, turtle
-from lsyspipe.actions import actions_for
+from lsyspipe import pipeline
+from lsyspipe.drawing import compose, turtle
+from lsyspipe.gallery import regress
 from lsyspipe.limits import Limits
-from lsyspipe.model import Spec, Style
+from lsyspipe.pictures import render
+from lsyspipe.rewriting import rewrite
+from lsyspipe.spec.actions import actions_for
+from lsyspipe.spec.model import Spec, Style
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = ROOT / "specs"

@@ -6,8 +6,8 @@ are here too, with the types they take and give. Every function that takes a spe
 
     import lsyspipe
     spec = lsyspipe.load("specs/koch-curve.yaml")
-    lsyspipe.render(spec, n=4)                    # renders/koch-curve/koch-curve-n4.svg, .png
     lsyspipe.draw("name: k\naxiom: F\nrules: {F: F+F--F+F}\nangle: 60", 3)
+    lsyspipe.pipeline.render(spec, n=4)         # renders/koch-curve/koch-curve-n4.svg, .png
 
 They are imported when first asked for, so that ``lsyspipe --help`` imports nothing heavy.
 """
@@ -39,9 +39,9 @@ _PUBLIC = {
             "SpecLike",
         )
     },
-    "Spec": "lsyspipe.model",
-    "Style": "lsyspipe.model",
-    "Geometry": "lsyspipe.geometry",
+    "Spec": "lsyspipe.spec.model",
+    "Style": "lsyspipe.spec.model",
+    "Geometry": "lsyspipe.drawing.geometry",
     "LsysError": "lsyspipe.errors",
     "Limits": "lsyspipe.limits",
     "Advice": "lsyspipe.errors",

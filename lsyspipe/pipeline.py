@@ -13,28 +13,27 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypedDict, Unpack
 
-# Only what every command needs: each function imports the stages it runs, so that
-# `lsyspipe validate` never loads numpy or cairo.
-from . import budget, folders
-from .errors import (
-    Advice,
-    ExpansionLimitError,
-    LsysError,
-    Problem,
-    SpecError,
-    SpecValidationError,
-)
+from . import folders
+from .errors import Advice, ExpansionLimitError, LsysError, Problem, SpecError, SpecValidationError
 from .files import write_atomic
 from .limits import DEFAULT, Limits
-from .model import Spec
 from .results import Drawing, Rendered, Strip
+
+# Only what every command needs: each function imports the stages it runs, so that
+# `lsyspipe validate` never loads numpy or cairo.
+from .rewriting import budget
 from .spec import find_spec_files, load_spec_text, schema
+from .spec.model import Spec
 
 if TYPE_CHECKING:  # the types of the stages' results
-    from . import animate as animate_stage
-    from . import fractint, gallery, measure, regress, rewrite, verify
-    from .animate import Animation
-    from .geometry import Geometry
+    from . import gallery
+    from .drawing.geometry import Geometry
+    from .exchange import fractint
+    from .gallery import regress
+    from .measurement import measure, verify
+    from .pictures import animate as animate_stage
+    from .pictures.animate import Animation
+    from .rewriting import rewrite
 
 __all__ = [
     "DEFAULT_RENDERS",
@@ -81,7 +80,7 @@ MAX_COUNT = 10**MAX_COUNT_DIGITS
 @dataclass(frozen=True)
 class Validation:
     """What :func:`validate` found: the specs that loaded, every problem of the others, and
-    the notes on those that loaded (:mod:`lsyspipe.advice`: likely mistakes, and the house
+    the notes on those that loaded (:mod:`lsyspipe.spec.advice`: likely mistakes, and the house
     rules of the bundled specs, which are problems with ``strict``)."""
 
     specs: tuple[Spec, ...]
@@ -119,14 +118,14 @@ def loads(source: str | Mapping[str, Any], file: str = "<string>") -> Spec:
     return load_text(source, file=file)
 
 
-#: What every function here that takes a spec takes: a :class:`~lsyspipe.model.Spec`, the
+#: What every function here that takes a spec takes: a :class:`~lsyspipe.spec.model.Spec`, the
 #: path of a spec file, YAML text (a string with a line break or a colon, and not a file's
 #: name), or a mapping of the spec's fields.
 SpecLike = Spec | str | Path | Mapping[str, Any]
 
 
 def as_spec(spec: SpecLike) -> Spec:
-    """``spec`` as a :class:`~lsyspipe.model.Spec` (see :data:`SpecLike`), loaded and
+    """``spec`` as a :class:`~lsyspipe.spec.model.Spec` (see :data:`SpecLike`), loaded and
     checked where it is not one already."""
     if isinstance(spec, Spec):
         return spec
@@ -198,10 +197,10 @@ def validate(
 ) -> Validation:
     """Load every spec file named or found in the folders named, collecting all problems:
     what the loader finds, and a spec's ``iterations`` over the budgets (what every command
-    that draws it would refuse); and the notes of :mod:`lsyspipe.advice` on those that
+    that draws it would refuse); and the notes of :mod:`lsyspipe.spec.advice` on those that
     load. With ``strict``, a house rule of the bundled specs that a spec misses (a
     description, an ``expect`` block...) is a problem, not a note."""
-    from . import advice
+    from .spec import advice
 
     files = find_spec_files(paths)
     specs: list[Spec] = []
@@ -231,7 +230,7 @@ def expand(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) ->
     """The word after ``n`` iterations (default the spec's ``iterations``), refused past
     the limits."""
     spec = as_spec(spec)
-    from . import rewrite
+    from .rewriting import rewrite
 
     return rewrite.expand_checked(spec, _depth(spec, n, limits, drawing=False), limits)
 
@@ -244,7 +243,7 @@ def word_pieces(
     memoised subtrees, never joined (no copy of the whole word is made); any other word
     whole, its modules written out."""
     spec = as_spec(spec)
-    from . import rewrite
+    from .rewriting import rewrite
 
     depth = _depth(spec, n, limits, drawing=False)
     if spec.stochastic or spec.general:
@@ -261,7 +260,7 @@ def counts(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> dict[str, int
     expanding, for any n; the others count the expanded word (modules by their symbol).
     """
     spec = as_spec(spec)
-    from . import growth
+    from .rewriting import growth
 
     if spec.predictable:
         depth = budget.effective_depth(spec, n)
@@ -282,9 +281,9 @@ def counts(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> dict[str, int
 
 def draw(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> Geometry:
     """The geometry of iteration ``n`` (composed from the iteration before where that
-    applies, see :mod:`lsyspipe.drawer`), refused before any work where the growth matrix
+    applies, see :mod:`lsyspipe.drawing.drawer`), refused before any work where the growth matrix
     says it would take more than the limits allow."""
-    from . import drawer
+    from .drawing import drawer
 
     return drawer.drawing(drawer.plan(as_spec(spec), n, limits=limits))[1]
 
@@ -292,7 +291,7 @@ def draw(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> Geometry:
 def show(spec: SpecLike, n: int | None = None, *, limits: Limits = DEFAULT) -> Drawing:
     """``spec`` drawn at ``n`` (default its iterations), to display in a notebook:
     ``lsyspipe.show("specs/koch-snowflake.yaml")``."""
-    from . import drawer
+    from .drawing import drawer
 
     planned = drawer.plan(as_spec(spec), n, limits=limits)
     return Drawing(planned.spec, planned.depth, drawer.drawing(planned)[1])
@@ -304,11 +303,11 @@ def strip(
     """Iterations 0..``n`` of ``spec`` side by side, each in a square of ``panel`` pixels;
     by default those of the gallery's strip (0 to the spec's iterations, at most six of
     them, evenly spaced)."""
-    from . import drawer
+    from .drawing import drawer
 
     spec = as_spec(spec)
     from .gallery import strip_depths
-    from .render import svg_strip
+    from .pictures.render import svg_strip
 
     planned = drawer.plan(spec, n, limits=limits)
     last = planned.depth
@@ -319,12 +318,12 @@ def strip(
 
 
 def displays(shell: object) -> None:
-    """Teach an IPython shell (a Jupyter kernel) to display a :class:`~lsyspipe.model.Spec`
-    as its drawing at its iterations and a :class:`~lsyspipe.geometry.Geometry` in the
+    """Teach an IPython shell (a Jupyter kernel) to display a :class:`~lsyspipe.spec.model.Spec`
+    as its drawing at its iterations and a :class:`~lsyspipe.drawing.geometry.Geometry` in the
     default style, as SVG (PNG past :data:`lsyspipe.results.MAX_SVG_SEGMENTS` segments).
     ``import lsyspipe`` in a notebook does this; the data model knows nothing of drawing."""
-    from .geometry import Geometry
-    from .model import Style
+    from .drawing.geometry import Geometry
+    from .spec.model import Style
 
     last: list[tuple[object, Drawing]] = []  # the object shown last: drawn once, not per format
 
@@ -356,10 +355,10 @@ def render(
     """Draw iteration ``n`` (default the spec's ``iterations``) into
     ``out_dir/NAME/NAME-nN.svg`` and ``.png``, ``size`` pixels on the longest side (default
     the spec's ``render.size``)."""
-    from . import drawer
+    from .drawing import drawer
 
     spec = as_spec(spec)
-    from .render import svg_document, write_png, write_svg
+    from .pictures.render import svg_document, write_png, write_svg
 
     unknown = sorted(set(formats) - set(FORMATS))
     if unknown:
@@ -399,9 +398,10 @@ def measure_spec(
     limits: Limits = DEFAULT,
     progress: measure.Progress | None = None,
 ) -> list[measure.Row]:
-    """The measurements of iterations 0..max_n (see :func:`lsyspipe.measure.measure`)."""
+    """The measurements of iterations 0..max_n (see
+    :func:`lsyspipe.measurement.measure.measure`)."""
     spec = as_spec(spec)
-    from . import measure
+    from .measurement import measure
 
     if max_n is None:
         budget.check_iterations(spec, limits=limits)
@@ -414,7 +414,7 @@ def measure_notes(
     """What a reader of :func:`measure_spec`'s rows should know, one line each: rows
     followed in pieces, a drawing of nothing, why a figure is not predicted, a fixed point."""
     spec = as_spec(spec)
-    from . import measure, predict
+    from .measurement import measure, predict
 
     notes = []
     if any(row.streamed for row in rows):
@@ -470,14 +470,15 @@ def check_gallery(
     full: bool = False,
 ) -> regress.CheckReport:
     """Compare the specs whose inputs changed (all of them with ``full``) with the gallery
-    ``baseline`` (see :func:`lsyspipe.regress.check`)."""
-    from . import regress
+    ``baseline`` (see :func:`lsyspipe.gallery.regress.check`)."""
+    from .gallery import regress
 
     return regress.check(paths, baseline, jobs, progress, limits=limits, full=full)
 
 
 class AnimationOptions(TypedDict, total=False):
-    """What an animation may be asked for, by keyword (see :class:`lsyspipe.animate.Request`):
+    """What an animation may be asked for, by keyword (see
+    :class:`lsyspipe.pictures.animate.Request`):
     ``mode``, ``fmt``, ``fps``, ``seconds`` and ``size``."""
 
     mode: str
@@ -496,18 +497,18 @@ def animation(
 ) -> Animation:
     """``spec`` growing to iteration ``n`` (default its ``iterations``), or iteration ``n``
     being drawn (``mode="drawing"``), as a GIF, an APNG or an animated SVG (see
-    :mod:`lsyspipe.animate`); a notebook plays it."""
-    from . import drawer
+    :mod:`lsyspipe.pictures.animate`); a notebook plays it."""
+    from .drawing import drawer
 
     spec = as_spec(spec)
-    from . import animate as animation_stage
+    from .pictures import animate as animation_stage
 
     return animation_stage.animate(drawer.plan(spec, n, limits=limits), _request(options))
 
 
 def _request(options: AnimationOptions) -> animate_stage.Request:
     """The animation ``options`` ask for, its size checked."""
-    from .animate import DEFAULT_SIZE, Request
+    from .pictures.animate import DEFAULT_SIZE, Request
 
     size = options.get("size")
     return Request(
@@ -529,8 +530,8 @@ def animate(
 ) -> Path:
     """:func:`animation` written to ``out_dir/NAME/NAME-nN-MODE.gif`` (``.png`` for an
     APNG, ``.svg``)."""
-    from . import animate as animation_stage
-    from . import drawer
+    from .drawing import drawer
+    from .pictures import animate as animation_stage
 
     spec = as_spec(spec)
     planned, request = drawer.plan(spec, n, limits=limits), _request(options)
@@ -548,7 +549,7 @@ def export(spec: SpecLike, n: int | None = None, to: str = "python-turtle") -> s
     """``spec`` at iteration ``n`` (default its ``iterations``) as a program of ``to``: a
     standalone Python program drawing it with the standard library's turtle."""
     spec = as_spec(spec)
-    from . import export as exporter
+    from .exchange import export as exporter
 
     if to not in EXPORTS:
         raise LsysError(f"cannot export to {to!r} (exports: {', '.join(EXPORTS)})")
@@ -563,8 +564,8 @@ def import_fractint(
     path: str | Path, out_dir: str | Path = folders.FRACTINT, only: Sequence[str] = ()
 ) -> list[fractint.Imported]:
     """Write a spec for each entry of the Fractint ``.l`` file ``path`` (or those in
-    ``only``) into ``out_dir``; see :mod:`lsyspipe.fractint`."""
-    from . import fractint
+    ``only``) into ``out_dir``; see :mod:`lsyspipe.exchange.fractint`."""
+    from .exchange import fractint
 
     return fractint.import_file(path, out_dir, only)
 
@@ -576,7 +577,7 @@ def verify_paths(
 ) -> tuple[list[verify.Check], Validation]:
     """Check the ``expect`` block of every spec found; specs that do not load are in the
     returned :class:`Validation`."""
-    from . import verify
+    from .measurement import verify
 
     validation = validate(paths, limits=limits)
     return verify.verify_all(validation.specs, limits=limits), validation

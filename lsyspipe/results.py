@@ -8,10 +8,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .model import Spec
+from .spec.model import Spec
 
 if TYPE_CHECKING:  # numpy is imported where a drawing is made, never by `lsyspipe validate`
-    from .geometry import Geometry
+    from .drawing.geometry import Geometry
 
 __all__ = ["MAX_SVG_SEGMENTS", "Drawing", "Rendered", "Strip"]
 
@@ -29,7 +29,7 @@ class Drawing:
     geometry: Geometry
 
     def _repr_svg_(self) -> str | None:
-        from .render import svg_document
+        from .pictures.render import svg_document
 
         if self.geometry.segment_count > MAX_SVG_SEGMENTS:
             return None  # the notebook asks for the PNG instead
@@ -38,7 +38,7 @@ class Drawing:
         return svg_document(self.geometry, self.spec.style, title=title, empty_note=note)
 
     def _repr_png_(self) -> bytes | None:
-        from .render import png_drawing
+        from .pictures.render import png_drawing
 
         if self.geometry.segment_count <= MAX_SVG_SEGMENTS:
             return None  # shown as the SVG: one picture, not two

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import math
 
-from lsyspipe.actions import DEFAULT_ACTIONS, turn
-from lsyspipe.model import Spec
+from lsyspipe.spec.actions import DEFAULT_ACTIONS, turn
+from lsyspipe.spec.model import Spec
 
 
 def expand_naive(word: str, rules: dict[str, str], n: int) -> str:

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from hypothesis import strategies as st
 
-from lsyspipe.model import Rule, Spec
-from lsyspipe.numbers import parse_number
+from lsyspipe.spec.model import Rule, Spec
+from lsyspipe.spec.numbers import parse_number
 
 # Symbols that draw, move, turn or do nothing by default; brackets are added by `words`.
 SYMBOLS = "FGfgXY+-|"

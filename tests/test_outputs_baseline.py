@@ -5,7 +5,8 @@ import json
 
 import pytest
 
-from lsyspipe import digests, gallery, regress
+from lsyspipe import gallery
+from lsyspipe.gallery import digests, regress
 
 from .conftest import ROOT
 

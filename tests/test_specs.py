@@ -3,9 +3,9 @@
 import pytest
 
 from lsyspipe import pipeline
-from lsyspipe.drawer import interpret
-from lsyspipe.rewrite import expand
-from lsyspipe.verify import verify
+from lsyspipe.drawing.drawer import interpret
+from lsyspipe.measurement.verify import verify
+from lsyspipe.rewriting.rewrite import expand
 
 from .conftest import SPECS
 

@@ -303,7 +303,8 @@ def measure_command(commands: Commands) -> None:
 
 
 def _measure(arguments: argparse.Namespace) -> int:
-    from .. import measure, pipeline
+    from .. import pipeline
+    from ..measurement import measure
 
     spec = pipeline.load(arguments.spec)
     progress = WordProgress(sys.stderr)

@@ -4,7 +4,7 @@ Per spec, in ``DIR/NAME/``: the drawing at its default depth (``NAME.svg``, ``NA
 construction step by step (``NAME-strip.png``), a log-log plot of length growth and of the
 divider measurement (``NAME-plot.png``), an animation of its growth and ``metrics.json`` with
 everything the page shows of it. ``DIR/gallery.json`` lists what the gallery holds;
-:mod:`lsyspipe.regress` compares two.
+:mod:`lsyspipe.gallery.regress` compares two.
 
 Its jobs, a module each, in the order they are used:
 
@@ -17,7 +17,7 @@ Its jobs, a module each, in the order they are used:
 
 The gallery is built in a temporary folder beside ``DIR`` and put in place only when done,
 so an interrupted or failed run leaves the previous gallery as it was. Each spec is one task
-of :mod:`lsyspipe.workers`: one that fails (an error, a crash, its time or memory spent) is
+of :mod:`lsyspipe.gallery.workers`: one that fails (an error, a crash, its time or memory spent) is
 reported and the others still render.
 """
 

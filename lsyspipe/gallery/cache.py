@@ -9,10 +9,10 @@ import shutil
 from collections.abc import Sequence
 from pathlib import Path
 
-from .. import digests
 from ..errors import LsysError
 from ..files import read_input
 from ..spec import MAX_FILE_BYTES
+from . import digests
 from .entry import Entry
 from .layout import MANIFEST, MAX_KEPT_FILE, SPEC_FILES, UNCOMPARED
 

@@ -17,12 +17,13 @@ from typing import TYPE_CHECKING, Any
 from ..errors import LsysError
 from ..files import write_atomic
 from ..limits import DEFAULT, Limits
-from ..model import Spec
 from ..spec import loads
+from ..spec.model import Spec
 
 if TYPE_CHECKING:
-    from .. import chart, measure
-    from ..geometry import Geometry
+    from ..drawing.geometry import Geometry
+    from ..measurement import measure
+    from ..pictures import chart
 
 __all__ = [
     "GROWTH_SIZE",
@@ -122,8 +123,9 @@ def render_one(
 def render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -> dict[str, Any]:
     """Every file of one spec's entry (the SVG, the plot and the animation only with
     ``extras``); its metrics, which hold everything the page shows of it."""
-    from .. import drawer, measure
-    from ..render import png_bytes, png_drawing, svg_document, svg_strip
+    from ..drawing import drawer
+    from ..measurement import measure
+    from ..pictures.render import png_bytes, png_drawing, svg_document, svg_strip
 
     depth = spec.iterations
     drawn = list(drawer.drawings(drawer.plan(spec, limits=limits, ahead=1)))
@@ -144,7 +146,7 @@ def render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -
     metrics = _metrics(spec, rows, drawing)
     metrics["words"] = _words(spec, [symbols for symbols, _ in drawn]) if drawing.is_empty else None
     if extras:
-        from .. import animate
+        from ..pictures import animate
 
         write_atomic(folder / f"{spec.name}-plot.png", plot(spec, rows, metrics))
         grown = drawings[: min(depth, DEFAULT.max_frames - 1) + 1]
@@ -163,7 +165,7 @@ def _words(spec: Spec, lengths: Sequence[int]) -> list[dict[str, Any]]:
     each iteration of the strip, the first :data:`WORD_CHARACTERS` of it, and its length
     (``lengths``, by iteration, at least to the spec's iterations); a word of over a
     million symbols is not made to be shown."""
-    from ..rewrite import expand
+    from ..rewriting.rewrite import expand
 
     shown = []
     for n in strip_depths(spec.iterations):
@@ -189,8 +191,8 @@ def strip_depths(depth: int) -> list[int]:
 
 
 def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str, Any]:
-    from .. import measure, predict, verify
-    from ..geometry import fingerprint
+    from ..drawing.geometry import fingerprint
+    from ..measurement import measure, predict, verify
 
     similarity = predict.similarity_dimension(spec)
     box = measure.box_dimension(drawing)
@@ -265,7 +267,7 @@ def plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes:
     iteration where the step stays the same), and the divider's measured length against its
     ruler at the default depth; each with its fitted line and, where the growth matrix gives
     a similarity dimension D, the slope 1 - D it predicts."""
-    from .. import chart
+    from ..pictures import chart
 
     similarity = metrics["similarity_dimension"]
     lengths = _lengths_panel(spec, rows, similarity)
@@ -277,7 +279,7 @@ def plot(spec: Spec, rows: list[measure.Row], metrics: dict[str, Any]) -> bytes:
 def _lengths_panel(spec: Spec, rows: list[measure.Row], similarity: float | None) -> chart.Panel:
     """Drawn length over the iterations: against the step where it shrinks, with the slope
     1 - D through the last point; else against n."""
-    from .. import chart
+    from ..pictures import chart
 
     drawn = [row for row in rows if row.length > 0]
     steps = [spec.step_at(row.n) for row in drawn]
@@ -303,7 +305,7 @@ def _divider_panel(spec: Spec, metrics: dict[str, Any], similarity: float | None
     1 - D, else the points only and why."""
     import numpy as np
 
-    from .. import chart
+    from ..pictures import chart
 
     divider = metrics["divider"]
     rulers, lengths = np.asarray(divider["rulers"]), np.asarray(divider["lengths"])

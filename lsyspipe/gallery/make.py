@@ -13,11 +13,12 @@ from typing import Any
 
 # Only what a build needs to know what to make: the drawing stages are imported where a
 # spec is rendered (in the workers), so a build or a check with nothing to render is light.
-from .. import __version__, digests, folders, workers
+from .. import __version__, folders
 from ..errors import LsysError, OutputError
 from ..files import os_reason, write_atomic
 from ..limits import DEFAULT, Limits
 from ..spec import find_spec_files, load_spec_text
+from . import digests, workers
 from .cache import input_digests, previous_digests, reuse
 from .entry import Entry, render_one
 from .folder import (
@@ -74,7 +75,7 @@ def build(
 ) -> GalleryResult:
     """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
 
-    A spec whose inputs (:mod:`lsyspipe.digests`) are those its entry in the previous
+    A spec whose inputs (:mod:`lsyspipe.gallery.digests`) are those its entry in the previous
     gallery was made from keeps its files; the others are rendered, all of them with
     ``full``. ``out_dir`` is replaced as a whole, so it must be missing, empty, or a gallery
     already. A build in which a spec failed (did not render, or fails a check of its

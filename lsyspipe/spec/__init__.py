@@ -1,4 +1,4 @@
-"""Load a spec: YAML text -> checked data -> :class:`~lsyspipe.model.Spec`.
+"""Load a spec: YAML text -> checked data -> :class:`~lsyspipe.spec.model.Spec`.
 
 Three passes, each reporting *every* mistake it finds, located at a line and column:
 
@@ -7,7 +7,7 @@ Three passes, each reporting *every* mistake it finds, located at a line and col
    are not strings, and files over :data:`MAX_FILE_BYTES`;
 2. the JSON Schema in ``schemas/lsystem.schema.json`` (the one source of truth of the format);
 3. what a schema cannot say: one-character ASCII symbols, numeric expressions, rule keys
-   with contexts and parameters (:mod:`lsyspipe.modules`), the file stem equal to ``name``.
+   with contexts and parameters (:mod:`lsyspipe.spec.modules`), the file stem equal to ``name``.
 
 Typed objects are built only once all three passes found nothing. One module a pass:
 :mod:`~lsyspipe.spec.document` (the YAML, with the position of every key and value),
@@ -22,10 +22,10 @@ from pathlib import Path
 
 from ..errors import InputError, Problem, SpecSyntaxError, SpecValidationError
 from ..files import not_found, read_input
-from ..model import Spec
 from . import validation
 from .builder import Builder
 from .document import MAX_NESTING, Document
+from .model import Spec
 from .validation import schema
 
 __all__ = [

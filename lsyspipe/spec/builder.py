@@ -11,11 +11,12 @@ from collections.abc import Mapping
 from dataclasses import replace
 from typing import Any
 
-from ..actions import DEFAULT_ACTIONS, Action
 from ..errors import ExpressionError, Problem
 from ..files import excerpt
-from ..model import BoxDimension, Expectations, Rule, Spec, Style, frozen_map
-from ..modules import (
+from .actions import DEFAULT_ACTIONS, Action
+from .document import Document, Key
+from .model import BoxDimension, Expectations, Rule, Spec, Style, frozen_map
+from .modules import (
     ModuleWord,
     Pattern,
     Production,
@@ -25,8 +26,7 @@ from ..modules import (
     parse_predecessor,
     parse_successor,
 )
-from ..numbers import Number, parse_expression, parse_number
-from .document import Document, Key
+from .numbers import Number, parse_expression, parse_number
 
 __all__ = ["Builder"]
 
@@ -124,7 +124,7 @@ class _RuleChecks(_Checks):
 
     def rules(self, raw: Any, parametric: bool) -> tuple[dict[str, Rule], list[Production]] | None:
         """The context-free rules and, where any rule has a context or the spec parameters,
-        every rule as a :class:`~lsyspipe.modules.Production` (context rules first)."""
+        every rule as a :class:`~lsyspipe.spec.modules.Production` (context rules first)."""
         if not isinstance(raw, dict):
             return None
         rules: dict[str, Rule] = {}

@@ -9,11 +9,12 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
-from lsyspipe import measure, pipeline, verify
+from lsyspipe import pipeline
 from lsyspipe.errors import LsysError
 from lsyspipe.limits import Limits
-from lsyspipe.model import Spec
+from lsyspipe.measurement import measure, verify
 from lsyspipe.spec import loads
+from lsyspipe.spec.model import Spec
 
 #: Small budgets: a fuzz example must take milliseconds, not seconds.
 MAX_SYMBOLS = 20_000

@@ -10,8 +10,8 @@ from pathlib import Path
 from hypothesis import given
 from hypothesis import strategies as st
 
-from lsyspipe import fractint
 from lsyspipe.errors import LsysError
+from lsyspipe.exchange import fractint
 from lsyspipe.spec import load_spec
 
 from ..conftest import BUNDLED_FRACTINT

@@ -12,7 +12,7 @@ from pathlib import Path
 from hypothesis import given
 from hypothesis import strategies as st
 
-from lsyspipe import budget
+from lsyspipe.rewriting import budget
 from lsyspipe.spec import load_spec
 
 from ..conftest import SPECS

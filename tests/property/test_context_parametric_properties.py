@@ -8,8 +8,8 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from lsyspipe import drawer
-from lsyspipe.rewrite import expand
+from lsyspipe.drawing import drawer
+from lsyspipe.rewriting.rewrite import expand
 from lsyspipe.spec import loads
 
 from ..reference import expand_2l_naive

@@ -6,9 +6,9 @@ from itertools import pairwise
 from hypothesis import given
 from hypothesis import strategies as st
 
-from lsyspipe import measure, predict
-from lsyspipe.drawer import interpret
-from lsyspipe.rewrite import expand
+from lsyspipe.drawing.drawer import interpret
+from lsyspipe.measurement import measure, predict
+from lsyspipe.rewriting.rewrite import expand
 from lsyspipe.spec import loads
 
 from ..strategies import specs

@@ -4,9 +4,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from lsyspipe import rewrite
-from lsyspipe.growth import symbol_counts, word_length
-from lsyspipe.rewrite import expand, expand_word
+from lsyspipe.rewriting import rewrite
+from lsyspipe.rewriting.growth import symbol_counts, word_length
+from lsyspipe.rewriting.rewrite import expand, expand_word
 
 from ..reference import expand_naive, expand_stochastic_naive
 from ..strategies import rule_sets, specs, words

@@ -5,9 +5,9 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from lsyspipe.drawer import interpret
-from lsyspipe.rewrite import expand
-from lsyspipe.turtle import State, program_for, run, trace
+from lsyspipe.drawing.drawer import interpret
+from lsyspipe.drawing.turtle import State, program_for, run, trace
+from lsyspipe.rewriting.rewrite import expand
 
 from ..conftest import assert_same_drawing
 from ..reference import turtle_naive
@@ -93,7 +93,7 @@ def test_following_a_word_in_pieces_draws_what_the_whole_word_draws(spec, n, cut
 
 @given(specs(), st.integers(0, 5))
 def test_composing_equals_interpreting_the_word(spec, n):
-    from lsyspipe import compose
+    from lsyspipe.drawing import compose
 
     composed = compose.compose(spec, n)
     if composed is None:
@@ -121,7 +121,7 @@ def test_a_word_run_in_pieces_of_any_size_draws_what_the_reference_turtle_draws(
     st.sampled_from([np.uint8, np.int32, np.int64]),
 )
 def test_running_totals_of_whole_numbers_are_numpys_cumsum(values, dtype):
-    from lsyspipe.branches import running_total
+    from lsyspipe.drawing.branches import running_total
 
     array = np.asarray(values, dtype=np.uint8)
     expected = np.cumsum(array, dtype=dtype)  # bytes wrap around modulo 256

@@ -2,8 +2,9 @@
 
 import pytest
 
-from lsyspipe import actions, compose, drawer, pen, rewrite
-from lsyspipe.spec import loads, schema
+from lsyspipe.drawing import compose, drawer, pen
+from lsyspipe.rewriting import rewrite
+from lsyspipe.spec import actions, loads, schema
 
 from ..conftest import assert_same_drawing
 

@@ -9,11 +9,13 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from lsyspipe import animate, cli, drawer, pipeline, render
-from lsyspipe.animate import Request
+from lsyspipe import cli, pipeline
+from lsyspipe.drawing import drawer
 from lsyspipe.errors import LsysError
+from lsyspipe.gallery.regress import RMS_TOLERANCE
 from lsyspipe.limits import Limits
-from lsyspipe.regress import RMS_TOLERANCE
+from lsyspipe.pictures import animate, render
+from lsyspipe.pictures.animate import Request
 
 from ..conftest import SPECS
 

@@ -7,7 +7,7 @@ import pytest
 
 import lsyspipe
 from lsyspipe import pipeline
-from lsyspipe.model import Spec
+from lsyspipe.spec.model import Spec
 
 from ..conftest import SPECS
 

@@ -5,7 +5,7 @@ import io
 import numpy as np
 from PIL import Image
 
-from lsyspipe import chart
+from lsyspipe.pictures import chart
 
 
 def _pixels(data):

@@ -231,7 +231,7 @@ def test_a_spec_failing_its_checks_fails_every_gallery_command_until_restored(ca
 
 
 def test_measure_follows_long_words_in_pieces_and_matches_the_growth_matrix(capsys, monkeypatch):
-    from lsyspipe import measure
+    from lsyspipe.measurement import measure
 
     monkeypatch.setattr(measure, "STREAM_ABOVE", 1000)  # words over 1,000 symbols
     code, out, err = run(
@@ -530,7 +530,7 @@ def test_expand_streams_a_word_larger_than_what_it_holds():
 def test_a_depth_asked_for_is_refused_before_any_drawing_naming_the_deepest_that_fits(
     capsys, tmp_path, monkeypatch
 ):
-    from lsyspipe import drawer
+    from lsyspipe.drawing import drawer
 
     def never(*_, **__):
         raise AssertionError("drew before refusing")

@@ -1,6 +1,7 @@
 import pytest
 
-from lsyspipe import compose, drawer, pipeline
+from lsyspipe import pipeline
+from lsyspipe.drawing import compose, drawer
 from lsyspipe.spec import loads
 
 from ..conftest import SPECS

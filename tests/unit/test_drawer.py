@@ -2,9 +2,10 @@
 
 import pytest
 
-from lsyspipe import budget, drawer, growth, rewrite
+from lsyspipe.drawing import drawer
 from lsyspipe.errors import ExpansionLimitError
 from lsyspipe.limits import Limits
+from lsyspipe.rewriting import budget, growth, rewrite
 from lsyspipe.spec import load_spec
 
 from ..conftest import SPECS

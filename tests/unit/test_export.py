@@ -13,8 +13,9 @@ import time
 import numpy as np
 import pytest
 
-from lsyspipe import cli, growth, pipeline
+from lsyspipe import cli, pipeline
 from lsyspipe.errors import LsysError
+from lsyspipe.rewriting import growth
 from lsyspipe.spec import load_spec
 
 from ..conftest import SPECS

@@ -9,9 +9,10 @@ from functools import cache
 import numpy as np
 import pytest
 
-from lsyspipe import fractint, pipeline
+from lsyspipe import pipeline
 from lsyspipe.errors import LsysError
-from lsyspipe.render import svg_document
+from lsyspipe.exchange import fractint
+from lsyspipe.pictures.render import svg_document
 from lsyspipe.spec import load_spec
 
 from ..conftest import BUNDLED_FRACTINT

@@ -11,8 +11,9 @@ from pathlib import Path
 
 import pytest
 
-from lsyspipe import digests, gallery, regress
+from lsyspipe import gallery
 from lsyspipe.errors import LsysError
+from lsyspipe.gallery import digests, regress
 from lsyspipe.limits import Limits
 
 from ..conftest import ROOT, SPECS
@@ -372,7 +373,7 @@ def test_the_plots_are_readable_and_draw_no_fit_where_a_measure_does_not_apply(
 
     from PIL import Image
 
-    from lsyspipe import chart
+    from lsyspipe.pictures import chart
     from lsyspipe.spec import load_spec
 
     shutil.copy(SPECS / "koch-snowflake.yaml", few_specs)

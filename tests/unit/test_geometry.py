@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from lsyspipe.geometry import Geometry, fingerprint
+from lsyspipe.drawing.geometry import Geometry, fingerprint
 
 
 def square() -> Geometry:

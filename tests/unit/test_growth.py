@@ -1,4 +1,10 @@
-from lsyspipe.growth import alphabet, growth_matrix, max_word_length, symbol_counts, word_length
+from lsyspipe.rewriting.growth import (
+    alphabet,
+    growth_matrix,
+    max_word_length,
+    symbol_counts,
+    word_length,
+)
 from lsyspipe.spec import loads
 
 ALGAE = loads("name: a\naxiom: A\nrules: {A: AB, B: A}")
@@ -38,7 +44,7 @@ def test_max_word_length_stops_at_the_budget():
 def test_growth_rate_is_exact_for_integer_eigenvalues_and_golden_for_algae():
     from fractions import Fraction
 
-    from lsyspipe.growth import growth_rate
+    from lsyspipe.rewriting.growth import growth_rate
 
     assert growth_rate(KOCH) == Fraction(4)
     assert abs(growth_rate(ALGAE) - (1 + 5**0.5) / 2) < 1e-12
@@ -47,7 +53,7 @@ def test_growth_rate_is_exact_for_integer_eigenvalues_and_golden_for_algae():
 def test_growth_rate_ignores_symbols_the_axiom_never_reaches():
     from fractions import Fraction
 
-    from lsyspipe.growth import growth_rate
+    from lsyspipe.rewriting.growth import growth_rate
 
     spec = loads("name: u\naxiom: F\nrules: {F: FF, X: XXXXX}")
     assert growth_rate(spec) == Fraction(2)
@@ -56,8 +62,8 @@ def test_growth_rate_ignores_symbols_the_axiom_never_reaches():
 def test_expected_counts_of_a_stochastic_rule_match_the_average_word():
     from fractions import Fraction
 
-    from lsyspipe.growth import expected_counts
-    from lsyspipe.rewrite import expand
+    from lsyspipe.rewriting.growth import expected_counts
+    from lsyspipe.rewriting.rewrite import expand
 
     text = (
         "name: s\naxiom: F\nseed: {}\nrules:\n  F:\n    - {{successor: FF, weight: 3}}\n"

@@ -9,10 +9,11 @@ import stat
 import numpy as np
 import pytest
 
-from lsyspipe import cli, drawer
+from lsyspipe import cli
+from lsyspipe.drawing import drawer
 from lsyspipe.errors import SpecError
-from lsyspipe.numbers import parse_expression
 from lsyspipe.spec import load_spec, loads
+from lsyspipe.spec.numbers import parse_expression
 
 from ..conftest import assert_same_drawing
 
@@ -175,7 +176,7 @@ def test_a_word_that_never_changes_stops_iterating_for_any_n(tmp_path):
 
 
 def test_measure_past_the_iteration_limit_stops_at_the_fixed_point_and_says_so():
-    from lsyspipe import measure
+    from lsyspipe.measurement import measure
 
     spec = spec_of("name: x\naxiom: A\nrules: {A: F, F: F}\n")
     rows = measure.measure(spec, 10**9)
@@ -193,7 +194,8 @@ def test_a_word_that_changes_is_refused_past_the_iteration_limit():
 
 
 def test_rules_the_axiom_never_reaches_are_never_expanded():
-    from lsyspipe import growth, pipeline
+    from lsyspipe import pipeline
+    from lsyspipe.rewriting import growth
 
     spec = spec_of("name: x\naxiom: F\nrules: {F: F, B: BB}\niterations: 40\n")
     assert pipeline.expand(spec, 40) == b"F"  # B's word would be 2^40 symbols
@@ -214,8 +216,10 @@ def test_exact_counts_too_long_to_print_are_refused_not_crashed():
 
 
 def test_a_drawing_over_the_memory_budget_is_refused_before_it_is_drawn(monkeypatch):
-    from lsyspipe import compose, pipeline, rewrite
+    from lsyspipe import pipeline
+    from lsyspipe.drawing import compose
     from lsyspipe.errors import ExpansionLimitError
+    from lsyspipe.rewriting import rewrite
 
     def never(*_):
         raise AssertionError("drawn despite the budget")
@@ -253,8 +257,8 @@ def test_module_arguments_that_overflow_are_refused_where_they_are_made():
 
 
 def test_measurements_of_degenerate_drawings_are_bounded(monkeypatch):
-    from lsyspipe import dimensions, measure
-    from lsyspipe.geometry import Geometry
+    from lsyspipe.drawing.geometry import Geometry
+    from lsyspipe.measurement import dimensions, measure
 
     # The bounds at a hundredth of their size, so that the test takes a tenth of a second.
     monkeypatch.setattr(dimensions, "MAX_DIVIDER_STEPS", dimensions.MAX_DIVIDER_STEPS // 100)
@@ -269,7 +273,7 @@ def test_measurements_of_degenerate_drawings_are_bounded(monkeypatch):
 
 
 def test_json_of_measurements_has_no_nan_or_infinity():
-    from lsyspipe import measure
+    from lsyspipe.measurement import measure
 
     row = measure.Row(0, 1, 1, float("inf"), float("nan"), None, None, False)
     assert json.dumps(row.as_json(), allow_nan=False)
@@ -279,7 +283,7 @@ def test_json_of_measurements_has_no_nan_or_infinity():
 
 
 def imported(tmp_path, text):
-    from lsyspipe import fractint
+    from lsyspipe.exchange import fractint
 
     source = tmp_path / "x.l"
     source.write_bytes(text)
@@ -336,8 +340,8 @@ def test_writing_where_a_folder_stands_is_a_one_line_error(tmp_path, capsys):
 
 @pytest.mark.parametrize("manifest", ["{not json", "[1, 2]", '{"specs": [1]}'])
 def test_a_corrupt_baseline_manifest_names_the_file_and_the_remedy(tmp_path, manifest):
-    from lsyspipe import regress
     from lsyspipe.errors import LsysError
+    from lsyspipe.gallery import regress
 
     (tmp_path / "gallery.json").write_text(manifest)
     with pytest.raises(LsysError, match=r"gallery\.json: .*rebuild it with 'lsyspipe gallery"):
@@ -358,7 +362,9 @@ def test_context_matching_skips_many_finished_branches_at_once():
 def test_a_turn_of_many_full_turns_draws_as_its_remainder_composed_or_interpreted(angle):
     from fractions import Fraction
 
-    from lsyspipe import compose, pipeline, rewrite
+    from lsyspipe import pipeline
+    from lsyspipe.drawing import compose
+    from lsyspipe.rewriting import rewrite
 
     spec = spec_of(f"name: x\naxiom: F+F+F\nrules: {{F: F-F}}\nangle: {angle}\n")
     rest = float(spec.angle.exact % 360) if spec.angle.exact else spec.angle.value % 360
@@ -412,8 +418,9 @@ def test_an_unclosed_fractint_entry_is_refused_briefly_and_the_file_read_once(tm
 
 
 def test_a_baseline_picture_that_does_not_decode_names_the_file(tmp_path):
-    from lsyspipe import gallery, regress
+    from lsyspipe import gallery
     from lsyspipe.errors import LsysError
+    from lsyspipe.gallery import regress
 
     gallery.build(["specs/koch-curve.yaml"], tmp_path, jobs=1)
     (tmp_path / "koch-curve" / "koch-curve.png").write_bytes(b"\x89PNG but not really")

@@ -39,13 +39,21 @@ def _imports(module):
     return {f"{name}/__init__" if (PACKAGE / name).is_dir() else name for name in found}
 
 
+def _has_code(module):
+    """Whether ``module`` does more than document and re-export."""
+    tree = ast.parse((PACKAGE / f"{module}.py").read_text())
+    return any(isinstance(n, (ast.FunctionDef, ast.ClassDef)) for n in tree.body)
+
+
 def test_every_module_of_the_package_is_in_the_readme_table():
     modules = {
         str(p.relative_to(PACKAGE).with_suffix(""))
         for p in PACKAGE.rglob("*.py")
         if p.parent.name != "cli"  # the CLI stands above every module: it is none of them
     }
-    modules -= {"__init__", "__main__", "gallery/__init__"}  # gallery's only re-exports
+    # Subpackages whose __init__ holds only a docstring, or re-exports, are none of them.
+    modules -= {"__init__", "__main__"}
+    modules -= {m for m in modules if m.endswith("/__init__") and not _has_code(m)}
     assert set(_table_order()) == modules
 
 

@@ -5,7 +5,7 @@ import sys
 
 import pytest
 
-from lsyspipe import libcairo
+from lsyspipe.pictures import libcairo
 
 from ..conftest import SPECS
 
@@ -24,7 +24,7 @@ def test_cairocffi_is_imported_without_a_process_and_loads_the_same_library():
         "def refused(*args, **kwargs):\n"
         "    raise AssertionError(f'a process was run: {args}')\n"
         "subprocess.Popen = refused\n"
-        "from lsyspipe import libcairo\n"
+        "from lsyspipe.pictures import libcairo\n"
         "cairo = libcairo.cairocffi()\n"
         "assert ctypes.util.find_library is asked and cairo.find_library is asked\n"
         "print(cairo.cairo_version_string())\n"

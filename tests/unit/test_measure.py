@@ -4,9 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from lsyspipe import dimensions, measure, pipeline, predict
-from lsyspipe.drawer import interpret
-from lsyspipe.geometry import Geometry
+from lsyspipe import pipeline
+from lsyspipe.drawing.drawer import interpret
+from lsyspipe.drawing.geometry import Geometry
+from lsyspipe.measurement import dimensions, measure, predict
 from lsyspipe.spec import load_spec, loads
 
 from ..conftest import SPECS

@@ -4,7 +4,7 @@ hand in the comments."""
 import pytest
 
 from lsyspipe.errors import ExpressionError
-from lsyspipe.modules import (
+from lsyspipe.spec.modules import (
     Neighbours,
     Pattern,
     match_left,

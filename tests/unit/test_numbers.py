@@ -3,7 +3,7 @@ from fractions import Fraction
 import pytest
 
 from lsyspipe.errors import ExpressionError
-from lsyspipe.numbers import parse_expression, parse_number
+from lsyspipe.spec.numbers import parse_expression, parse_number
 
 
 @pytest.mark.parametrize(

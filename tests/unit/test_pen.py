@@ -3,11 +3,12 @@
 import numpy as np
 import pytest
 
-from lsyspipe import drawer, pipeline
+from lsyspipe import pipeline
+from lsyspipe.drawing import drawer
 from lsyspipe.errors import InterpretError, SpecError
-from lsyspipe.modules import ModuleWord
-from lsyspipe.render import png_drawing, svg_document
+from lsyspipe.pictures.render import png_drawing, svg_document
 from lsyspipe.spec import loads
+from lsyspipe.spec.modules import ModuleWord
 
 
 def draw(text, word=None, n=0):

@@ -4,8 +4,9 @@ from pathlib import Path
 
 import pytest
 
-from lsyspipe import gallery, regress
+from lsyspipe import gallery
 from lsyspipe.errors import LsysError
+from lsyspipe.gallery import regress
 
 from ..conftest import SPECS
 

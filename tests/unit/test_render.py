@@ -4,11 +4,11 @@ import xml.etree.ElementTree as ET
 import numpy as np
 from PIL import Image
 
-from lsyspipe import render
-from lsyspipe.geometry import Geometry
-from lsyspipe.model import Style
-from lsyspipe.regress import RMS_TOLERANCE, compare_images
-from lsyspipe.render import SUBPIXELS, png_bytes, png_drawing, svg_document, write_svg
+from lsyspipe.drawing.geometry import Geometry
+from lsyspipe.gallery.regress import RMS_TOLERANCE, compare_images
+from lsyspipe.pictures import render
+from lsyspipe.pictures.render import SUBPIXELS, png_bytes, png_drawing, svg_document, write_svg
+from lsyspipe.spec.model import Style
 
 SVG = "{http://www.w3.org/2000/svg}"
 

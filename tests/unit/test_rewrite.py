@@ -2,11 +2,11 @@ from dataclasses import replace
 
 import pytest
 
-from lsyspipe import rewrite
-from lsyspipe.budget import check_budget
 from lsyspipe.errors import ExpansionLimitError, ExpressionError, SpecValidationError
 from lsyspipe.limits import Limits
-from lsyspipe.rewrite import expand, expand_chunks, expand_word, iterate
+from lsyspipe.rewriting import rewrite
+from lsyspipe.rewriting.budget import check_budget
+from lsyspipe.rewriting.rewrite import expand, expand_chunks, expand_word, iterate
 from lsyspipe.spec import loads
 
 from ..reference import expand_naive, expand_stochastic_naive

@@ -1,12 +1,12 @@
 import numpy as np
 import pytest
 
-from lsyspipe.branches import stretch_sums
-from lsyspipe.drawer import interpret
+from lsyspipe.drawing.branches import stretch_sums
+from lsyspipe.drawing.drawer import interpret
+from lsyspipe.drawing.turtle import program_for, run
 from lsyspipe.errors import InterpretError
-from lsyspipe.rewrite import expand
+from lsyspipe.rewriting.rewrite import expand
 from lsyspipe.spec import loads
-from lsyspipe.turtle import program_for, run
 
 from ..reference import turtle_naive
 

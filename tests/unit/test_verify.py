@@ -1,5 +1,5 @@
+from lsyspipe.measurement.verify import verify
 from lsyspipe.spec import load_spec, loads
-from lsyspipe.verify import verify
 
 from ..conftest import SPECS
 

@@ -14,8 +14,8 @@ import time
 
 import pytest
 
+from lsyspipe.gallery.workers import NATIVE, Failure, run_isolated
 from lsyspipe.limits import Limits
-from lsyspipe.workers import NATIVE, Failure, run_isolated
 
 
 def crash(kind):
@@ -53,7 +53,7 @@ def in_a_clean_caller(tasks, **budgets):
     libraries: its workers are forked from it."""
     script = (
         "import json, sys\n"
-        "from lsyspipe.workers import Failure, run_isolated\n"
+        "from lsyspipe.gallery.workers import Failure, run_isolated\n"
         "from tests.unit.test_workers import crash, worker_limits\n"
         f"limits = worker_limits({budgets!r})\n"
         f"got = run_isolated(crash, {[(t,) for t in tasks]!r}, jobs=2, limits=limits)\n"
@@ -86,7 +86,7 @@ A_SECOND_THREAD = (
 )
 def test_a_clean_caller_forks_its_workers_and_another_has_them_forked_by_a_server(before, forked):
     script = (
-        "import os, time\n" + before + "from lsyspipe.workers import run_isolated\n"
+        "import os, time\n" + before + "from lsyspipe.gallery.workers import run_isolated\n"
         "from tests.unit.test_workers import crash\n"
         "print(dict(run_isolated(crash, [('parent',)], jobs=1))[0] == os.getpid())\n"
     )
@@ -123,7 +123,7 @@ def test_an_exception_that_escapes_the_task_is_reported_as_a_bug(results):
 def test_workers_die_with_a_caller_killed_outright(server):
     """SIGKILL of the caller leaves no worker (nor the server they are forked from)."""
     script = (
-        ("import numpy\n" if server else "") + "from lsyspipe.workers import run_isolated\n"
+        ("import numpy\n" if server else "") + "from lsyspipe.gallery.workers import run_isolated\n"
         "from tests.unit.test_workers import crash\n"
         "list(run_isolated(crash, [('sleep',), ('sleep',)], jobs=2))\n"
     )

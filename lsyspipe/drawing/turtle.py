@@ -1,4 +1,4 @@
-"""The turtle: a word -> :class:`~lsyspipe.geometry.Geometry`, vectorised with numpy.
+"""The turtle: a word -> :class:`~lsyspipe.drawing.geometry.Geometry`, vectorised with numpy.
 
 Words:
 
@@ -16,7 +16,7 @@ Words:
   stack carried to the next;
 - *branch*: what stands between a ``[`` and its ``]``.
 
-Which words it draws is :func:`lsyspipe.drawer.choose`'s to say: those of plain operations
+Which words it draws is :func:`lsyspipe.drawing.drawer.choose`'s to say: those of plain operations
 (draw, move, turn, branch, leaf) that composition does not draw without the word.
 
 A word becomes its operations by one ``bytes.translate`` (when no symbol stands for more
@@ -37,7 +37,8 @@ are bytes, which wrap around by themselves.
 
 :func:`trace` follows a word from any :class:`State`, stack included, and returns the state
 it ends in, so a word too long to hold can be followed in pieces (as
-:func:`lsyspipe.measure.follow` does); :func:`run` follows a long branched word in pieces
+:func:`lsyspipe.measurement.measure.follow` does); :func:`run` follows a long branched word in
+pieces
 too, so that each piece's passes stay in the processor's cache (the README's Performance
 section has the figures).
 """
@@ -51,8 +52,8 @@ from fractions import Fraction
 
 import numpy as np
 
+from ..errors import InterpretError
 from .branches import Branches, put_rows, running_sum, running_total
-from .errors import InterpretError
 from .geometry import Geometry
 from .operations import (
     CLOSE,

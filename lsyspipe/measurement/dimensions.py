@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .geometry import Geometry
+from ..drawing.geometry import Geometry
 
 __all__ = [
     "FINEST_BOX",

@@ -5,19 +5,20 @@ Four strategies draw, and know nothing of budgets or of each other:
 ====================================  ==============================================
 words                                 drawn by
 ====================================  ==============================================
-deterministic, context-free, on a     ``compose``: :mod:`lsyspipe.compose`, from the
+deterministic, context-free, on a     ``compose``: :mod:`lsyspipe.drawing.compose`, from the
 unit grid, balanced rules             drawings of the iteration before, no word
-any other word of plain operations    ``turtle``: :mod:`lsyspipe.turtle`, a few numpy
+any other word of plain operations    ``turtle``: :mod:`lsyspipe.drawing.turtle`, a few numpy
                                       passes per piece of the word
-parameters, ABOP's drawing state      ``pen``: :mod:`lsyspipe.pen`, one module at a
+parameters, ABOP's drawing state      ``pen``: :mod:`lsyspipe.drawing.pen`, one module at a
                                       time
 a word too long to hold, measured     ``stream``: the turtle over the word's pieces
-only (:func:`lsyspipe.measure.follow`)  (deterministic words of plain operations)
+only (:func:`lsyspipe.measurement.measure.follow`)  (deterministic words of plain operations)
 ====================================  ==============================================
 
 :func:`choose` decides, and nothing else does. :func:`plan` is a drawing's plan: the depth
 resolved (the one asked for, or the spec's ``iterations``), checked against the limits once
-(:mod:`lsyspipe.budget`: the word's length, the memory, the step's range), refused with the
+(:mod:`~lsyspipe.rewriting.budget`: the word's length, the memory, the step's range), refused
+with the
 deepest depth that fits, and the drawer chosen; :func:`drawing` and :func:`drawings` trust it.
 """
 
@@ -26,14 +27,15 @@ from __future__ import annotations
 from collections.abc import Iterator
 from dataclasses import dataclass
 
-from . import budget, compose, growth, pen, rewrite, turtle
-from .actions import actions_for, needs_pen, uses
-from .budget import MAX_COORDINATE
-from .errors import Advice, InterpretError
+from ..errors import Advice, InterpretError
+from ..limits import DEFAULT, Limits
+from ..rewriting import budget, growth, rewrite
+from ..rewriting.budget import MAX_COORDINATE
+from ..spec.actions import actions_for, needs_pen, uses
+from ..spec.model import Spec
+from ..spec.modules import ModuleWord
+from . import compose, pen, turtle
 from .geometry import Geometry
-from .limits import DEFAULT, Limits
-from .model import Spec
-from .modules import ModuleWord
 
 __all__ = [
     "DRAWERS",

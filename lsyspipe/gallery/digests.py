@@ -19,7 +19,7 @@ import platform
 from collections.abc import Mapping
 from importlib import metadata, resources
 
-from . import libcairo
+from ..pictures import libcairo
 
 __all__ = ["DISTRIBUTIONS", "code_digest", "spec_digest", "toolchain"]
 

@@ -1,6 +1,7 @@
 """The budgets: what a stage would cost, known before it starts, and the refusals.
 
-Every number here comes from the growth matrix (:mod:`lsyspipe.growth`) and the spec, never
+Every number here comes from the growth matrix (:mod:`~lsyspipe.rewriting.growth`) and the spec,
+never
 from doing the work: the longest word on the way to iteration n (exact for deterministic
 rules, an upper bound for stochastic ones), the memory a drawing of it takes, the range of
 its step. A refusal says what to lower: ``-n`` where the depth was given, or the line of the
@@ -13,10 +14,10 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from .errors import Advice, ExpansionLimitError, InterpretError, Problem, SpecValidationError
+from ..errors import Advice, ExpansionLimitError, InterpretError, Problem, SpecValidationError
+from ..limits import DEFAULT, Limits
+from ..spec.model import Spec
 from .growth import max_word_length, word_length
-from .limits import DEFAULT, Limits
-from .model import Spec
 
 __all__ = [
     "BYTES_PER_SYMBOL",

@@ -188,5 +188,5 @@ def uses(spec: Spec, kinds: Iterable[str]) -> bool:
 def needs_pen(spec: Spec) -> bool:
     """Whether words of ``spec`` must be drawn by the pen: parameters, or a symbol it uses
     that stands for a style action. Everything else the vectorised turtle draws (and, where
-    its rules allow, :mod:`lsyspipe.compose` draws without the word)."""
+    its rules allow, :mod:`lsyspipe.drawing.compose` draws without the word)."""
     return spec.parametric or uses(spec, STYLE_ACTIONS)

@@ -33,8 +33,8 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
 
-from .errors import ExpressionError
-from .files import excerpt
+from ..errors import ExpressionError
+from ..files import excerpt
 
 __all__ = [
     "CONSTANTS",

@@ -16,7 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from . import budget, drawer, growth, predict, rewrite, turtle
+from ..drawing import drawer, turtle
+from ..drawing.geometry import Bounds, Geometry
+from ..errors import ExpansionLimitError, InterpretError
+from ..limits import DEFAULT, Limits
+from ..rewriting import budget, growth, rewrite
+from ..spec.model import Spec
+from . import predict
 from .dimensions import (
     MIN_BOX_R_SQUARED,
     MIN_DIVIDER_R_SQUARED,
@@ -25,10 +31,6 @@ from .dimensions import (
     divider_dimension,
     divider_lengths,
 )
-from .errors import ExpansionLimitError, InterpretError
-from .geometry import Bounds, Geometry
-from .limits import DEFAULT, Limits
-from .model import Spec
 
 __all__ = [
     "CLOSURE_TOLERANCE",
@@ -352,7 +354,7 @@ class _Totals:
 
 def fixed_point_note(spec: Spec, max_n: int | None = None) -> str:
     """Why the rows of :func:`measure` stop early (empty if they do not): more were asked
-    for than :data:`~lsyspipe.budget.MAX_ITERATIONS`, and the word stops changing."""
+    for than :data:`~lsyspipe.rewriting.budget.MAX_ITERATIONS`, and the word stops changing."""
     last = spec.iterations if max_n is None else max_n
     fixed = budget.fixed_point(spec)
     if fixed is None or last <= budget.MAX_ITERATIONS:

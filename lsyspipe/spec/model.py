@@ -13,8 +13,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from ..errors import Problem
 from .actions import Action
-from .errors import Problem
 from .modules import ModuleWord, Production
 from .numbers import Expression, Number, parse_number
 

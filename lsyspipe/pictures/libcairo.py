@@ -15,7 +15,7 @@ import sys
 from collections.abc import Iterator
 from types import ModuleType
 
-from .errors import RenderError
+from ..errors import RenderError
 
 __all__ = ["MISSING", "USUAL_NAMES", "cairocffi", "names"]
 

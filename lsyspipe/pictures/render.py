@@ -1,4 +1,4 @@
-"""Rendering: :class:`~lsyspipe.geometry.Geometry` -> SVG text, and -> PNG.
+"""Rendering: :class:`~lsyspipe.drawing.geometry.Geometry` -> SVG text, and -> PNG.
 
 The geometry is in y-up mathematical coordinates; the SVG's y axis points down, so y is
 flipped here and nowhere else, and no picture comes out mirrored. Coordinates are written as
@@ -27,11 +27,11 @@ from typing import Any
 
 import numpy as np
 
+from ..drawing.geometry import Bounds, Geometry, Polygon
+from ..errors import RenderError
+from ..files import write_atomic
+from ..spec.model import Style
 from . import libcairo
-from .errors import RenderError
-from .files import write_atomic
-from .geometry import Bounds, Geometry, Polygon
-from .model import Style
 
 __all__ = [
     "SUBPIXELS",

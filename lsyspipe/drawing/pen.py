@@ -9,7 +9,7 @@ of the branch, ``{scale_step: r}`` (the step times r), and ``swap_turns`` (Fract
 left and right trade places until it comes again or the branch ends).
 
 These words are short (plants, not space-filling curves), so a plain loop is the clearest
-code and fast enough; the result is the same :class:`~lsyspipe.geometry.Geometry`, with
+code and fast enough; the result is the same :class:`~lsyspipe.drawing.geometry.Geometry`, with
 widths, colours and polygons where the drawing has them.
 """
 
@@ -22,11 +22,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .actions import KINDS, Action, Kind, turn
-from .errors import Advice, InterpretError
+from ..errors import Advice, InterpretError
+from ..spec.actions import KINDS, Action, Kind, turn
+from ..spec.model import Spec
+from ..spec.modules import ModuleWord
 from .geometry import Geometry, Polygon
-from .model import Spec
-from .modules import ModuleWord
 
 __all__ = ["run"]
 
@@ -100,7 +100,7 @@ def _follow(
 
 class _Step(NamedTuple):
     """An action as the pen does it: what it does (its entry in
-    :data:`lsyspipe.actions.KINDS`) and, for a turn, its degrees without an argument."""
+    :data:`lsyspipe.spec.actions.KINDS`) and, for a turn, its degrees without an argument."""
 
     action: Action
     kind: Kind
@@ -131,7 +131,7 @@ class _Pen:
         self.open_polygons: list[tuple[int, list[tuple[float, float]]]] = []
 
     def act(self, step: _Step, arg: float | None) -> None:
-        """Do one primitive, as :data:`lsyspipe.actions.KINDS` says; a module's argument
+        """Do one primitive, as :data:`lsyspipe.spec.actions.KINDS` says; a module's argument
         ``arg`` overrides its number."""
         does = step.does
         if does in ("draw", "move"):
@@ -208,7 +208,7 @@ class _Pen:
             self.state = replace(state, color=state.color + int(given))
 
     def geometry(self, origin: tuple[float, float], heading: float) -> Geometry:
-        """What the pen drew, as a :class:`~lsyspipe.geometry.Geometry`."""
+        """What the pen drew, as a :class:`~lsyspipe.drawing.geometry.Geometry`."""
         return Geometry(
             np.asarray(self.vertices, dtype=np.float64).reshape(-1, 2),
             np.asarray(self.draws, dtype=np.int64),

@@ -10,11 +10,11 @@ from whole arrays (one multiply and add per point to turn and move a part, one c
 them out), so the work is about the size of the drawing: no pass over the word, no sort of
 its brackets.
 
-Headings are counted in whole units of the program's angle (see :mod:`lsyspipe.turtle`), so
+Headings are counted in whole units of the program's angle (see :mod:`lsyspipe.drawing.turtle`), so
 they are exact and a part is turned by a complex unit from a table; positions are complex
 numbers. :func:`compose` returns None where this does not apply (stochastic, context or
 parametric rules, drawing state that the pen keeps, angles without a unit, unbalanced
-successors); the word is then drawn (:mod:`lsyspipe.drawer` chooses).
+successors); the word is then drawn (:mod:`lsyspipe.drawing.drawer` chooses).
 """
 
 from __future__ import annotations
@@ -24,10 +24,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import budget, growth, turtle
-from .actions import Action, actions_for, needs_pen, turn
+from ..rewriting import budget, growth
+from ..spec.actions import Action, actions_for, needs_pen, turn
+from ..spec.model import Spec
+from . import turtle
 from .geometry import Geometry
-from .model import Spec
 
 __all__ = [
     "applies",

@@ -24,10 +24,10 @@ from html import escape
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from . import folders, gallery
-from .errors import LsysError
-from .files import not_found, read_input, write_atomic
-from .limits import DEFAULT, Limits
+from .. import folders, gallery
+from ..errors import LsysError
+from ..files import not_found, read_input, write_atomic
+from ..limits import DEFAULT, Limits
 
 if TYPE_CHECKING:
     import numpy as np

@@ -12,10 +12,12 @@ from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from fractions import Fraction
 
-from . import drawer, measure, predict, rewrite
-from .limits import DEFAULT, Limits
-from .model import BoxDimension, Spec
-from .numbers import Expression, Number
+from ..drawing import drawer
+from ..limits import DEFAULT, Limits
+from ..rewriting import rewrite
+from ..spec.model import BoxDimension, Spec
+from ..spec.numbers import Expression, Number
+from . import measure, predict
 
 __all__ = ["SEGMENT_DEPTHS", "Check", "verify", "verify_all"]
 

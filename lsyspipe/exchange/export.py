@@ -16,11 +16,11 @@ True
 
 from __future__ import annotations
 
-from . import budget
-from .actions import actions_for, turn
-from .errors import Advice, ExpansionLimitError, LsysError
-from .limits import Limits
-from .model import Spec
+from ..errors import Advice, ExpansionLimitError, LsysError
+from ..limits import Limits
+from ..rewriting import budget
+from ..spec.actions import actions_for, turn
+from ..spec.model import Spec
 
 __all__ = ["MAX_EXPORT_SYMBOLS", "check", "program", "python_turtle"]
 

@@ -12,11 +12,11 @@ through a fixed integer hash (SplitMix64, in numpy for every position at once), 
 spec gives the same word on every machine and Python version; marker bytes then put the
 chosen successors in place with ``bytes.translate`` and ``bytes.replace``.
 
-Context-sensitive and parametric rules (:mod:`lsyspipe.modules`) are applied module by
+Context-sensitive and parametric rules (:mod:`lsyspipe.spec.modules`) are applied module by
 module, left to right: a context rule is tried before a context-free one, then file order;
 the first whose context, arity and condition hold is applied; stochastic choices use the
 same (seed, k, i) numbers. Their words are ``bytes`` again when the spec has no parameters,
-a :class:`~lsyspipe.modules.ModuleWord` when it has.
+a :class:`~lsyspipe.spec.modules.ModuleWord` when it has.
 
 Before any work the growth matrix predicts the size (for stochastic rules, an upper bound)
 and :class:`~lsyspipe.errors.ExpansionLimitError` refuses a word over the budget. Rules
@@ -30,12 +30,12 @@ from collections.abc import Iterator, Mapping
 
 import numpy as np
 
+from ..errors import Advice, ExpansionLimitError, ExpressionError
+from ..limits import DEFAULT, Limits
+from ..spec.model import Rule, Spec
+from ..spec.modules import ModuleWord, Neighbours, Production, match_left, match_right
 from .budget import check_budget, effective_depth
-from .errors import Advice, ExpansionLimitError, ExpressionError
 from .growth import reachable_from
-from .limits import DEFAULT, Limits
-from .model import Rule, Spec
-from .modules import ModuleWord, Neighbours, Production, match_left, match_right
 
 __all__ = [
     "DEFAULT_CHUNK",
@@ -65,7 +65,7 @@ def expand(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> Word:
 
 def expand_checked(spec: Spec, n: int, limits: Limits) -> Word:
     """:func:`expand` where the budget was checked already (a drawing's plan, see
-    :mod:`lsyspipe.drawer`): words with context or parameters are still held to
+    :mod:`lsyspipe.drawing.drawer`): words with context or parameters are still held to
     ``limits`` as they are made, which no prediction bounds."""
     if n < 0:
         raise ValueError("n must be at least 0")

@@ -31,11 +31,12 @@ from typing import Any
 
 import numpy as np
 
-from . import drawer, render
-from .errors import Advice, LsysError
-from .geometry import Bounds, Geometry
-from .limits import DEFAULT, Limits
-from .model import Spec, Style
+from ..drawing import drawer
+from ..drawing.geometry import Bounds, Geometry
+from ..errors import Advice, LsysError
+from ..limits import DEFAULT, Limits
+from ..spec.model import Spec, Style
+from . import render
 
 __all__ = [
     "DEFAULT_FPS",

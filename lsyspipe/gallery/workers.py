@@ -26,7 +26,7 @@ from collections.abc import Callable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from .limits import DEFAULT, Limits
+from ..limits import DEFAULT, Limits
 
 __all__ = ["NATIVE", "Failure", "run_isolated"]
 #: The libraries that hold native state a task could depend on (fonts, caches, a drawing

@@ -13,7 +13,7 @@ A *production* is written as ABOP writes it (§1.8 context, §1.10 parameters)::
 module pattern such as ``A(l, w)``, and the condition an expression over the parameter names
 of all three. Its successor is a word of module templates whose arguments are expressions,
 ``F(l) [ +(25) A(l * 1.2, w * 0.7) ]``. Every expression goes through
-:mod:`lsyspipe.numbers`, never ``eval``.
+:mod:`lsyspipe.spec.numbers`, never ``eval``.
 
 Contexts are matched as ABOP defines them for bracketed words (p. 32): symbols listed in
 ``ignore`` are passed over; a left context skips back over finished branches (``[...]``
@@ -27,7 +27,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
-from .errors import ExpressionError
+from ..errors import ExpressionError
 from .numbers import Compiled, parse_expression
 
 __all__ = [

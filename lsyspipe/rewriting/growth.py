@@ -18,7 +18,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from typing import TypeVar
 
-from .model import Spec
+from ..spec.model import Spec
 
 __all__ = [
     "alphabet",

@@ -35,12 +35,14 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from . import drawer, growth, predict
-from .actions import DEFAULT_ACTIONS
-from .errors import Advice, LsysError
-from .files import excerpt, read_input, write_atomic
-from .model import Spec
-from .spec import loads
+from ..drawing import drawer
+from ..errors import Advice, LsysError
+from ..files import excerpt, read_input, write_atomic
+from ..measurement import predict
+from ..rewriting import growth
+from ..spec import loads
+from ..spec.actions import DEFAULT_ACTIONS
+from ..spec.model import Spec
 
 __all__ = ["Imported", "System", "import_file", "parse", "spec_name", "translate"]
 

@@ -18,7 +18,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .budget import MAX_COORDINATE
+from ..rewriting.budget import MAX_COORDINATE
 
 __all__ = ["GRID_OFFSET", "Bounds", "Geometry", "Polygon", "fingerprint"]
 

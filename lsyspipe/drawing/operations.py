@@ -19,10 +19,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .actions import Action, actions_for, turn
-from .errors import InterpretError
-from .model import Spec
-from .modules import ModuleWord
+from ..errors import InterpretError
+from ..spec.actions import Action, actions_for, turn
+from ..spec.model import Spec
+from ..spec.modules import ModuleWord
 
 __all__ = [
     "CLOSE",
@@ -53,7 +53,7 @@ STEPS = (DRAW, MOVE)
 IDLE, OPEN, CLOSE = 1, 2, 3
 PLACES = (DRAW, MOVE, POP, LEAF, JUMP)  # operations after which the turtle may stand elsewhere
 
-#: The operation kind of what an action does (:data:`lsyspipe.actions.KINDS`).
+#: The operation kind of what an action does (:data:`lsyspipe.spec.actions.KINDS`).
 _OPERATIONS = {"draw": DRAW, "move": MOVE, "turn": TURN, "push": PUSH, "pop": POP, "leaf": LEAF}
 
 
@@ -264,7 +264,8 @@ def _unit(angles: Iterable[Fraction | None]) -> Fraction | None:
 
 def count_segments(spec: Spec, word: bytes | ModuleWord) -> int:
     """How many segments ``word`` draws, counted from its symbols, without drawing it (a
-    ``%`` that cuts branches off is not counted: see :func:`lsyspipe.drawer.segments_in`)."""
+    ``%`` that cuts branches off is not counted: see
+    :func:`lsyspipe.drawing.drawer.segments_in`)."""
     per_symbol = {s: sum(a.kind == "draw" for a in p) for s, p in actions_for(spec).items()}
     symbols = word.symbols.encode("ascii") if isinstance(word, ModuleWord) else word
     tally = np.bincount(np.frombuffer(symbols, dtype=np.uint8), minlength=256)

@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 import re
 
-from .errors import Problem
+from ..errors import Problem
 from .model import Spec
 
 __all__ = ["MIN_DESCRIPTION", "SCHEMA_LINE", "house_rules", "notes"]

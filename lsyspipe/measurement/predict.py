@@ -1,6 +1,7 @@
 """What the growth matrix says of a spec before anything is drawn: segment counts, drawn
 lengths and their ratio, the similarity dimension, and why nothing is predicted where that
-is so. :mod:`lsyspipe.measure` puts these beside what it measures; :mod:`lsyspipe.verify`
+is so. :mod:`~lsyspipe.measurement.measure` puts these beside what it measures;
+:mod:`~lsyspipe.measurement.verify`
 checks a spec's ``expect`` block against them.
 
 >>> from lsyspipe.spec import loads
@@ -15,9 +16,10 @@ import math
 from dataclasses import dataclass
 from fractions import Fraction
 
-from . import growth, turtle
-from .actions import uses
-from .model import Spec
+from ..drawing import turtle
+from ..rewriting import growth
+from ..spec.actions import uses
+from ..spec.model import Spec
 
 __all__ = [
     "Predictions",

@@ -1,0 +1,1 @@
+"""Pictures: libcairo, SVG and PNG, the gallery's charts, and animations."""

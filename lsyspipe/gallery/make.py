@@ -81,11 +81,10 @@ def build(
     already. A build in which a spec failed (did not render, or fails a check of its
     ``expect`` block) puts no gallery in place, keeping the previous one, unless
     ``accept_failures`` (the result says which). Each spec has the limits'
-    ``worker_seconds`` to render;
-    without ``extras``, the SVG, the pictures of :data:`UNCOMPARED` and the page are not
-    made (what ``gallery --check`` builds: the pictures of :data:`COMPARED` and the metrics
-    the page shows). ``compare(folder)``, where given, is run in the worker on a spec's fresh
-    files; what it returns is the entry's ``compared``.
+    ``worker_seconds`` to render; without ``extras``, the SVG, the pictures of
+    :data:`UNCOMPARED` and the page are not made (what ``gallery --check`` builds).
+    ``compare(folder)``, where given, is run in the worker on a spec's fresh files; what it
+    returns is the entry's ``compared``.
     """
     out = Path(out_dir)
     files = _files_to_build(paths, out)

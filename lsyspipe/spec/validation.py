@@ -44,65 +44,69 @@ def schema_problems(document: Document) -> list[Problem]:
     for error in _validator().iter_errors(document.data):
         path: Key = tuple(error.absolute_path)
         if error.validator == "additionalProperties" and isinstance(error.instance, dict):
-            allowed = sorted(error.schema.get("properties", {}))
-            for extra in sorted(set(error.instance) - set(allowed)):
-                hint = _did_you_mean(extra, allowed)
-                hint += f" (expected one of: {', '.join(allowed)})" if allowed else ""
-                if not path and len(extra) == 1:
-                    hint += "; a rule? indent it under 'rules:'"
-                problems.append(document.problem((*path, extra), "unknown field" + hint, key=True))
+            problems += _unknown_fields(document, error, path)
         elif error.validator == "required" and isinstance(error.instance, dict):
-            for missing in error.validator_value:
-                if missing in error.instance:
-                    continue
-                known = error.schema.get("properties", {})
-                unknown = [k for k in error.instance if k not in known]
-                if difflib.get_close_matches(missing, unknown, n=1, cutoff=0.7):
-                    continue  # the unknown field's own problem asks whether it was meant
-                message = f"the required field {missing!r} is missing"
-                problems.append(document.problem(path, message))
-        elif error.validator == "enum" and isinstance(error.instance, str):
-            choices = [str(c) for c in error.validator_value]
-            message = f"{excerpt(repr(error.instance))} is not one of: {', '.join(choices)}"
-            message += _did_you_mean(error.instance, choices)
-            problems.append(document.problem(path, message))
-        elif error.validator == "pattern" and path[-1:] == ("name",):
-            problems.append(
-                document.problem(
-                    path,
-                    (
-                        f"{error.instance!r} is not a valid name: use lower-case letters, "
-                        "digits and hyphens, starting with a letter or digit, at most 63 characters"
-                    ),
-                )
-            )
-        elif error.validator == "type" and error.validator_value == "object" and len(path) < 2:
-            problems.append(document.problem(path, _not_a_mapping(path, error.instance)))
-        elif error.validator == "type" and error.validator_value == "object" and _choice(path):
-            message = (
-                f"{excerpt(repr(error.instance))} is not a choice of a stochastic rule: write "
-                "each as {successor: ..., weight: ...}, or the rule as 'symbol: successor' "
-                "where there is one"
-            )
-            problems.append(document.problem(path, message))
-        elif error.validator == "maximum" and path == ("iterations",):
-            message = (
-                f"{excerpt(str(error.instance), 20)} is more iterations than a spec may ask "
-                f"for (at most {error.validator_value})"
-            )
-            problems.append(document.problem(path, message))
-        elif error.validator == "exclusiveMinimum":
-            message = f"{error.instance} must be greater than {error.validator_value}"
-            problems.append(document.problem(path, message))
-        elif error.validator == "pattern" and _is_colour(path):
-            problems.append(
-                document.problem(
-                    path, f"{error.instance!r} is not a colour: write it as #rgb or #rrggbb"
-                )
-            )
+            problems += _missing_fields(document, error, path)
         else:
-            problems.append(document.problem(path, _shorten(error.message, error.instance)))
+            problems.append(document.problem(path, _said(error, path)))
     return problems
+
+
+def _unknown_fields(document: Document, error: Any, path: Key) -> list[Problem]:
+    """Each field the schema does not know, with a guess at what was meant."""
+    allowed = sorted(error.schema.get("properties", {}))
+    found = []
+    for extra in sorted(set(error.instance) - set(allowed)):
+        hint = _did_you_mean(extra, allowed)
+        hint += f" (expected one of: {', '.join(allowed)})" if allowed else ""
+        if not path and len(extra) == 1:
+            hint += "; a rule? indent it under 'rules:'"
+        found.append(document.problem((*path, extra), "unknown field" + hint, key=True))
+    return found
+
+
+def _missing_fields(document: Document, error: Any, path: Key) -> list[Problem]:
+    """Each required field that is missing, unless an unknown field looks like it."""
+    found = []
+    for missing in error.validator_value:
+        if missing in error.instance:
+            continue
+        known = error.schema.get("properties", {})
+        unknown = [k for k in error.instance if k not in known]
+        if difflib.get_close_matches(missing, unknown, n=1, cutoff=0.7):
+            continue  # the unknown field's own problem asks whether it was meant
+        found.append(document.problem(path, f"the required field {missing!r} is missing"))
+    return found
+
+
+def _said(error: Any, path: Key) -> str:
+    """One schema error in the spec's terms, where its own words would puzzle."""
+    kind, instance, bound = error.validator, error.instance, error.validator_value
+    if kind == "enum" and isinstance(instance, str):
+        choices = [str(c) for c in bound]
+        shown = f"{excerpt(repr(instance))} is not one of: {', '.join(choices)}"
+        return shown + _did_you_mean(instance, choices)
+    if kind == "pattern" and path[-1:] == ("name",):
+        return (
+            f"{instance!r} is not a valid name: use lower-case letters, digits and hyphens, "
+            "starting with a letter or digit, at most 63 characters"
+        )
+    if kind == "type" and bound == "object" and len(path) < 2:
+        return _not_a_mapping(path, instance)
+    if kind == "type" and bound == "object" and _choice(path):
+        return (
+            f"{excerpt(repr(instance))} is not a choice of a stochastic rule: write each as "
+            "{successor: ..., weight: ...}, or the rule as 'symbol: successor' where there "
+            "is one"
+        )
+    if kind == "maximum" and path == ("iterations",):
+        shown = excerpt(str(instance), 20)
+        return f"{shown} is more iterations than a spec may ask for (at most {bound})"
+    if kind == "exclusiveMinimum":
+        return f"{instance} must be greater than {bound}"
+    if kind == "pattern" and _is_colour(path):
+        return f"{instance!r} is not a colour: write it as #rgb or #rrggbb"
+    return _shorten(error.message, instance)
 
 
 def _choice(path: Key) -> bool:

@@ -125,7 +125,7 @@ def drawings(chosen: Plan) -> Iterator[tuple[int, Geometry]]:
         for n in range(last + 1):
             yield drawing(chosen, n)
         return
-    for n, word in enumerate(rewrite.iterate(spec, last, limits=chosen.limits)):
+    for n, word in enumerate(rewrite.iterate_checked(spec, last, chosen.limits)):
         budget.check_step(spec, n)  # a module's argument may grow the step as it is made
         yield len(word), in_range(spec, n, interpret(spec, word, n))
 

@@ -44,6 +44,7 @@ __all__ = [
     "expand_chunks",
     "expand_word",
     "iterate",
+    "iterate_checked",
 ]
 
 #: What :func:`expand` gives: bytes, or modules with parameters for a parametric spec.
@@ -79,8 +80,15 @@ def expand_checked(spec: Spec, n: int, limits: Limits) -> Word:
 
 
 def iterate(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> Iterator[Word]:
-    """The words of iterations ``0..n`` in order (stochastic words as :func:`expand` gives)."""
+    """The words of iterations ``0..n`` in order (stochastic words as :func:`expand` gives),
+    refused before any work past the limits."""
     check_budget(spec, n, limits=limits)
+    return iterate_checked(spec, n, limits)
+
+
+def iterate_checked(spec: Spec, n: int, limits: Limits) -> Iterator[Word]:
+    """:func:`iterate` where the budget was checked already (a drawing's plan); words with
+    context or parameters are still held to ``limits`` as they are made."""
     if spec.general:  # each word from the one before
         assert spec.axiom_word is not None
         word = spec.axiom_word
@@ -90,7 +98,7 @@ def iterate(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> Iterator[Word]:
             yield _general(spec, word)
         return
     for k in range(n + 1):
-        yield expand(spec, k, limits=limits)
+        yield expand_checked(spec, k, limits)
 
 
 def expand_word(word: bytes, rules: dict[str, str], n: int) -> bytes:

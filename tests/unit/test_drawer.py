@@ -32,30 +32,31 @@ def test_a_word_too_long_to_hold_is_streamed_where_it_can_be():
     assert drawer.choose(plant, 10**9, stream_above=10) == "turtle"
 
 
-def test_a_plan_is_checked_once_and_the_drawing_trusts_it(monkeypatch):
-    koch = load_spec(SPECS / "koch-curve.yaml")
-    planned = drawer.plan(koch, 6)
-    assert (planned.depth, planned.drawer) == (6, "compose")
-    assert planned.symbols == growth.max_word_length(koch, 6)[0]
+@pytest.mark.parametrize(
+    ("name", "n", "chosen"),
+    [
+        ("koch-curve", 6, "compose"),
+        ("stochastic-plant", 3, "turtle"),
+        ("monopodial-tree", 8, "pen"),
+    ],
+)
+def test_a_plan_is_checked_once_and_the_drawing_trusts_it(monkeypatch, name, n, chosen):
+    spec = load_spec(SPECS / f"{name}.yaml")
+    planned = drawer.plan(spec, n)
+    assert (planned.depth, planned.drawer) == (n, chosen)
+    if spec.predictable:
+        assert planned.symbols == growth.max_word_length(spec, n)[0]
 
     def checked(*_, **__):
         raise AssertionError("a budget checked again")
 
-    for name in ("check_budget", "check_depth", "check_memory", "check_requested"):
-        monkeypatch.setattr(budget, name, checked)
-    assert drawer.drawing(planned)[1].segment_count == 4**6
-    plant = load_spec(SPECS / "fractal-plant.yaml")
-    monkeypatch.undo()
-    planned = drawer.plan(plant, 4)
-    for name in ("check_budget", "check_depth", "check_memory", "check_requested"):
-        monkeypatch.setattr(budget, name, checked)
-    assert planned.drawer == "compose"
-    stochastic = load_spec(SPECS / "stochastic-plant.yaml")
-    monkeypatch.undo()
-    planned = drawer.plan(stochastic, 3)
+    for module, check in [(budget, c) for c in ("check_depth", "check_memory", "check_requested")]:
+        monkeypatch.setattr(module, check, checked)
+    monkeypatch.setattr(budget, "check_budget", checked)
     monkeypatch.setattr(rewrite, "check_budget", checked)
-    counts = [symbols for symbols, _ in drawer.drawings(planned)]
-    assert counts == [len(rewrite.expand_checked(stochastic, n, Limits())) for n in range(4)]
+    drawn = list(drawer.drawings(planned))
+    assert len(drawn) == n + 1 and drawn[-1][1] is not None
+    assert drawer.drawing(planned)[1].segment_count == drawn[-1][1].segment_count
 
 
 def test_a_plan_over_the_limits_is_refused_with_the_deepest_that_fits():

@@ -26,9 +26,9 @@ from .options import (
     out_option,
     paths_argument,
     picture_formats,
-    pixels,
     print_table,
     seconds_value,
+    size_option,
     spec_argument,
 )
 
@@ -155,14 +155,7 @@ def render_command(commands: Commands) -> None:
     spec_argument(render)
     depth_option(render)
     out_option(render, folders.RENDERS)
-    render.add_argument(
-        "--size",
-        type=pixels,
-        default=None,
-        metavar="PIXELS",
-        help="pixels of the picture's longest side, 16 to 8192 (default: the spec's "
-        "render.size, else 1024)",
-    )
+    size_option(render, "the picture's", "the spec's render.size, else 1024")
     render.add_argument(
         "--format",
         default="svg,png",
@@ -241,13 +234,7 @@ def animate_command(commands: Commands) -> None:
         metavar="S",
         help="how long the drawing mode takes to draw, at most 120 (default: 6)",
     )
-    animate.add_argument(
-        "--size",
-        type=pixels,
-        default=None,
-        metavar="PIXELS",
-        help="pixels of a frame's longest side, 16 to 8192 (default: 400)",
-    )
+    size_option(animate, "a frame's", "400")
     add_memory(animate)
     animate.set_defaults(run=_animate)
 

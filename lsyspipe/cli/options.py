@@ -72,6 +72,17 @@ def out_option(parser: argparse.ArgumentParser, folder: str, what: str = "output
     )
 
 
+def size_option(parser: argparse.ArgumentParser, what: str, default: str) -> None:
+    """``--size PIXELS``: the pixels of ``what`` longest side (the schema's range)."""
+    parser.add_argument(
+        "--size",
+        type=pixels,
+        default=None,
+        metavar="PIXELS",
+        help=f"pixels of {what} longest side, 16 to 8192 (default: {default})",
+    )
+
+
 def depth_option(
     parser: argparse.ArgumentParser, what: str = "the iteration", dest: str = "n"
 ) -> None:

@@ -31,6 +31,7 @@ __all__ = [
     "STRIP_DEPTH",
     "STRIP_PANEL",
     "Entry",
+    "Task",
     "plot",
     "render_one",
     "render_spec",
@@ -98,26 +99,32 @@ class Entry:
         return "FAIL: checks " + ", ".join(c["check"] for c in self.failed_checks)
 
 
-def render_one(
-    file: str,
-    text: str,
-    staging: str,
-    limits: Limits,
-    extras: bool = True,
-    compare: Callable[[Path], Any] | None = None,
-) -> Entry:
+@dataclass(frozen=True)
+class Task:
+    """What every spec of a build is made with: the limits; whether the files that no
+    check compares are made too (``extras``: the SVG, the plot, the animation); and the
+    comparison a check runs in the worker on a spec's fresh files (``compare(folder)``,
+    whose result is the entry's ``compared``)."""
+
+    limits: Limits = DEFAULT
+    extras: bool = True
+    compare: Callable[[Path], Any] | None = None
+
+
+def render_one(file: str, text: str, staging: str, task: Task) -> Entry:
     """Worker: everything the gallery shows of one spec, from the ``text`` its caller
-    loaded it from. Runs in a pool process."""
+    loaded it from, made as ``task`` says. Runs in a pool process."""
     try:
         spec = loads(text, file=file, stem=Path(file).stem, schema_checked=True)
     except LsysError as error:  # its caller loaded it: this would be a bug
         return Entry(Path(file).stem, file, error=str(error))
     folder = Path(staging) / spec.name
     try:
-        metrics = render_spec(spec, folder, limits, extras)
+        metrics = render_spec(spec, folder, task.limits, task.extras)
     except LsysError as error:
         return Entry(spec.name, file, error=str(error))
-    return Entry(spec.name, file, metrics, compared=compare(folder) if compare else None)
+    compared = task.compare(folder) if task.compare else None
+    return Entry(spec.name, file, metrics, compared=compared)
 
 
 def render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -> dict[str, Any]:

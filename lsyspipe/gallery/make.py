@@ -20,7 +20,7 @@ from ..limits import DEFAULT, Limits
 from ..spec import find_spec_files, load_spec_text
 from . import digests, workers
 from .cache import input_digests, previous_digests, reuse
-from .entry import Entry, render_one
+from .entry import Entry, Task, render_one
 from .folder import (
     carry_foreign_files,
     check_replaceable,
@@ -96,8 +96,8 @@ def build(
         try:
             reused = reuse(files, made_from, previous, out, staging, extras)
             fresh = [f for f in files if f.stem not in reused]
-            task = (limits, extras, compare)
-            rendered = _render_all(fresh, staging, jobs, progress, limits, task)
+            task = Task(limits, extras, compare)
+            rendered = _render_all(fresh, staging, jobs, progress, task)
             entries = [entry for _, entry in _paired(files, rendered, reused)]
             if progress:
                 for done, name in enumerate(sorted(reused), start=len(fresh) + 1):
@@ -158,14 +158,13 @@ def _render_all(
     staging: Path,
     jobs: int | None,
     progress: Progress | None,
-    limits: Limits,
-    task: tuple[Any, ...],
+    task: Task,
 ) -> list[Entry]:
     """Render ``files`` into ``staging`` in at most ``jobs`` isolated workers (default one
-    a processor), in the files' order; ``task`` is the rest of :func:`render_one`'s
-    arguments. Each spec is loaded here, as a worker is ready for it: one that does not
-    load is its error without a worker, and the workers, sent the text that loaded, never
-    import the schema's library (loading the first while they start costs nothing)."""
+    a processor), in the files' order, each made as ``task`` says. Each spec is loaded
+    here, as a worker is ready for it: one that does not load is its error without a
+    worker, and the workers, sent the text that loaded, never import the schema's library
+    (loading the first while they start costs nothing)."""
     if not files:
         return []
     entries: dict[int, Entry] = {}
@@ -187,10 +186,10 @@ def _render_all(
                 finished(index, Entry(file.stem, str(file), error=str(error)))
                 continue
             sent.append(index)
-            yield (str(file), text, str(staging), *task)
+            yield (str(file), text, str(staging), task)
 
     jobs = min(jobs or os.cpu_count() or 1, len(files))
-    for taken, outcome in workers.run_isolated(render_one, loaded(), jobs, limits=limits):
+    for taken, outcome in workers.run_isolated(render_one, loaded(), jobs, limits=task.limits):
         index = sent[taken]
         file = files[index]
         if isinstance(outcome, workers.Failure):

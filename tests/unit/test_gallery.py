@@ -330,9 +330,9 @@ def test_a_gallery_worker_draws_from_the_text_its_caller_loaded_without_jsonsche
     script = (
         "import sys\n"
         "from lsyspipe import gallery\n"
-        "from lsyspipe.limits import DEFAULT\n"
         f"path = {str(SPECS / 'koch-curve.yaml')!r}\n"
-        f"entry = gallery.entry.render_one(path, open(path).read(), {str(tmp_path)!r}, DEFAULT)\n"
+        f"folder = {str(tmp_path)!r}\n"
+        "entry = gallery.entry.render_one(path, open(path).read(), folder, gallery.entry.Task())\n"
         "assert entry.ok, entry.error\n"
         "assert 'jsonschema' not in sys.modules\n"
     )

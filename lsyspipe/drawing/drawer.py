@@ -113,6 +113,8 @@ def drawing(chosen: Plan, n: int | None = None) -> tuple[int, Geometry]:
         length = growth.word_length(spec, budget.effective_depth(spec, depth))  # the same word
         return length, in_range(spec, depth, composed)
     word = rewrite.expand_checked(spec, depth, chosen.limits)  # the plan checked it
+    if spec.stochastic:  # planned by its shortest words: drawn only within the memory
+        budget.check_made(spec, depth, len(word), limits=chosen.limits, drawing=True)
     return len(word), in_range(spec, depth, interpret(spec, word, depth))
 
 

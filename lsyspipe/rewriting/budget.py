@@ -26,6 +26,7 @@ __all__ = [
     "check_budget",
     "check_depth",
     "check_iterations",
+    "check_made",
     "check_memory",
     "check_spec_depths",
     "check_step",
@@ -93,20 +94,39 @@ def check_budget(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:
             effective_depth(spec, n)
         return 0
     n = effective_depth(spec, n)
+    if spec.stochastic:
+        return _check_stochastic(spec, n, limits)
     max_symbols = limits.max_symbols
     longest, where = max_word_length(spec, n, stop_above=max_symbols)
     if longest <= max_symbols:
         return longest
-    bound = "at most " if spec.stochastic else ""
     if n <= _EXACT_REPORT_UP_TO and word_length(spec, n) > max_symbols:
         where, longest = n, word_length(spec, n)
     raise ExpansionLimitError(
-        f"{spec.name}: the word at n={where} would have {bound}{shown_count(longest)} symbols "
+        f"{spec.name}: the word at n={where} would have {shown_count(longest)} symbols "
         f"(predicted by the growth matrix), over the budget of {max_symbols:,}",
         predicted=longest,
         budget=max_symbols,
         advice=Advice("n", raised=("max_symbols",)),
     )
+
+
+def _check_stochastic(spec: Spec, n: int, limits: Limits) -> int:
+    """A stochastic word is refused up front only where it is surely over the budget (its
+    shortest possible words are): the limits themselves are held while the word is made
+    (:func:`check_made`). The length it surely reaches."""
+    max_symbols = limits.max_symbols
+    least, where = max_word_length(spec, n, stop_above=max_symbols, bound="lower")
+    if least > max_symbols:
+        raise ExpansionLimitError(
+            f"{spec.name}: the word at n={where} would have at least {shown_count(least)} "
+            f"symbols (its shortest choices, by the growth matrix), over the budget of "
+            f"{max_symbols:,}",
+            predicted=least,
+            budget=max_symbols,
+            advice=Advice("n", raised=("max_symbols",)),
+        )
+    return least
 
 
 def check_depth(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool = True) -> int:
@@ -219,6 +239,32 @@ def shown_count(count: int) -> str:
     while 10 ** (exponent + 1) <= count:
         exponent += 1
     return f"about 10^{exponent}"
+
+
+def check_made(
+    spec: Spec, n: int, symbols: int, *, limits: Limits = DEFAULT, drawing: bool = False
+) -> None:
+    """Refuse a word just made, of ``symbols`` symbols, where it is over the limits (and,
+    to be drawn, over the memory): what a stochastic word is held to as it is made, which
+    the budget refused up front only where it was surely over."""
+    if symbols > limits.max_symbols:
+        raise ExpansionLimitError(
+            f"{spec.name}: the word at n={n} reached {symbols:,} symbols as its choices made "
+            f"it, over the budget of {limits.max_symbols:,}",
+            predicted=symbols,
+            budget=limits.max_symbols,
+            advice=Advice("n", raised=("max_symbols",)),
+        )
+    needed = symbols * BYTES_PER_SYMBOL
+    if drawing and needed > limits.max_memory:
+        raise ExpansionLimitError(
+            f"{spec.name}: drawing n={n} ({symbols:,} symbols, as its choices made it) would "
+            f"take about {needed / 2**30:.1f} GiB, over the memory budget of "
+            f"{limits.max_memory / 2**30:.1f} GiB",
+            predicted=needed,
+            budget=limits.max_memory,
+            advice=Advice("n", raised=("max_memory",)),
+        )
 
 
 def check_memory(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:

@@ -13,6 +13,7 @@ For stochastic rules the entry-wise maximum over a symbol's successors gives an 
 
 from __future__ import annotations
 
+import math
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
@@ -171,13 +172,16 @@ def _is_eigenvalue(matrix: Matrix, value: int) -> bool:
     return False
 
 
-def max_word_length(spec: Spec, n: int, stop_above: int | None = None) -> tuple[int, int]:
-    """The longest word over iterations ``0..n`` and the iteration where it occurs.
+def max_word_length(
+    spec: Spec, n: int, stop_above: int | None = None, bound: str = "upper"
+) -> tuple[int, int]:
+    """The longest word over iterations ``0..n`` and the iteration where it occurs (for a
+    stochastic spec, of the words its ``bound`` of the growth matrix gives).
 
     With ``stop_above``, stops at the first iteration whose length exceeds it, so a budget
     check costs a few integer products, however large ``n``.
     """
-    symbols, matrix = growth_matrix(spec)
+    symbols, matrix = growth_matrix(spec, bound)
     vector = _axiom_vector(spec, symbols)
     longest, where = sum(vector), 0
     for k in range(1, n + 1):
@@ -188,6 +192,31 @@ def max_word_length(spec: Spec, n: int, stop_above: int | None = None) -> tuple[
         if stop_above is not None and length > stop_above:
             break
     return longest, where
+
+
+def expected_length(spec: Spec, n: int) -> float:
+    """The expected length of the word after ``n`` iterations of a stochastic spec (each
+    occurrence choosing independently by the weights), in floats: what to size work by."""
+    symbols = alphabet(spec)
+    index = {s: i for i, s in enumerate(symbols)}
+    matrix = [[0.0] * len(symbols) for _ in symbols]
+    for s in symbols:
+        rule = spec.rules.get(s)
+        if rule is None:
+            matrix[index[s]][index[s]] = 1.0
+            continue
+        total = sum(rule.weights)
+        for successor, weight in zip(rule.successors, rule.weights, strict=True):
+            for t, count in Counter(successor).items():
+                matrix[index[s]][index[t]] += count * weight / total
+    vector = [float(c) for c in _axiom_vector(spec, symbols)]
+    for _ in range(n):
+        vector = [
+            sum(vector[i] * matrix[i][j] for i in range(len(vector))) for j in range(len(vector))
+        ]
+        if sum(vector) > 1e300:
+            return math.inf
+    return sum(vector)
 
 
 def _axiom_vector(spec: Spec, symbols: Sequence[str]) -> list[int]:

@@ -26,7 +26,7 @@ from the word in hand: a condition that stops growth is never refused for what i
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Callable, Iterator, Mapping
 
 import numpy as np
 
@@ -34,7 +34,7 @@ from ..errors import Advice, ExpansionLimitError, ExpressionError
 from ..limits import DEFAULT, Limits
 from ..spec.model import Rule, Spec
 from ..spec.modules import ModuleWord, Neighbours, Production, match_left, match_right
-from .budget import check_budget, effective_depth
+from .budget import check_budget, check_made, effective_depth
 from .growth import reachable_from
 
 __all__ = [
@@ -74,8 +74,12 @@ def expand_checked(spec: Spec, n: int, limits: Limits) -> Word:
         return _general(spec, _expand_modules(spec, n, limits))
     n = effective_depth(spec, n)
     axiom = spec.axiom.encode("ascii")
-    if spec.stochastic:
-        return _expand_stochastic(axiom, spec.rules, n, spec.seed)
+    if spec.stochastic:  # sized up front by its shortest words: held to the limit as made
+
+        def held(k: int, size: int) -> None:
+            check_made(spec, k, size, limits=limits)
+
+        return _expand_stochastic(axiom, spec.rules, n, spec.seed, held)
     return expand_word(axiom, {s: r.successors[0] for s, r in spec.rules.items()}, n)
 
 
@@ -302,21 +306,31 @@ def _bind(
     return values
 
 
-def _expand_stochastic(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
+def _expand_stochastic(
+    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, held: Held | None = None
+) -> bytes:
     """Each iteration at once, over the whole word: by markers (:func:`_by_markers`) where
     the rules have at most 128 choices in all, as every spec bundled has, else by the index
     of each output symbol in a pool of the successors (:func:`_by_index`). Both give the
-    choice of each position by :func:`_draws` and :func:`_thresholds`."""
+    choice of each position by :func:`_draws` and :func:`_thresholds`. ``held(k, size)``
+    is told each iteration's length as it is made (and may refuse it)."""
     if sum(len(rule.successors) for rule in rules.values()) <= MARKERS:
-        return _by_markers(word, rules, n, seed)
-    return _by_index(word, rules, n, seed)
+        return _by_markers(word, rules, n, seed, held)
+    return _by_index(word, rules, n, seed, held)
+
+
+#: What a stochastic expansion tells of each iteration's word as it is made: its
+#: iteration and its length.
+Held = Callable[[int, int], None]
 
 
 #: Marker bytes, 128 to 255: a word is ASCII, so none is a symbol.
 MARKERS = 128
 
 
-def _by_markers(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
+def _by_markers(
+    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, held: Held | None = None
+) -> bytes:
     """Each (symbol, choice) of the rules has a marker byte: ``bytes.translate`` marks every
     rewritten symbol with its first choice's marker, numpy sets each stochastic one to the
     marker of the choice its position draws, and one ``bytes.replace`` a marker puts its
@@ -335,7 +349,7 @@ def _by_markers(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> by
     bounds = _bounds(rules)
     current = word
     for k in range(1, n + 1):
-        pieces = []
+        pieces, made = [], 0
         for start in range(0, len(current), PIECE):
             piece = current[start : start + PIECE]
             marked = bytearray(piece.translate(table))
@@ -348,6 +362,9 @@ def _by_markers(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> by
             for marker, replacement in successors:
                 marked = marked.replace(marker, replacement)
             pieces.append(marked)
+            made += len(marked)
+            if held:  # told as the word grows: it stops the moment it passes a limit
+                held(k, made)
         current = b"".join(pieces)
     return current
 
@@ -356,7 +373,9 @@ def _by_markers(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> by
 PIECE = 1 << 15
 
 
-def _by_index(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> bytes:
+def _by_index(
+    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, held: Held | None = None
+) -> bytes:
     """Every successor in one pool (ids 0..255 are the symbols themselves, the rules'
     choices follow); each output symbol is read from the pool at the index of its place in
     its chosen successor."""
@@ -378,6 +397,8 @@ def _by_index(word: bytes, rules: Mapping[str, Rule], n: int, seed: int) -> byte
                 ids[where] += _chosen(_draws(seed, k, where.view(np.uint64)), thresholds)
         sizes = lengths[ids]
         ends = np.cumsum(sizes)
+        if held and len(ends):  # before the word is laid out
+            held(k, int(ends[-1]))
         # Output position j of symbol i reads its successor at start[i] + (j - offset[i]).
         source = np.repeat(starts[ids] - (ends - sizes), sizes)
         source += np.arange(len(source), dtype=np.int64)

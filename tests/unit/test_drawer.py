@@ -67,3 +67,13 @@ def test_a_plan_over_the_limits_is_refused_with_the_deepest_that_fits():
     assert growth.word_length(koch, fits) <= 100_000 < growth.word_length(koch, fits + 1)
     assert caught.value.budget == 100_000
     assert drawer.plan(koch, limits=Limits(), ahead=1).ahead == 1
+
+
+def test_a_stochastic_word_is_drawn_only_within_the_memory_it_turned_out_to_need():
+    plant = load_spec(SPECS / "stochastic-plant.yaml")
+    made = len(rewrite.expand(plant, 9))
+    least = growth.max_word_length(plant, 9, bound="lower")[0]
+    limits = Limits(max_memory=(least + made) // 2 * budget.BYTES_PER_SYMBOL)
+    planned = drawer.plan(plant, 9, limits=limits)  # its shortest words fit the memory
+    with pytest.raises(ExpansionLimitError, match=r"as its choices made it\) would take"):
+        drawer.drawing(planned)

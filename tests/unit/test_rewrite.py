@@ -6,9 +6,11 @@ from lsyspipe.errors import ExpansionLimitError, ExpressionError, SpecValidation
 from lsyspipe.limits import Limits
 from lsyspipe.rewriting import rewrite
 from lsyspipe.rewriting.budget import check_budget
+from lsyspipe.rewriting.growth import max_word_length
 from lsyspipe.rewriting.rewrite import expand, expand_chunks, expand_word, iterate
 from lsyspipe.spec import loads
 
+from ..conftest import SPECS
 from ..reference import expand_naive, expand_stochastic_naive
 
 DRAGON = loads("name: d\naxiom: FX\nrules: {X: X+YF+, Y: -FX-Y}")
@@ -220,3 +222,21 @@ def test_iterate_gives_the_words_of_expand_for_context_and_parameters():
     ):
         spec = loads(text)
         assert list(iterate(spec, 6)) == [expand(spec, n) for n in range(7)]
+
+
+def test_a_stochastic_word_is_sized_by_its_shortest_words_and_held_to_the_limit_as_made():
+    from lsyspipe.spec import load_spec
+
+    plant = load_spec(SPECS / "stochastic-plant.yaml")
+    word = expand(plant, 12)  # 9.5 million symbols, where its longest words would be 610 million
+    assert len(word) == len(expand(plant, 12, limits=Limits(max_symbols=10**10)))
+    least = max_word_length(plant, 12, bound="lower")[0]
+    assert least < len(word) < 200_000_000
+    with pytest.raises(ExpansionLimitError) as made:  # refused the moment it passes
+        expand(plant, 12, limits=Limits(max_symbols=least + (len(word) - least) // 2))
+    assert "the word at n=12 reached" in str(made.value) and "as its choices made it" in str(
+        made.value
+    )
+    assert made.value.advice.raised == ("max_symbols",)
+    with pytest.raises(ExpansionLimitError, match=r"would have at least .* shortest choices"):
+        expand(plant, 12, limits=Limits(max_symbols=least - 1))  # surely over: up front

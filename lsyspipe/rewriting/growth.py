@@ -13,7 +13,6 @@ For stochastic rules the entry-wise maximum over a symbol's successors gives an 
 
 from __future__ import annotations
 
-import math
 from collections import Counter
 from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
@@ -192,31 +191,6 @@ def max_word_length(
         if stop_above is not None and length > stop_above:
             break
     return longest, where
-
-
-def expected_length(spec: Spec, n: int) -> float:
-    """The expected length of the word after ``n`` iterations of a stochastic spec (each
-    occurrence choosing independently by the weights), in floats: what to size work by."""
-    symbols = alphabet(spec)
-    index = {s: i for i, s in enumerate(symbols)}
-    matrix = [[0.0] * len(symbols) for _ in symbols]
-    for s in symbols:
-        rule = spec.rules.get(s)
-        if rule is None:
-            matrix[index[s]][index[s]] = 1.0
-            continue
-        total = sum(rule.weights)
-        for successor, weight in zip(rule.successors, rule.weights, strict=True):
-            for t, count in Counter(successor).items():
-                matrix[index[s]][index[t]] += count * weight / total
-    vector = [float(c) for c in _axiom_vector(spec, symbols)]
-    for _ in range(n):
-        vector = [
-            sum(vector[i] * matrix[i][j] for i in range(len(vector))) for j in range(len(vector))
-        ]
-        if sum(vector) > 1e300:
-            return math.inf
-    return sum(vector)
 
 
 def _axiom_vector(spec: Spec, symbols: Sequence[str]) -> list[int]:

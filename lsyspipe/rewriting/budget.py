@@ -32,6 +32,7 @@ __all__ = [
     "check_step",
     "effective_depth",
     "fixed_point",
+    "over_symbols",
 ]
 
 #: The most iterations any stage runs; a word that stops changing stops there, for any n.
@@ -85,6 +86,17 @@ def effective_depth(spec: Spec, n: int) -> int:
     return n
 
 
+def over_symbols(message: str, predicted: int, limits: Limits) -> ExpansionLimitError:
+    """The refusal of a word over the limits' ``max_symbols``: ``message``, what was
+    predicted (or made), and the advice (a lower depth, or a higher limit)."""
+    return ExpansionLimitError(
+        f"{message}, over the budget of {limits.max_symbols:,}",
+        predicted=predicted,
+        budget=limits.max_symbols,
+        advice=Advice("n", raised=("max_symbols",)),
+    )
+
+
 def check_budget(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:
     """The predicted longest word up to iteration ``n``; raise if it is over ``max_symbols``
     (or ``n`` over :data:`MAX_ITERATIONS` while the word still changes). Specs with context
@@ -102,12 +114,11 @@ def check_budget(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:
         return longest
     if n <= _EXACT_REPORT_UP_TO and word_length(spec, n) > max_symbols:
         where, longest = n, word_length(spec, n)
-    raise ExpansionLimitError(
+    raise over_symbols(
         f"{spec.name}: the word at n={where} would have {shown_count(longest)} symbols "
-        f"(predicted by the growth matrix), over the budget of {max_symbols:,}",
-        predicted=longest,
-        budget=max_symbols,
-        advice=Advice("n", raised=("max_symbols",)),
+        "(predicted by the growth matrix)",
+        longest,
+        limits,
     )
 
 
@@ -118,13 +129,11 @@ def _check_stochastic(spec: Spec, n: int, limits: Limits) -> int:
     max_symbols = limits.max_symbols
     least, where = max_word_length(spec, n, stop_above=max_symbols, bound="lower")
     if least > max_symbols:
-        raise ExpansionLimitError(
+        raise over_symbols(
             f"{spec.name}: the word at n={where} would have at least {shown_count(least)} "
-            f"symbols (its shortest choices, by the growth matrix), over the budget of "
-            f"{max_symbols:,}",
-            predicted=least,
-            budget=max_symbols,
-            advice=Advice("n", raised=("max_symbols",)),
+            "symbols (its shortest choices, by the growth matrix)",
+            least,
+            limits,
         )
     return least
 
@@ -248,13 +257,10 @@ def check_made(
     to be drawn, over the memory): what a stochastic word is held to as it is made, which
     the budget refused up front only where it was surely over."""
     if symbols > limits.max_symbols:
-        raise ExpansionLimitError(
-            f"{spec.name}: the word at n={n} reached {symbols:,} symbols as its choices made "
-            f"it, over the budget of {limits.max_symbols:,}",
-            predicted=symbols,
-            budget=limits.max_symbols,
-            advice=Advice("n", raised=("max_symbols",)),
+        message = (
+            f"{spec.name}: the word at n={n} reached {symbols:,} symbols as its choices made it"
         )
+        raise over_symbols(message, symbols, limits)
     needed = symbols * BYTES_PER_SYMBOL
     if drawing and needed > limits.max_memory:
         raise ExpansionLimitError(

@@ -30,11 +30,11 @@ from collections.abc import Callable, Iterator, Mapping
 
 import numpy as np
 
-from ..errors import Advice, ExpansionLimitError, ExpressionError
+from ..errors import ExpressionError
 from ..limits import DEFAULT, Limits
 from ..spec.model import Rule, Spec
 from ..spec.modules import ModuleWord, Neighbours, Production, match_left, match_right
-from .budget import check_budget, check_made, effective_depth
+from .budget import check_budget, check_made, effective_depth, over_symbols
 from .growth import reachable_from
 
 __all__ = [
@@ -215,15 +215,12 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, limits: Limits) -> Mo
     bound = len(word) + sum(
         (longest[c] - 1) * word.symbols.count(c) for c in longest if longest[c] > 1
     )
-    max_symbols = limits.max_symbols
-    if bound > max_symbols:
-        raise ExpansionLimitError(
+    if bound > limits.max_symbols:
+        raise over_symbols(
             f"{spec.name}: the word at n={k} could have up to {bound:,} symbols (its "
-            f"{len(word):,} modules at n={k - 1}, each rewritten by its longest rule), over "
-            f"the budget of {max_symbols:,}",
-            predicted=bound,
-            budget=max_symbols,
-            advice=Advice("n", raised=("max_symbols",)),
+            f"{len(word):,} modules at n={k - 1}, each rewritten by its longest rule)",
+            bound,
+            limits,
         )
     symbols, args = word.symbols, word.args
     context = any(p.has_context for p in spec.productions)

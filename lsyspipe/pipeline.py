@@ -304,17 +304,19 @@ def strip(
     by default those of the gallery's strip (0 to the spec's iterations, at most six of
     them, evenly spaced)."""
     from .drawing import drawer
-
-    spec = as_spec(spec)
     from .gallery import strip_depths
     from .pictures.render import svg_strip
 
+    spec = as_spec(spec)
     planned = drawer.plan(spec, n, limits=limits)
-    last = planned.depth
-    shown = strip_depths(last) if n is None else list(range(last + 1))
-    drawings = [g for _, g in drawer.drawings(planned)]
+    shown = strip_depths(planned.depth) if n is None else list(range(planned.depth + 1))
+    if spec.general:  # each word from the one before: every iteration is made
+        every = [g for _, g in drawer.drawings(planned)]
+        drawings = [every[k] for k in shown]
+    else:  # only the iterations shown
+        drawings = [drawer.drawing(planned, k)[1] for k in shown]
     style = replace(spec.style, size=_checked_size(panel))
-    return Strip(svg_strip([drawings[k] for k in shown], style, [f"n = {k}" for k in shown]))
+    return Strip(svg_strip(drawings, style, [f"n = {k}" for k in shown]))
 
 
 def displays(shell: object) -> None:

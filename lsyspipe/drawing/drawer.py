@@ -75,9 +75,10 @@ def choose(spec: Spec, symbols: int | None = None, stream_above: int | None = No
 class Plan:
     """A drawing checked before any work: the spec, the depth to draw (and ``ahead`` more
     iterations for :func:`drawings`, which a length ratio needs), the longest word on the
-    way (predicted by the growth matrix; 0 where context or parameters decide it as it is
-    made, and the limits are enforced then), the drawer, and the limits it was checked
-    against. The stages that take it trust it."""
+    way as the growth matrix predicts it (for stochastic rules the length it surely
+    reaches; 0 where context or parameters decide it: the limits are held as those words
+    are made), the drawer, and the limits it was checked against. The stages that take it
+    trust it."""
 
     spec: Spec
     depth: int

@@ -275,8 +275,9 @@ def check_made(
 
 def check_memory(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:
     """Refuse a drawing whose geometry and pictures would take over ``max_memory`` bytes,
-    estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each); the word's
-    own budget is checked on the way. The longest word on the way."""
+    estimated from the longest word on the way (:data:`BYTES_PER_SYMBOL` each; for
+    stochastic rules the length it surely reaches, the rest held as it is made, see
+    :func:`check_made`); the word's own budget is checked on the way. That length."""
     symbols = check_budget(spec, n, limits=limits)
     needed, max_memory = symbols * BYTES_PER_SYMBOL, limits.max_memory
     if needed > max_memory:

@@ -250,7 +250,7 @@ def word_pieces(
         word = rewrite.expand_checked(spec, depth, limits)
         yield word if isinstance(word, bytes) else word.text().encode("ascii")
         return
-    yield from rewrite.expand_chunks(spec, depth, limits=limits, join=False)
+    yield from rewrite.expand_chunks(spec, depth, join=False)  # checked by _depth
 
 
 def counts(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> dict[str, int]:
@@ -263,7 +263,7 @@ def counts(spec: SpecLike, n: int, *, limits: Limits = DEFAULT) -> dict[str, int
     from .rewriting import growth
 
     if spec.predictable:
-        depth = budget.effective_depth(spec, n)
+        depth = growth.effective_depth(spec, n)
         longest, where = growth.max_word_length(spec, depth, stop_above=MAX_COUNT)
         if longest > MAX_COUNT:
             raise ExpansionLimitError(
@@ -405,8 +405,6 @@ def measure_spec(
     spec = as_spec(spec)
     from .measurement import measure
 
-    if max_n is None:
-        budget.check_iterations(spec, limits=limits)
     return measure.measure(spec, max_n, dimension, limits=limits, progress=progress)
 
 

@@ -21,18 +21,21 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
-from ..rewriting import budget, growth
+from ..rewriting import growth
 from ..spec.actions import Action, actions_for, needs_pen, turn
 from ..spec.model import Spec
 from . import turtle
 from .geometry import Geometry
 
 __all__ = [
+    "Composition",
     "applies",
     "compose",
+    "composition",
 ]
 
 
@@ -49,23 +52,38 @@ class _Part:
     turn: int
 
 
+#: What a symbol does, as composition needs it: ("draw" | "move" | "push" | "pop" | "leaf",
+#: 0) or ("turn", units).
+_Steps = dict[str, list[tuple[str, int]]]
+
+
+class Composition(NamedTuple):
+    """What composition needs of a spec: what each symbol does, the directions in a full
+    turn, and the start heading in units."""
+
+    steps: _Steps
+    directions: int
+    first: int
+
+
 def applies(spec: Spec) -> bool:
     """Whether :func:`compose` can draw ``spec``."""
-    return _composition(spec) is not None
+    return composition(spec) is not None
 
 
-def compose(spec: Spec, n: int) -> Geometry | None:
+def compose(spec: Spec, n: int, parts: Composition | None = None) -> Geometry | None:
     """The geometry of iteration ``n`` of ``spec``, the same as interpreting its word, or
-    None where composition does not apply."""
-    composition = _composition(spec)
-    if composition is None:
+    None where composition does not apply; ``parts``, the spec's :func:`composition`, where
+    the caller has it already."""
+    parts = parts or composition(spec)
+    if parts is None:
         return None
-    steps, directions, first = composition
+    steps, directions, first = parts
     table = np.exp(2j * np.pi * np.arange(directions) / directions)
     table.real[np.abs(table.real) < 1e-15] = 0.0  # cos 90 is 0, not 6e-17
     table.imag[np.abs(table.imag) < 1e-15] = 0.0
     step = spec.step_at(n)
-    n = budget.effective_depth(spec, n)
+    n = growth.effective_depth(spec, n)
     reachable = set(growth.alphabet(spec, reachable=True))
     rules = {s: r.successors[0] for s, r in spec.rules.items() if s in reachable}
     level = {s: _layout([s], {}, steps, table) for s in rules}  # iteration 0
@@ -88,14 +106,8 @@ def compose(spec: Spec, n: int) -> Geometry | None:
     )
 
 
-#: What a symbol does, as composition needs it: ("draw" | "move" | "push" | "pop" | "leaf",
-#: 0) or ("turn", units).
-_Steps = dict[str, list[tuple[str, int]]]
-
-
-def _composition(spec: Spec) -> tuple[_Steps, int, int] | None:
-    """What composition needs: what each symbol does, the directions in a full turn and the
-    start heading in units; None where it does not apply."""
+def composition(spec: Spec) -> Composition | None:
+    """What composition needs of ``spec``; None where it does not apply."""
     if not spec.predictable:
         return None
     if needs_pen(spec):
@@ -126,7 +138,7 @@ def _composition(spec: Spec) -> tuple[_Steps, int, int] | None:
             else:
                 done.append((action.does, 0))
         steps[symbol] = done
-    return steps, directions, round(start) % directions
+    return Composition(steps, directions, round(start) % directions)
 
 
 def _balanced(word: str, actions: Mapping[str, tuple[Action, ...]]) -> bool:

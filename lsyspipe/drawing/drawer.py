@@ -24,14 +24,14 @@ deepest depth that fits, and the drawer chosen; :func:`drawing` and :func:`drawi
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
 from ..errors import Advice, InterpretError
 from ..limits import DEFAULT, Limits
 from ..rewriting import budget, growth, rewrite
 from ..rewriting.budget import MAX_COORDINATE
-from ..spec.actions import actions_for, needs_pen, uses
+from ..spec.actions import Action, actions_for, needs_pen, uses
 from ..spec.model import Spec
 from ..spec.modules import ModuleWord
 from . import compose, pen, turtle
@@ -63,12 +63,21 @@ def choose(spec: Spec, symbols: int | None = None, stream_above: int | None = No
     """The drawer of ``spec``'s drawings (:data:`DRAWERS`); ``stream`` where a word of
     ``symbols`` is over ``stream_above`` and can be followed in pieces (asked by a stage
     that keeps no geometry)."""
+    return _choice(spec, symbols, stream_above)[0]
+
+
+def _choice(
+    spec: Spec, symbols: int | None = None, stream_above: int | None = None
+) -> tuple[str, compose.Composition | None]:
+    """:func:`choose`'s drawer, and the composition where it is ``compose``."""
     long = stream_above is not None and symbols is not None and symbols > stream_above
-    if long and spec.predictable and vectorised(spec):
-        return "stream"
-    if compose.applies(spec):
-        return "compose"
-    return "turtle" if vectorised(spec) else "pen"
+    parts = compose.composition(spec) if spec.predictable else None
+    pen = parts is None and needs_pen(spec)
+    if long and spec.predictable and not pen:
+        return "stream", None
+    if parts is not None:
+        return "compose", parts
+    return ("pen" if pen else "turtle"), None
 
 
 @dataclass(frozen=True)
@@ -77,8 +86,11 @@ class Plan:
     iterations for :func:`drawings`, which a length ratio needs), the longest word on the
     way as the growth matrix predicts it (for stochastic rules the length it surely
     reaches; 0 where context or parameters decide it: the limits are held as those words
-    are made), the drawer, and the limits it was checked against. The stages that take it
-    trust it."""
+    are made), the drawer, and the limits it was checked against; for a deterministic
+    context-free spec the length of the word at ``depth``, and what the drawer needs of
+    the spec (``compose``: the composition; ``turtle``: the program; ``pen``: the
+    actions), and the depths whose words are to be followed in pieces, never held
+    (``streamed``, by the turtle's program). The stages that take it trust it."""
 
     spec: Spec
     depth: int
@@ -86,21 +98,68 @@ class Plan:
     drawer: str
     limits: Limits
     ahead: int = 0
+    length: int | None = None
+    parts: compose.Composition | None = None
+    program: turtle.Program | None = None
+    actions: Mapping[str, tuple[Action, ...]] | None = None
+    streamed: frozenset[int] = frozenset()
 
 
-def plan(spec: Spec, n: int | None = None, *, limits: Limits = DEFAULT, ahead: int = 0) -> Plan:
+def plan(
+    spec: Spec,
+    n: int | None = None,
+    *,
+    limits: Limits = DEFAULT,
+    ahead: int = 0,
+    stream_above: int | None = None,
+) -> Plan:
     """The plan of drawing iteration ``n`` of ``spec`` (default its ``iterations``, refused
     located at that line of the spec), and ``ahead`` iterations more, refused before any
-    work where it is over the limits, naming the deepest depth that fits."""
-    if n is None:
-        symbols = budget.check_iterations(spec, limits=limits)
-        depth = spec.iterations
-    else:
-        symbols = budget.check_requested(spec, n, limits=limits)
-        depth = n
+    work where it is over the limits, naming the deepest depth that fits.
+
+    With ``stream_above`` (a stage that keeps no drawing, as measuring does), the depths
+    whose words are longer are to be followed in pieces (the plan's ``streamed``): held to
+    the symbols' limit, not to the memory, which only the deepest drawn depth is."""
+    depth = spec.iterations if n is None else n
+    last, named = depth + ahead, n is None
+    keeps = stream_above is None  # the drawing of every depth
+    symbols = _checked(spec, depth, named, limits, drawing=keeps)
     if ahead:
-        symbols = budget.check_requested(spec, depth + ahead, limits=limits)
-    return Plan(spec, depth, symbols, choose(spec), limits, ahead)
+        symbols = _checked(spec, last, False, limits, drawing=keeps)
+    streamed = frozenset() if keeps else _streamed(spec, last, stream_above)
+    if not keeps:
+        drawn = [k for k in range(last + 1) if k not in streamed]
+        budget.check_step(spec, last)
+        if drawn:  # the deepest drawing is held to the memory
+            _checked(spec, drawn[-1], named and drawn[-1] == depth, limits, drawing=True)
+    length = None
+    if spec.predictable:  # the longest word on the way need not be the last
+        length = growth.word_length(spec, growth.effective_depth(spec, depth))
+    drawer, parts = _choice(spec)
+    program = turtle.program_for(spec) if drawer == "turtle" or streamed else None
+    actions = actions_for(spec) if drawer == "pen" else None
+    return Plan(
+        spec, depth, symbols, drawer, limits, ahead, length, parts, program, actions, streamed
+    )
+
+
+def _checked(spec: Spec, depth: int, named: bool, limits: Limits, drawing: bool) -> int:
+    """The budget's check of ``depth``, located at the spec's ``iterations`` where it is
+    the depth it ``named``."""
+    if named:
+        return budget.check_iterations(spec, limits=limits, drawing=drawing)
+    return budget.check_requested(spec, depth, limits=limits, drawing=drawing)
+
+
+def _streamed(spec: Spec, last: int, stream_above: int | None) -> frozenset[int]:
+    """The depths up to ``last`` whose words are over ``stream_above`` symbols and can be
+    followed in pieces."""
+    if stream_above is None or not spec.predictable or needs_pen(spec):
+        return frozenset()
+    lengths = (
+        (k, growth.word_length(spec, growth.effective_depth(spec, k))) for k in range(last + 1)
+    )
+    return frozenset(k for k, length in lengths if choose(spec, length, stream_above) == "stream")
 
 
 def drawing(chosen: Plan, n: int | None = None) -> tuple[int, Geometry]:
@@ -109,14 +168,16 @@ def drawing(chosen: Plan, n: int | None = None) -> tuple[int, Geometry]:
     never made), else the word expanded and followed."""
     spec, depth = chosen.spec, chosen.depth if n is None else n
     if chosen.drawer == "compose":
-        composed = compose.compose(spec, depth)
+        composed = compose.compose(spec, depth, chosen.parts)
         assert composed is not None  # choose said it applies
-        length = growth.word_length(spec, budget.effective_depth(spec, depth))  # the same word
+        length = chosen.length if depth == chosen.depth else None
+        if length is None:
+            length = growth.word_length(spec, growth.effective_depth(spec, depth))
         return length, in_range(spec, depth, composed)
     word = rewrite.expand_checked(spec, depth, chosen.limits)  # the plan checked it
     if spec.stochastic:  # planned by its shortest words: drawn only within the memory
         budget.check_made(spec, depth, len(word), limits=chosen.limits, drawing=True)
-    return len(word), in_range(spec, depth, interpret(spec, word, depth))
+    return len(word), in_range(spec, depth, _follow(chosen, word, depth))
 
 
 def drawings(chosen: Plan) -> Iterator[tuple[int, Geometry]]:
@@ -130,7 +191,16 @@ def drawings(chosen: Plan) -> Iterator[tuple[int, Geometry]]:
         return
     for n, word in enumerate(rewrite.iterate_checked(spec, last, chosen.limits)):
         budget.check_step(spec, n)  # a module's argument may grow the step as it is made
-        yield len(word), in_range(spec, n, interpret(spec, word, n))
+        yield len(word), in_range(spec, n, _follow(chosen, word, n))
+
+
+def _follow(chosen: Plan, word: bytes | ModuleWord, n: int) -> Geometry:
+    """``word``, of iteration ``n``, followed by the plan's pen, or else its turtle."""
+    spec, step, heading = chosen.spec, chosen.spec.step_at(n), chosen.spec.heading.value
+    if chosen.actions is not None:
+        return pen.run(spec, chosen.actions, word, step, heading)
+    assert chosen.program is not None and isinstance(word, bytes)  # the plan's turtle
+    return turtle.run(chosen.program, word, step, heading)
 
 
 def interpret(
@@ -142,12 +212,13 @@ def interpret(
     origin: tuple[float, float] = (0.0, 0.0),
 ) -> Geometry:
     """Draw ``word``, the word of iteration ``n``, with the step ``spec.step_at(n)``: by the
-    vectorised turtle, or by the pen where the spec needs it (:func:`vectorised`).
+    pen where :func:`choose` says so, else by the vectorised turtle (a word in hand is not
+    composed).
 
     ``heading`` and ``origin`` override where the turtle starts (the spec's heading, (0, 0)).
     """
     start_heading = spec.heading.value if heading is None else heading
-    if isinstance(word, ModuleWord) or not vectorised(spec):
+    if isinstance(word, ModuleWord) or choose(spec) == "pen":
         return pen.run(spec, actions_for(spec), word, spec.step_at(n), start_heading, origin)
     return turtle.run(turtle.program_for(spec), word, spec.step_at(n), start_heading, origin)
 

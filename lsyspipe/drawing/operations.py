@@ -23,6 +23,7 @@ from ..errors import InterpretError
 from ..spec.actions import Action, actions_for, turn
 from ..spec.model import Spec
 from ..spec.modules import ModuleWord
+from ..spec.numbers import Number
 
 __all__ = [
     "CLOSE",
@@ -216,7 +217,7 @@ def program_for(spec: Spec) -> Program:
     for symbol, program in actions.items():
         sequence = []
         for action in program:
-            kind, turn, turn_exact = primitive(action, spec)
+            kind, turn, turn_exact = primitive(action, spec.angle)
             sequence.append(ids.setdefault((kind, turn), len(ids)))
             if kind == TURN:
                 exact.append(turn_exact)
@@ -230,14 +231,15 @@ def program_for(spec: Spec) -> Program:
     return Program(tuple(symbols), kinds, degrees, _unit(exact))
 
 
-def primitive(action: Action, spec: Spec) -> tuple[int, float, Fraction | None]:
-    """What ``action`` is to the turtle: its operation kind, and for a turn its degrees (a
-    full turn or more reduced to less) as a float and exactly where rational."""
+def primitive(action: Action, angle: Number) -> tuple[int, float, Fraction | None]:
+    """What ``action`` is to the turtle: its operation kind, and for a turn its degrees by
+    the spec's ``angle`` (a full turn or more reduced to less) as a float and exactly where
+    rational."""
     kind = _OPERATIONS.get(action.does)
     if kind is None:
         raise ValueError(f"the vectorised turtle does not do {action.kind!r}")
     if kind == TURN:
-        return TURN, *turn(action, spec.angle)
+        return TURN, *turn(action, angle)
     return kind, 0.0, None
 
 

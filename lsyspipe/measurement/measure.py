@@ -20,7 +20,7 @@ from ..drawing import drawer, turtle
 from ..drawing.geometry import Bounds, Geometry
 from ..errors import ExpansionLimitError, InterpretError
 from ..limits import DEFAULT, Limits
-from ..rewriting import budget, growth, rewrite
+from ..rewriting import growth, rewrite
 from ..spec.model import Spec
 from . import predict
 from .dimensions import (
@@ -185,25 +185,18 @@ def measure(
     """
     last = spec.iterations if max_n is None else max_n
     if fixed_point_note(spec, last):  # more rows than lsyspipe iterates, all alike
-        last = budget.fixed_point(spec) + 1  # type: ignore[operator]
-    budget.check_budget(spec, last, limits=limits)
-    try:
-        budget.check_budget(spec, last + 1, limits=limits)
-        depths = last + 2
-    except ExpansionLimitError:
-        depths = last + 1
-    streamed = [n for n in range(depths) if _drawer(spec, n) == "stream"]
-    held = [n for n in range(depths) if n not in streamed]
-    chosen = drawer.plan(spec, max(held), limits=limits) if held else None
-    program = turtle.program_for(spec)
+        max_n = last = growth.fixed_point(spec) + 1  # type: ignore[operator]
+    try:  # the last row's length ratio needs the word after it: left out where over
+        chosen = drawer.plan(spec, max_n, limits=limits, ahead=1, stream_above=STREAM_ABOVE)
+    except (ExpansionLimitError, InterpretError):
+        chosen = drawer.plan(spec, max_n, limits=limits, stream_above=STREAM_ABOVE)
     # With context or parameters each word comes from the one before (nothing is streamed).
-    rewritten = drawer.drawings(chosen) if chosen and spec.general else None
+    rewritten = drawer.drawings(chosen) if spec.general else None
     drawings = []
-    for n in range(depths):
-        if n in streamed:
-            drawings.append(follow(spec, n, program, limits=limits, progress=progress))
+    for n in range(chosen.depth + chosen.ahead + 1):
+        if n in chosen.streamed:
+            drawings.append(follow(chosen, n, progress=progress))
             continue
-        assert chosen is not None
         if rewritten is not None:
             symbols, geometry = next(rewritten)
         else:
@@ -212,13 +205,6 @@ def measure(
         # Keep the geometry only to fit dimensions: the rest is measured already.
         drawings.append(drawing if dimension else dataclasses.replace(drawing, geometry=None))
     return _rows(spec, drawings, dimension, last)
-
-
-def _drawer(spec: Spec, n: int) -> str:
-    """How iteration ``n`` is measured: ``stream`` where its word is over
-    :data:`STREAM_ABOVE` symbols and can be followed in pieces, else drawn."""
-    symbols = growth.word_length(spec, n) if spec.predictable else None
-    return drawer.choose(spec, symbols, STREAM_ABOVE)
 
 
 def measure_drawings(
@@ -270,24 +256,23 @@ def _rows(spec: Spec, drawings: Sequence[Measured], dimension: bool, last: int) 
 
 
 def follow(
-    spec: Spec,
+    chosen: drawer.Plan,
     n: int,
-    program: turtle.Program | None = None,
     *,
-    limits: Limits = DEFAULT,
     progress: Progress | None = None,
     chunk: int = rewrite.DEFAULT_CHUNK,
 ) -> Measured:
-    """Measure iteration ``n`` of a deterministic spec without holding its word or drawing:
-    the word is expanded in pieces and the turtle follows them one after another, carrying
-    its state and stack across, while the totals are added up."""
-    budget.check_step(spec, n)
-    program = program or turtle.program_for(spec)
+    """Measure iteration ``n`` of a deterministic spec, a depth its plan streams, without
+    holding its word or drawing: the word is expanded in pieces and the turtle follows them
+    one after another, carrying its state and stack across, while the totals are added
+    up."""
+    spec = chosen.spec
+    program = chosen.program or turtle.program_for(spec)  # the plan's, where it streams
     total = growth.word_length(spec, n)
     start = turtle.State(0.0, 0.0, spec.heading.value)
     totals = _Totals()
     state, followed = start, 0
-    for piece, is_last in _with_last(rewrite.expand_chunks(spec, n, chunk, limits=limits)):
+    for piece, is_last in _with_last(rewrite.expand_chunks(spec, n, chunk)):
         geometry, state = turtle.trace(
             program, piece, spec.step_at(n), state, closed=is_last, offset=followed
         )
@@ -354,10 +339,10 @@ class _Totals:
 
 def fixed_point_note(spec: Spec, max_n: int | None = None) -> str:
     """Why the rows of :func:`measure` stop early (empty if they do not): more were asked
-    for than :data:`~lsyspipe.rewriting.budget.MAX_ITERATIONS`, and the word stops changing."""
+    for than :data:`~lsyspipe.rewriting.growth.MAX_ITERATIONS`, and the word stops changing."""
     last = spec.iterations if max_n is None else max_n
-    fixed = budget.fixed_point(spec)
-    if fixed is None or last <= budget.MAX_ITERATIONS:
+    fixed = growth.fixed_point(spec)
+    if fixed is None or last <= growth.MAX_ITERATIONS:
         return ""
     return (
         f"the word stops changing at n={fixed} (a fixed point): the rows stop at n={fixed + 1}; "

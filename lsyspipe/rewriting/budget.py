@@ -17,12 +17,11 @@ from dataclasses import replace
 from ..errors import Advice, ExpansionLimitError, InterpretError, Problem, SpecValidationError
 from ..limits import DEFAULT, Limits
 from ..spec.model import Spec
-from .growth import max_word_length, word_length
+from .growth import MAX_ITERATIONS, effective_depth, max_word_length, word_length
 
 __all__ = [
     "BYTES_PER_SYMBOL",
     "MAX_COORDINATE",
-    "MAX_ITERATIONS",
     "check_budget",
     "check_depth",
     "check_iterations",
@@ -30,13 +29,9 @@ __all__ = [
     "check_memory",
     "check_spec_depths",
     "check_step",
-    "effective_depth",
-    "fixed_point",
     "over_symbols",
 ]
 
-#: The most iterations any stage runs; a word that stops changing stops there, for any n.
-MAX_ITERATIONS = 10_000
 #: Peak bytes of drawing and rendering per symbol of the longest word on the way, measured
 #: with ``/usr/bin/time lsyspipe render``: the Koch curve at n = 12 (39.1 million
 #: symbols) peaks at 1.0 GB, the Heighway dragon at n = 22 (16.8 million) at 0.5 GB.
@@ -47,43 +42,6 @@ MAX_COORDINATE = 1e100
 
 # Past this depth a refusal names the first iteration over the budget, not the size at n.
 _EXACT_REPORT_UP_TO = 10_000
-
-
-def fixed_point(spec: Spec) -> int | None:
-    """The first iteration from which the word of a deterministic context-free spec no
-    longer changes, found from which symbols it holds: once every symbol it holds is
-    rewritten to itself (or has no rule), rewriting changes nothing. None if that never
-    happens (or the spec is stochastic, or has context or parameters)."""
-    if not spec.predictable:
-        return None
-    rules = {s: r.successors[0] for s, r in spec.rules.items()}
-    stable = {s for s, successor in rules.items() if successor == s}
-    held, seen = frozenset(spec.axiom), set()
-    for k in range(MAX_ITERATIONS + 1):
-        if all(s in stable or s not in rules for s in held):
-            return k
-        if held in seen:  # the symbols held come round again: never fixed
-            return None
-        seen.add(held)
-        held = frozenset("".join(rules.get(s, s) for s in held))
-    return None
-
-
-def effective_depth(spec: Spec, n: int) -> int:
-    """The iteration whose word is that of iteration ``n``: ``n`` itself, or the fixed point
-    if the word stops changing before; refused past :data:`MAX_ITERATIONS` otherwise."""
-    fixed = fixed_point(spec)
-    if fixed is not None and fixed < n:
-        return fixed
-    if n > MAX_ITERATIONS:
-        raise ExpansionLimitError(
-            f"{spec.name}: n={n:,} is over the limit of {MAX_ITERATIONS:,} iterations (its "
-            "word changes at every one)",
-            predicted=n,
-            budget=MAX_ITERATIONS,
-            advice=Advice("n"),
-        )
-    return n
 
 
 def over_symbols(message: str, predicted: int, limits: Limits) -> ExpansionLimitError:
@@ -144,9 +102,8 @@ def check_depth(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool =
     word on the way, as :func:`check_budget` predicts it."""
     if not drawing:
         return check_budget(spec, n, limits=limits)
-    symbols = check_memory(spec, n, limits=limits)
     check_step(spec, n)
-    return symbols
+    return check_memory(spec, n, limits=limits)
 
 
 def check_requested(spec: Spec, n: int, *, limits: Limits = DEFAULT, drawing: bool = True) -> int:

@@ -18,11 +18,15 @@ from collections.abc import Iterable, Mapping, Sequence
 from fractions import Fraction
 from typing import TypeVar
 
+from ..errors import Advice, ExpansionLimitError
 from ..spec.model import Spec
 
 __all__ = [
+    "MAX_ITERATIONS",
     "alphabet",
+    "effective_depth",
     "expected_counts",
+    "fixed_point",
     "growth_matrix",
     "growth_rate",
     "max_word_length",
@@ -33,6 +37,9 @@ __all__ = [
 
 Matrix = list[list[int]]
 T = TypeVar("T")
+
+#: The most iterations any stage runs; a word that stops changing stops there, for any n.
+MAX_ITERATIONS = 10_000
 
 
 def alphabet(spec: Spec, reachable: bool = False) -> tuple[str, ...]:
@@ -219,3 +226,40 @@ def _matrix_power(matrix: Matrix, n: int) -> Matrix:
         if n:
             base = _matrix_times(base, base)
     return result
+
+
+def fixed_point(spec: Spec) -> int | None:
+    """The first iteration from which the word of a deterministic context-free spec no
+    longer changes, found from which symbols it holds: once every symbol it holds is
+    rewritten to itself (or has no rule), rewriting changes nothing. None if that never
+    happens (or the spec is stochastic, or has context or parameters)."""
+    if not spec.predictable:
+        return None
+    rules = {s: r.successors[0] for s, r in spec.rules.items()}
+    stable = {s for s, successor in rules.items() if successor == s}
+    held, seen = frozenset(spec.axiom), set()
+    for k in range(MAX_ITERATIONS + 1):
+        if all(s in stable or s not in rules for s in held):
+            return k
+        if held in seen:  # the symbols held come round again: never fixed
+            return None
+        seen.add(held)
+        held = frozenset("".join(rules.get(s, s) for s in held))
+    return None
+
+
+def effective_depth(spec: Spec, n: int) -> int:
+    """The iteration whose word is that of iteration ``n``: ``n`` itself, or the fixed point
+    if the word stops changing before; refused past :data:`MAX_ITERATIONS` otherwise."""
+    fixed = fixed_point(spec)
+    if fixed is not None and fixed < n:
+        return fixed
+    if n > MAX_ITERATIONS:
+        raise ExpansionLimitError(
+            f"{spec.name}: n={n:,} is over the limit of {MAX_ITERATIONS:,} iterations (its "
+            "word changes at every one)",
+            predicted=n,
+            budget=MAX_ITERATIONS,
+            advice=Advice("n"),
+        )
+    return n

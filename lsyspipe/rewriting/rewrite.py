@@ -34,8 +34,8 @@ from ..errors import ExpressionError
 from ..limits import DEFAULT, Limits
 from ..spec.model import Rule, Spec
 from ..spec.modules import ModuleWord, Neighbours, Production, match_left, match_right
-from .budget import check_budget, check_made, effective_depth, over_symbols
-from .growth import reachable_from
+from .budget import check_budget, check_made, over_symbols
+from .growth import effective_depth, reachable_from
 
 __all__ = [
     "DEFAULT_CHUNK",
@@ -131,10 +131,10 @@ def expand_chunks(
     n: int,
     chunk: int = DEFAULT_CHUNK,
     *,
-    limits: Limits = DEFAULT,
     join: bool = True,
 ) -> Iterator[bytes]:
-    """The word of a deterministic ``spec`` after ``n`` iterations, in consecutive pieces of
+    """The word of a deterministic ``spec`` after ``n`` iterations, its budget checked
+    already (a drawing's plan, see :mod:`lsyspipe.drawing.drawer`), in consecutive pieces of
     about ``chunk`` symbols (at most twice that), never holding the whole word; without
     ``join``, the subtrees' words as they are found (at most ``chunk`` each, many of them
     the same object), for a writer that copies nothing.
@@ -147,7 +147,6 @@ def expand_chunks(
         raise ValueError("only deterministic context-free words are expanded in pieces")
     if n < 0:
         raise ValueError("n must be at least 0")
-    check_budget(spec, n, limits=limits)
     n = effective_depth(spec, n)
     text_rules = {s: r.successors[0] for s, r in spec.rules.items()}
     rules = {ord(s): successor.encode("ascii") for s, successor in text_rules.items()}

@@ -6,6 +6,7 @@ from itertools import pairwise
 from hypothesis import given
 from hypothesis import strategies as st
 
+from lsyspipe.drawing import drawer
 from lsyspipe.drawing.drawer import interpret
 from lsyspipe.measurement import measure, predict
 from lsyspipe.rewriting.rewrite import expand
@@ -79,7 +80,7 @@ def test_snowflake_area_ratio_tends_to_eight_fifths():
 def test_measuring_a_word_in_pieces_equals_measuring_it_whole(spec, n, chunk):
     word = expand(spec, n)
     whole = measure.Measured.of(len(word), interpret(spec, word, n))
-    pieces = measure.follow(spec, n, chunk=chunk)
+    pieces = measure.follow(drawer.plan(spec, n, stream_above=0), n, chunk=chunk)
     assert pieces.streamed and (pieces.symbols, pieces.segments) == (len(word), whole.segments)
     assert math.isclose(pieces.length, whole.length, rel_tol=1e-9, abs_tol=1e-12)
     assert pieces.closed == whole.closed
@@ -96,5 +97,5 @@ def test_measuring_a_word_in_pieces_equals_measuring_it_whole(spec, n, chunk):
 
 def test_the_snowflake_streamed_keeps_its_area():
     rows = {row.n: row for row in measure.measure(SNOWFLAKE, 5)}
-    streamed = measure.follow(SNOWFLAKE, 5, chunk=100)
+    streamed = measure.follow(drawer.plan(SNOWFLAKE, 5, stream_above=0), 5, chunk=100)
     assert streamed.closed and math.isclose(streamed.area, rows[5].area, rel_tol=1e-12)

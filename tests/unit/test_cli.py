@@ -305,15 +305,21 @@ def test_a_long_word_shows_a_bar_for_each_depth_on_a_terminal_only():
     assert log.getvalue() == ""
 
 
-@pytest.mark.parametrize("command", ["validate", "render", "measure", "verify"])
-def test_every_command_locates_an_over_budget_iterations_at_its_line(capsys, command, tmp_path):
+@pytest.mark.parametrize(
+    ("command", "deepest"),
+    # measure follows a word too long to draw in pieces, keeping no drawing: one deeper
+    [("validate", 12), ("render", 12), ("measure", 13), ("verify", 12)],
+)
+def test_every_command_locates_an_over_budget_iterations_at_its_line(
+    capsys, command, deepest, tmp_path
+):
     spec = str(BAD / "iterations-over-budget.yaml")
     argv = [command, spec] + (["-o", str(tmp_path)] if command == "render" else [])
     code, out, err = run(capsys, *argv)
     assert code == 1
     where = f"{spec}:13:1: iterations: the word at n=40"
     assert where in out + err
-    assert "lower iterations to at most 12" in out + err
+    assert f"lower iterations to at most {deepest}" in out + err
 
 
 def test_an_explicit_depth_over_budget_says_to_lower_that_depth(capsys, tmp_path):

@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from lsyspipe import pipeline
+from lsyspipe.drawing import drawer
 from lsyspipe.drawing.drawer import interpret
 from lsyspipe.drawing.geometry import Geometry
 from lsyspipe.measurement import dimensions, measure, predict
@@ -104,7 +105,7 @@ def test_a_streamed_drawing_that_jumps_is_closed_but_encloses_no_area():
     # Out along two steps, then back by a move and a step: it ends where it began.
     spec = loads("name: j\naxiom: FF|fF\nrules: {}")
     whole = measure.Measured.of(5, interpret(spec, b"FF|fF", 0))
-    streamed = measure.follow(spec, 0, chunk=1)
+    streamed = measure.follow(drawer.plan(spec, 0, stream_above=0), 0, chunk=1)
     assert whole.closed and streamed.closed
     assert whole.area is None and streamed.area is None
     assert streamed.segments == 3 and streamed.length == 3.0

@@ -4,6 +4,7 @@ import pytest
 
 from lsyspipe.errors import ExpansionLimitError, ExpressionError, SpecValidationError
 from lsyspipe.limits import Limits
+from lsyspipe.pipeline import word_pieces
 from lsyspipe.rewriting import rewrite
 from lsyspipe.rewriting.budget import check_budget
 from lsyspipe.rewriting.growth import max_word_length
@@ -122,11 +123,11 @@ def test_chunks_of_an_erasing_system_and_of_the_axiom():
     assert list(expand_chunks(erasing, 0, 4)) == [b"AB"]
 
 
-def test_chunks_are_refused_for_stochastic_rules_and_over_the_budget():
+def test_chunks_are_refused_for_stochastic_rules_and_their_word_over_the_budget_before_any():
     with pytest.raises(ValueError, match="deterministic context-free"):
         next(expand_chunks(STOCHASTIC, 3))
-    with pytest.raises(ExpansionLimitError):
-        next(expand_chunks(DRAGON, 40, limits=Limits(max_symbols=10**9)))
+    with pytest.raises(ExpansionLimitError):  # the pieces' budget is checked by their caller
+        next(word_pieces(DRAGON, 40, limits=Limits(max_symbols=10**9)))
 
 
 # --- context-sensitive and parametric rules --------------------------------------------

@@ -174,9 +174,7 @@ def drawing(chosen: Plan, n: int | None = None) -> tuple[int, Geometry]:
         if length is None:
             length = growth.word_length(spec, growth.effective_depth(spec, depth))
         return length, in_range(spec, depth, composed)
-    word = rewrite.expand_checked(spec, depth, chosen.limits)  # the plan checked it
-    if spec.stochastic:  # planned by its shortest words: drawn only within the memory
-        budget.check_made(spec, depth, len(word), limits=chosen.limits, drawing=True)
+    word = rewrite.expand_checked(spec, depth, chosen.limits, drawing=True)  # as planned
     return len(word), in_range(spec, depth, _follow(chosen, word, depth))
 
 

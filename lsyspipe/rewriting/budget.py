@@ -29,6 +29,7 @@ __all__ = [
     "check_memory",
     "check_spec_depths",
     "check_step",
+    "most_symbols",
     "over_symbols",
 ]
 
@@ -63,9 +64,9 @@ def check_budget(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> int:
         if n > MAX_ITERATIONS:
             effective_depth(spec, n)
         return 0
-    n = effective_depth(spec, n)
     if spec.stochastic:
         return _check_stochastic(spec, n, limits)
+    n = effective_depth(spec, n)
     max_symbols = limits.max_symbols
     longest, where = max_word_length(spec, n, stop_above=max_symbols)
     if longest <= max_symbols:
@@ -84,7 +85,7 @@ def _check_stochastic(spec: Spec, n: int, limits: Limits) -> int:
     """A stochastic word is refused up front only where it is surely over the budget (its
     shortest possible words are): the limits themselves are held while the word is made
     (:func:`check_made`). The length it surely reaches."""
-    max_symbols = limits.max_symbols
+    max_symbols, n = limits.max_symbols, effective_depth(spec, n)
     least, where = max_word_length(spec, n, stop_above=max_symbols, bound="lower")
     if least > max_symbols:
         raise over_symbols(
@@ -205,6 +206,14 @@ def shown_count(count: int) -> str:
     while 10 ** (exponent + 1) <= count:
         exponent += 1
     return f"about 10^{exponent}"
+
+
+def most_symbols(limits: Limits, drawing: bool) -> int:
+    """The most symbols a word may have as it is made: the limits' ``max_symbols``, and to
+    be drawn, what fits in ``max_memory`` too."""
+    if drawing:
+        return min(limits.max_symbols, limits.max_memory // BYTES_PER_SYMBOL)
+    return limits.max_symbols
 
 
 def check_made(

@@ -26,7 +26,7 @@ from the word in hand: a condition that stops growth is never refused for what i
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Iterator, Mapping
 
 import numpy as np
 
@@ -34,7 +34,8 @@ from ..errors import ExpressionError
 from ..limits import DEFAULT, Limits
 from ..spec.model import Rule, Spec
 from ..spec.modules import ModuleWord, Neighbours, Production, match_left, match_right
-from .budget import check_budget, check_made, over_symbols
+from . import budget
+from .budget import check_budget, over_symbols
 from .growth import effective_depth, reachable_from
 
 __all__ = [
@@ -64,22 +65,24 @@ def expand(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> Word:
     return expand_checked(spec, n, limits)
 
 
-def expand_checked(spec: Spec, n: int, limits: Limits) -> Word:
+def expand_checked(spec: Spec, n: int, limits: Limits, *, drawing: bool = False) -> Word:
     """:func:`expand` where the budget was checked already (a drawing's plan, see
-    :mod:`lsyspipe.drawing.drawer`): words with context or parameters are still held to
-    ``limits`` as they are made, which no prediction bounds."""
+    :mod:`lsyspipe.drawing.drawer`): words with context or parameters, and stochastic ones
+    (sized up front by their shortest words), are still held to ``limits`` as they are made
+    (and, to be ``drawing``, to the memory), which no prediction bounds."""
     if n < 0:
         raise ValueError("n must be at least 0")
     if spec.general:
         return _general(spec, _expand_modules(spec, n, limits))
-    n = effective_depth(spec, n)
     axiom = spec.axiom.encode("ascii")
-    if spec.stochastic:  # sized up front by its shortest words: held to the limit as made
-
-        def held(k: int, size: int) -> None:
-            check_made(spec, k, size, limits=limits)
-
-        return _expand_stochastic(axiom, spec.rules, n, spec.seed, held)
+    if spec.stochastic:  # stopped the moment it passes the most it may have
+        most = budget.most_symbols(limits, drawing)
+        try:
+            return _expand_stochastic(axiom, spec.rules, n, spec.seed, most)
+        except _Over as over:
+            budget.check_made(spec, over.iteration, over.size, limits=limits, drawing=drawing)
+            raise AssertionError("check_made refuses what is over") from over
+    n = effective_depth(spec, n)
     return expand_word(axiom, {s: r.successors[0] for s, r in spec.rules.items()}, n)
 
 
@@ -303,21 +306,25 @@ def _bind(
 
 
 def _expand_stochastic(
-    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, held: Held | None = None
+    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, most: int | None = None
 ) -> bytes:
     """Each iteration at once, over the whole word: by markers (:func:`_by_markers`) where
     the rules have at most 128 choices in all, as every spec bundled has, else by the index
     of each output symbol in a pool of the successors (:func:`_by_index`). Both give the
-    choice of each position by :func:`_draws` and :func:`_thresholds`. ``held(k, size)``
-    is told each iteration's length as it is made (and may refuse it)."""
+    choice of each position by :func:`_draws` and :func:`_thresholds`. A word growing past
+    ``most`` symbols is stopped the moment it does (:class:`_Over`)."""
     if sum(len(rule.successors) for rule in rules.values()) <= MARKERS:
-        return _by_markers(word, rules, n, seed, held)
-    return _by_index(word, rules, n, seed, held)
+        return _by_markers(word, rules, n, seed, most)
+    return _by_index(word, rules, n, seed, most)
 
 
-#: What a stochastic expansion tells of each iteration's word as it is made: its
-#: iteration and its length.
-Held = Callable[[int, int], None]
+class _Over(Exception):
+    """A stochastic word stopped as it grew past the most symbols it may have: the
+    iteration, and the symbols it had reached."""
+
+    def __init__(self, iteration: int, size: int) -> None:
+        super().__init__(iteration, size)
+        self.iteration, self.size = iteration, size
 
 
 #: Marker bytes, 128 to 255: a word is ASCII, so none is a symbol.
@@ -325,7 +332,7 @@ MARKERS = 128
 
 
 def _by_markers(
-    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, held: Held | None = None
+    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, most: int | None = None
 ) -> bytes:
     """Each (symbol, choice) of the rules has a marker byte: ``bytes.translate`` marks every
     rewritten symbol with its first choice's marker, numpy sets each stochastic one to the
@@ -359,8 +366,8 @@ def _by_markers(
                 marked = marked.replace(marker, replacement)
             pieces.append(marked)
             made += len(marked)
-            if held:  # told as the word grows: it stops the moment it passes a limit
-                held(k, made)
+            if most is not None and made > most:  # stopped the moment it passes
+                raise _Over(k, made)
         current = b"".join(pieces)
     return current
 
@@ -370,7 +377,7 @@ PIECE = 1 << 15
 
 
 def _by_index(
-    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, held: Held | None = None
+    word: bytes, rules: Mapping[str, Rule], n: int, seed: int, most: int | None = None
 ) -> bytes:
     """Every successor in one pool (ids 0..255 are the symbols themselves, the rules'
     choices follow); each output symbol is read from the pool at the index of its place in
@@ -393,8 +400,8 @@ def _by_index(
                 ids[where] += _chosen(_draws(seed, k, where.view(np.uint64)), thresholds)
         sizes = lengths[ids]
         ends = np.cumsum(sizes)
-        if held and len(ends):  # before the word is laid out
-            held(k, int(ends[-1]))
+        if most is not None and len(ends) and int(ends[-1]) > most:  # before it is laid out
+            raise _Over(k, int(ends[-1]))
         # Output position j of symbol i reads its successor at start[i] + (j - offset[i]).
         source = np.repeat(starts[ids] - (ends - sizes), sizes)
         source += np.arange(len(source), dtype=np.int64)

@@ -24,7 +24,7 @@ deepest depth that fits, and the drawer chosen; :func:`drawing` and :func:`drawi
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 
 from ..errors import Advice, InterpretError
@@ -39,6 +39,7 @@ from .geometry import Geometry
 
 __all__ = [
     "DRAWERS",
+    "Drawn",
     "Plan",
     "choose",
     "drawing",
@@ -199,6 +200,30 @@ def _follow(chosen: Plan, word: bytes | ModuleWord, n: int) -> Geometry:
         return pen.run(spec, chosen.actions, word, step, heading)
     assert chosen.program is not None and isinstance(word, bytes)  # the plan's turtle
     return turtle.run(chosen.program, word, step, heading)
+
+
+class Drawn:
+    """The drawings of one spec made so far, so that each depth is drawn once whichever
+    stage asks for it first (the gallery's card, its checks, its strip); those not made yet
+    are planned and drawn as they are asked for, within ``limits``."""
+
+    def __init__(
+        self, spec: Spec, limits: Limits = DEFAULT, made: Iterable[tuple[int, Geometry]] = ()
+    ) -> None:
+        self.spec, self.limits = spec, limits
+        self._made = dict(enumerate(made))  # depth: (the word's length, the drawing)
+
+    def at(self, n: int | None = None) -> tuple[int, Geometry]:
+        """The length of the word of iteration ``n`` and its drawing (default the spec's
+        ``iterations``, refused located there where it is over the limits)."""
+        depth = self.spec.iterations if n is None else n
+        if depth not in self._made:
+            self._made[depth] = drawing(plan(self.spec, n, limits=self.limits))
+        return self._made[depth]
+
+    def known(self, n: int) -> tuple[int, Geometry] | None:
+        """:meth:`at` where iteration ``n`` is drawn already, else None."""
+        return self._made.get(n)
 
 
 def interpret(

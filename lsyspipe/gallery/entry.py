@@ -21,6 +21,7 @@ from ..spec import loads
 from ..spec.model import Spec
 
 if TYPE_CHECKING:
+    from ..drawing import drawer
     from ..drawing.geometry import Geometry
     from ..measurement import measure
     from ..pictures import chart
@@ -150,7 +151,7 @@ def render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -
     )
     write_atomic(folder / f"{spec.name}-strip.png", png_bytes(strip))
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
-    metrics = _metrics(spec, rows, drawing)
+    metrics = _metrics(spec, rows, drawing, drawer.Drawn(spec, limits, drawn))
     metrics["words"] = _words(spec, [symbols for symbols, _ in drawn]) if drawing.is_empty else None
     if extras:
         from ..pictures import animate
@@ -197,7 +198,9 @@ def strip_depths(depth: int) -> list[int]:
     return [(k * depth + STRIP_DEPTH // 2) // STRIP_DEPTH for k in range(STRIP_DEPTH + 1)]
 
 
-def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str, Any]:
+def _metrics(
+    spec: Spec, rows: list[measure.Row], drawing: Geometry, drawn: drawer.Drawn
+) -> dict[str, Any]:
     from ..drawing.geometry import fingerprint
     from ..measurement import measure, predict, verify
 
@@ -205,7 +208,7 @@ def _metrics(spec: Spec, rows: list[measure.Row], drawing: Geometry) -> dict[str
     box = measure.box_dimension(drawing)
     divider = measure.divider_lengths(drawing)
     divider_fit = measure.divider_dimension(drawing, divider)  # the walk made once
-    checks = verify.verify(spec)
+    checks = verify.verify(spec, limits=drawn.limits, drawn=drawn)
     bounds = drawing.bounds()
     return {
         "name": spec.name,

@@ -45,52 +45,66 @@ def verify_all(specs: Iterable[Spec], *, limits: Limits = DEFAULT) -> list[Check
     return [check for spec in specs for check in verify(spec, limits=limits)]
 
 
-def verify(spec: Spec, *, limits: Limits = DEFAULT) -> list[Check]:
-    """One :class:`Check` per stated expectation of ``spec``, in the order of the format."""
+def verify(
+    spec: Spec, *, limits: Limits = DEFAULT, drawn: drawer.Drawn | None = None
+) -> list[Check]:
+    """One :class:`Check` per stated expectation of ``spec``, in the order of the format;
+    the drawings they need taken from ``drawn`` where it has them (a gallery's entry drew
+    them already), each drawn once otherwise."""
     expect = spec.expect
+    drawn = drawn or drawer.Drawn(spec, limits)
     found: list[tuple[str, tuple[str, str, bool]]] = []
     if expect.length_ratio is not None:
-        found.append(("length_ratio", _length_ratio(spec, expect.length_ratio, limits)))
+        found.append(("length_ratio", _length_ratio(spec, expect.length_ratio, drawn)))
     if expect.segments is not None:
-        found.append(("segments", _segments(spec, expect.segments, limits)))
+        found.append(("segments", _segments(spec, expect.segments, drawn)))
     if expect.segments_at:
-        found.append(("segments", _segments_at(spec, expect.segments_at, limits)))
+        found.append(("segments", _segments_at(spec, expect.segments_at, drawn)))
     if expect.similarity_dimension is not None:
         found.append(("similarity_dimension", _similarity(spec, expect.similarity_dimension)))
     if expect.box_dimension is not None:
-        box = _box(spec, expect.box_dimension, limits)
-        found.append(("box_dimension", box))
+        found.append(("box_dimension", _box(spec, expect.box_dimension, drawn)))
     if expect.closed is not None:
-        found.append(("closed", _closed(spec, expect.closed, limits)))
+        found.append(("closed", _closed(spec, expect.closed, drawn)))
     if expect.area_ratio is not None:
-        area = _area_ratio(spec, expect.area_ratio, limits)
-        found.append(("area_ratio", area))
+        found.append(("area_ratio", _area_ratio(spec, expect.area_ratio, drawn)))
     return [Check(spec.name, name, *result) for name, result in found]
 
 
-def _segments(spec: Spec, stated: Expression, limits: Limits) -> tuple[str, str, bool]:
-    """The stated count against the drawn one, exactly, at n = 0..6."""
+def _segments(spec: Spec, stated: Expression, drawn: drawer.Drawn) -> tuple[str, str, bool]:
+    """The stated count against the drawn one, exactly, at n = 0..6 (counted in the word
+    where it is not drawn already: a count needs no drawing)."""
     wrong = []
     for n in SEGMENT_DEPTHS:
         count = stated.evaluate(n=n)
-        drawn = drawer.segments_in(spec, rewrite.expand(spec, n, limits=limits))
-        if count != drawn:
-            wrong.append(f"n={n}: {drawn} (stated {_show(count)})")
+        found = _segment_count(spec, n, drawn)
+        if count != found:
+            wrong.append(f"n={n}: {found} (stated {_show(count)})")
     depths = f"n={SEGMENT_DEPTHS.start}..{SEGMENT_DEPTHS.stop - 1}"
     return stated.text, "; ".join(wrong) or f"equal at {depths}", not wrong
 
 
-def _segments_at(spec: Spec, stated_at: Mapping[int, int], limits: Limits) -> tuple[str, str, bool]:
+def _segments_at(
+    spec: Spec, stated_at: Mapping[int, int], drawn: drawer.Drawn
+) -> tuple[str, str, bool]:
     """The counts stated at given depths against the drawn ones."""
     stated = dict(sorted(stated_at.items()))
-    words = list(rewrite.iterate(spec, max(stated), limits=limits))
     wrong = [
-        f"n={n}: {drawn} (stated {count})"
+        f"n={n}: {found} (stated {count})"
         for n, count in stated.items()
-        if (drawn := drawer.segments_in(spec, words[n])) != count
+        if (found := _segment_count(spec, n, drawn)) != count
     ]
     shown = ", ".join(f"{count} at n={n}" for n, count in stated.items())
     return shown, "; ".join(wrong) or "equal", not wrong
+
+
+def _segment_count(spec: Spec, n: int, drawn: drawer.Drawn) -> int:
+    """The segments drawn at iteration ``n``: of its drawing where it is made already,
+    else counted in its word."""
+    known = drawn.known(n)
+    if known is not None:
+        return known[1].segment_count
+    return drawer.segments_in(spec, rewrite.expand(spec, n, limits=drawn.limits))
 
 
 def _similarity(spec: Spec, stated: Number) -> tuple[str, str, bool]:
@@ -102,10 +116,10 @@ def _similarity(spec: Spec, stated: Number) -> tuple[str, str, bool]:
     return _number(stated), f"{found.value:.10g}", ok
 
 
-def _box(spec: Spec, box: BoxDimension, limits: Limits) -> tuple[str, str, bool]:
+def _box(spec: Spec, box: BoxDimension, drawn: drawer.Drawn) -> tuple[str, str, bool]:
     """The stated box-counting dimension against the fit, within the stated tolerance."""
     depth = spec.iterations if box.iterations is None else box.iterations
-    geometry = drawer.drawing(drawer.plan(spec, depth, limits=limits))[1]
+    geometry = drawn.at(depth)[1]
     fit = measure.box_dimension(geometry, largest=box.largest_box)
     expected = f"{_number(box.value)} ± {box.tolerance:g}"
     if fit is None:
@@ -117,16 +131,21 @@ def _box(spec: Spec, box: BoxDimension, limits: Limits) -> tuple[str, str, bool]
     return expected, shown, ok
 
 
-def _closed(spec: Spec, stated: bool, limits: Limits) -> tuple[str, str, bool]:
+def _closed(spec: Spec, stated: bool, drawn: drawer.Drawn) -> tuple[str, str, bool]:
     """Whether the drawing at the spec's iterations ends where it began, as stated."""
-    geometry = drawer.drawing(drawer.plan(spec, limits=limits))[1]
+    geometry = drawn.at()[1]
     closed = measure.is_closed(geometry)
     return str(stated).lower(), f"{str(closed).lower()} at n={spec.iterations}", closed == stated
 
 
-def _length_ratio(spec: Spec, stated: Number, limits: Limits) -> tuple[str, str, bool]:
+def _length_ratio(spec: Spec, stated: Number, drawn: drawer.Drawn) -> tuple[str, str, bool]:
     last = min(RATIO_DEPTH, max(spec.iterations, 1))
-    rows = measure.measure(spec, last, limits=limits)
+    made = [drawn.known(n) for n in range(last + 2)]
+    if all(made):  # drawn already, up to the one after the last
+        lengths, drawings = zip(*(m for m in made if m), strict=True)
+        rows = measure.measure_drawings(spec, lengths, drawings)
+    else:
+        rows = measure.measure(spec, last, limits=drawn.limits)
     ratios = [row.length_ratio for row in rows if row.length_ratio is not None]
     if not ratios:
         return _number(stated), "nothing is drawn", False
@@ -139,13 +158,13 @@ def _length_ratio(spec: Spec, stated: Number, limits: Limits) -> tuple[str, str,
     return _number(stated), f"{spread} at n=0..{last}", ok
 
 
-def _area_ratio(spec: Spec, stated: Number, limits: Limits) -> tuple[str, str, bool]:
+def _area_ratio(spec: Spec, stated: Number, drawn: drawer.Drawn) -> tuple[str, str, bool]:
     """The area of iteration n over that of iteration 0 converges geometrically for the
     island curves; Aitken's delta-squared on the last three depths estimates the limit."""
     last = max(spec.iterations, 2)
     areas = []
     for n in (0, last - 2, last - 1, last):
-        geometry = drawer.drawing(drawer.plan(spec, n, limits=limits))[1]
+        geometry = drawn.at(n)[1]
         areas.append(measure.area(geometry))
     if any(a is None or a == 0 for a in areas):
         return _number(stated), "the drawing is not one closed path at every depth", False

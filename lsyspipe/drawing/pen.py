@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass, replace
 from typing import NamedTuple
 
 import numpy as np
@@ -32,17 +31,6 @@ __all__ = ["run"]
 
 #: The largest colour index (an index into the palette, counted round it).
 MAX_COLOR = 2**31 - 1
-
-
-@dataclass(frozen=True)
-class _State:
-    x: float
-    y: float
-    heading: float
-    step: float
-    width: float = 1.0
-    color: int = 0
-    swapped: bool = False  # Fractint's !: left and right (and the signs of turns) swapped
 
 
 def run(
@@ -116,12 +104,15 @@ class _Step(NamedTuple):
 
 
 class _Pen:
-    """The pen as it follows a word: where it stands, its stack, and what it has drawn."""
+    """The pen as it follows a word: where it stands (position, heading, step, width,
+    colour, whether turns are swapped: changed in place, a tuple of them saved by ``[``),
+    its stack, and what it has drawn."""
 
     def __init__(self, spec: Spec, step: float, heading: float, origin: tuple[float, float]):
         self.factor = spec.style.width_factor
-        self.state = _State(origin[0], origin[1], heading, step)
-        self.stack: list[_State] = []
+        self.x, self.y, self.heading, self.step = origin[0], origin[1], heading, step
+        self.width, self.color, self.swapped = 1.0, 0, False  # swapped: Fractint's !
+        self.stack: list[tuple[float, float, float, float, float, int, bool]] = []
         self.vertices = [origin]
         self.draws: list[int] = []
         self.widths: list[float] = []
@@ -134,16 +125,19 @@ class _Pen:
         """Do one primitive, as :data:`lsyspipe.spec.actions.KINDS` says; a module's argument
         ``arg`` overrides its number."""
         does = step.does
-        if does in ("draw", "move"):
+        if does == "draw" or does == "move":
             self.move(does == "draw", arg)
         elif does == "turn":
             self.turn(step, arg)
         elif does == "push":
-            self.stack.append(self.state)
+            self.stack.append(
+                (self.x, self.y, self.heading, self.step, self.width, self.color, self.swapped)
+            )
         elif does == "pop":
-            self.state = self.stack.pop()
+            state = self.stack.pop()
+            self.x, self.y, self.heading, self.step, self.width, self.color, self.swapped = state
         elif does == "leaf":
-            self.leaves.append((self.state.x, self.state.y))
+            self.leaves.append((self.x, self.y))
         else:
             value = step.action.value.value if step.action.value is not None else None
             self.style(step.action.kind, value if arg is None else arg, arg)
@@ -157,41 +151,38 @@ class _Pen:
             degrees = -arg
         else:
             degrees = arg
-        state = self.state
-        if state.swapped and step.kind.swaps:
+        if self.swapped and step.kind.swaps:
             degrees = -degrees
-        self.state = replace(state, heading=state.heading + degrees)
+        self.heading = self.heading + degrees
 
     def move(self, draws: bool, arg: float | None) -> None:
         """A step forward (times the module's argument), drawn or not."""
-        state = self.state
-        length = state.step * (1.0 if arg is None else arg)
-        rad = math.radians(state.heading)
-        x = state.x + length * math.cos(rad)
-        y = state.y + length * math.sin(rad)
+        x, y = self.x, self.y
+        length = self.step * (1.0 if arg is None else arg)
+        rad = math.radians(self.heading)
+        self.x = x + length * math.cos(rad)
+        self.y = y + length * math.sin(rad)
         if draws:
-            if self.vertices[-1] != (state.x, state.y):
-                self.vertices.append((state.x, state.y))
-            self.vertices.append((x, y))
-            self.draws.append(len(self.vertices) - 1)
-            self.widths.append(state.width)
-            self.colors.append(state.color)
-        self.state = replace(state, x=x, y=y)
+            vertices = self.vertices
+            if vertices[-1] != (x, y):
+                vertices.append((x, y))
+            vertices.append((self.x, self.y))
+            self.draws.append(len(vertices) - 1)
+            self.widths.append(self.width)
+            self.colors.append(self.color)
 
     def style(self, kind: str, given: float | None, arg: float | None) -> None:
         """A style action: width, colour, polygons, the step, swapped turns."""
-        state = self.state
         if kind == "swap_turns":
-            self.state = replace(state, swapped=not state.swapped)
+            self.swapped = not self.swapped
         elif kind == "width":
-            width = state.width * self.factor if given is None else given
-            self.state = replace(state, width=width)
+            self.width = self.width * self.factor if given is None else given
         elif kind == "next_color":
-            self.state = replace(state, color=state.color + 1 if arg is None else int(arg))
+            self.color = self.color + 1 if arg is None else int(arg)
         elif kind == "begin_polygon":
-            self.open_polygons.append((state.color, []))
+            self.open_polygons.append((self.color, []))
         elif kind == "vertex" and self.open_polygons:
-            self.open_polygons[-1][1].append((state.x, state.y))
+            self.open_polygons[-1][1].append((self.x, self.y))
         elif kind == "end_polygon" and self.open_polygons:
             color, points = self.open_polygons.pop()
             if len(points) >= 3:
@@ -199,13 +190,13 @@ class _Pen:
         elif given is None:  # the schema gives every other action its number
             return
         elif kind == "scale_width":
-            self.state = replace(state, width=state.width * given)
+            self.width = self.width * given
         elif kind == "scale_step":
-            self.state = replace(state, step=state.step * given)
+            self.step = self.step * given
         elif kind == "color":
-            self.state = replace(state, color=int(given))
+            self.color = int(given)
         elif kind == "color_shift":
-            self.state = replace(state, color=state.color + int(given))
+            self.color = self.color + int(given)
 
     def geometry(self, origin: tuple[float, float], heading: float) -> Geometry:
         """What the pen drew, as a :class:`~lsyspipe.drawing.geometry.Geometry`."""
@@ -214,9 +205,9 @@ class _Pen:
             np.asarray(self.draws, dtype=np.int64),
             np.asarray(self.leaves, dtype=np.float64).reshape(-1, 2),
             origin,
-            (self.state.x, self.state.y),
+            (self.x, self.y),
             heading,
-            self.state.heading,
+            self.heading,
             None if all(w == 1.0 for w in self.widths) else np.asarray(self.widths),
             None if not any(self.colors) else np.asarray(self.colors, dtype=np.int64),
             tuple(self.polygons),

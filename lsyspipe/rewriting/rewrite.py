@@ -247,7 +247,7 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, limits: Limits) -> Mo
             try:
                 for template in production.successors[choice]:
                     out_symbols.append(template.symbol)
-                    out_args.append(tuple(f(*values) for f in template.args))
+                    out_args.append(tuple([f(*values) for f in template.args]))
             except ExpressionError as error:
                 module = ModuleWord(symbol, (args[i],)).text()
                 raise ExpressionError(
@@ -278,6 +278,11 @@ def _bind(
     (``near``: the word's context tables, where any production has a context)."""
     if len(args[i]) != len(production.strict.params):
         return None
+    if not (production.left or production.right):  # most productions: the module's own
+        own = args[i]
+        if production.condition is not None and not production.condition(*own):
+            return None
+        return list(own)
     left: list[int] = []
     right: list[int] = []
     if production.left and near is not None:

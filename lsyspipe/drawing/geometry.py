@@ -206,13 +206,18 @@ class Geometry:
 
     def bounds(self) -> Bounds | None:
         """The smallest axis-aligned box holding every drawn point; None if nothing is drawn."""
+        return self._bounds
+
+    @cached_property
+    def _bounds(self) -> Bounds | None:
         if self.is_empty:
             return None
         if self._every_step_draws:
             parts = [self.vertices, self.leaves]
         else:
             parts = [self.starts, self.ends, self.leaves]
-        parts += self._polygon_points()
+        if self.polygons:  # all at once: a plant has thousands, of a few points each
+            parts.append(np.concatenate(self._polygon_points()))
         # Column by column: numpy reduces a strided column far faster than along axis 0.
         x = [p[:, 0] for p in parts if p.size]
         y = [p[:, 1] for p in parts if p.size]

@@ -432,14 +432,19 @@ def _paint(cairo: Any, context: Any, geometry: Geometry, style: Style, frame: _F
         context.set_line_width(width * SUBPIXELS)
         context.set_source_rgb(*rgb(color))
         _stroke_path(cairo, context, lines, frame)
-    for polygon in geometry.polygons:
-        (x, y), *rest = frame.units(polygon.points).tolist()
-        context.move_to(x, y)
-        for x, y in rest:
-            context.line_to(x, y)
-        context.close_path()
-        context.set_source_rgb(*rgb(_color(style, polygon.color)))
-        context.fill()
+    if geometry.polygons:  # their points turned to units at once, filled one by one
+        points = np.concatenate([polygon.points for polygon in geometry.polygons])
+        units = frame.units(points).tolist()
+        at = 0
+        for polygon in geometry.polygons:
+            (x, y), *rest = units[at : at + len(polygon.points)]
+            at += len(polygon.points)
+            context.move_to(x, y)
+            for x, y in rest:
+                context.line_to(x, y)
+            context.close_path()
+            context.set_source_rgb(*rgb(_color(style, polygon.color)))
+            context.fill()
     if geometry.leaves.shape[0]:
         radius = max(1, round(style.leaf_size * SUBPIXELS))
         context.set_source_rgb(*rgb(style.leaf_color))

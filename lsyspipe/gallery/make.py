@@ -189,7 +189,10 @@ def _render_all(
             yield (str(file), text, str(staging), task)
 
     jobs = min(jobs or os.cpu_count() or 1, len(files))
-    for taken, outcome in workers.run_isolated(render_one, loaded(), jobs, limits=task.limits):
+    made = workers.run_isolated(
+        render_one, loaded(), jobs, limits=task.limits, preload=(f"{__package__}.preload",)
+    )
+    for taken, outcome in made:
         index = sent[taken]
         file = files[index]
         if isinstance(outcome, workers.Failure):

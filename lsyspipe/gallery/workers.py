@@ -47,6 +47,7 @@ def run_isolated(
     jobs: int,
     *,
     limits: Limits = DEFAULT,
+    preload: Sequence[str] = (),
 ) -> Iterator[tuple[int, Any]]:
     """``function(*task)`` for each task in ``jobs`` worker processes, each held to the
     limits' ``worker_memory`` (its address space); yields ``(index, result)`` as they finish
@@ -55,7 +56,11 @@ def run_isolated(
     fresh one). Tasks are taken from ``tasks`` one ahead of the
     workers: the first once its worker has started, each other once the one before was
     sent, so that making them (in this process) overlaps the workers' start and work.
-    Exceptions are the function's to catch: one that escapes is a failure too."""
+    Exceptions are the function's to catch: one that escapes is a failure too.
+
+    ``preload`` names the modules every task imports (the drawing libraries): a clean
+    server imports them once, and each worker is forked from it with them imported, rather
+    than each importing them again."""
     waiting = enumerate(tasks)
     seconds, memory = limits.worker_seconds, limits.worker_memory
     upcoming: tuple[int, tuple[Any, ...]] | None = None
@@ -66,7 +71,7 @@ def run_isolated(
     try:
         while True:
             while not exhausted and len(busy) < jobs:
-                worker = idle.pop() if idle else _Worker.start(function, memory, alive)
+                worker = idle.pop() if idle else _Worker.start(function, memory, alive, preload)
                 if upcoming is None:
                     upcoming = next(waiting, None)
                 if upcoming is None:  # there were no tasks at all
@@ -100,15 +105,18 @@ def run_isolated(
             alive[-1].stop(alive)
 
 
-def _context(function: Callable[..., Any]) -> Any:
+def _context(function: Callable[..., Any], preload: Sequence[str]) -> Any:
     """Fork from the caller where it is clean now (a progress bar may have started a thread
-    since the last worker): a fork costs a millisecond, a server's start a Python start and
-    the function's module imported (a tenth of a second)."""
-    if threading.active_count() == 1 and not any(name in sys.modules for name in NATIVE):
+    since the last worker) and nothing is to be preloaded: a fork costs a millisecond, a
+    server's start a Python start and the function's module imported (a tenth of a second),
+    which pays where every worker would import the same libraries (a quarter of a second
+    each for numpy and cairocffi, which parses cairo's declarations as it is imported)."""
+    clean = threading.active_count() == 1 and not any(name in sys.modules for name in NATIVE)
+    if clean and not preload:
         return multiprocessing.get_context("fork")
     context = multiprocessing.get_context("forkserver")
-    # The server imports the function's module once; each worker is forked from it ready.
-    context.set_forkserver_preload([function.__module__])
+    # The server imports these once; each worker is forked from it ready.
+    context.set_forkserver_preload([function.__module__, *preload])
     return context
 
 
@@ -119,13 +127,19 @@ class _Worker:
     life: Any  # never written: the worker sees it close when the caller dies
 
     @classmethod
-    def start(cls, function: Callable[..., Any], memory: int, alive: list[_Worker]) -> _Worker:
+    def start(
+        cls,
+        function: Callable[..., Any],
+        memory: int,
+        alive: list[_Worker],
+        preload: Sequence[str] = (),
+    ) -> _Worker:
         """A worker running ``function``, in ``alive`` before its process starts: a stop
         signal may be handled at any bytecode (in whichever thread it was delivered to), and
         the caller's cleanup must find every worker. A forked one closes its copies of the
         caller's ends of its own pipes and of the other workers': a worker holding a life
         pipe's writing end would outlive the caller."""
-        context = _context(function)
+        context = _context(function, preload)
         mine, theirs = context.Pipe()
         life_theirs, life = context.Pipe(duplex=False)
         forked = context.get_start_method() == "fork"

@@ -145,20 +145,30 @@ def box_dimension(
     points = _sample(geometry.segments, sizes[-1] / 2)
     points -= points.min(axis=0)
     extent = points.max(axis=0)
-    counts = [_boxes(points, eps, extent) for eps in sizes]
+    counts = _box_counts(points, sizes, extent)
     eps_array = np.asarray(sizes)
     slope, r_squared = _fit(-np.log(eps_array), np.log(np.asarray(counts, dtype=float)))
     caveat = _poor_fit(r_squared, MIN_BOX_R_SQUARED)
     return DimensionFit(slope, r_squared, sizes[-1], sizes[0], len(sizes), caveat)
 
 
-def _boxes(points: np.ndarray, eps: float, extent: np.ndarray) -> int:
-    """How many boxes of side ``eps`` hold a point; points on the far sides of the extent
-    belong to the last box, as a closed interval would have it."""
-    last = np.maximum(np.ceil(extent / eps * (1 - 1e-12)).astype(np.int64) - 1, 0)
-    cells = np.minimum(np.floor(points / eps).astype(np.int64), last)
-    keys = cells[:, 0] * (int(last[1]) + 1) + cells[:, 1]
-    return int(np.unique(keys).size)
+def _box_counts(points: np.ndarray, sizes: list[float], extent: np.ndarray) -> list[int]:
+    """How many boxes of each side in ``sizes`` (halving, from the largest) hold a point;
+    points on the far sides of the extent belong to the last box, as a closed interval
+    would have it.
+
+    The points are put in the finest boxes once; a box twice as large is the finest ones
+    shifted right by a bit, exactly (the sides are the finest times powers of two, so
+    ``floor(p / 2e) == floor(p / e) // 2`` in floats too), so each coarser count takes
+    the distinct finest boxes, far fewer than the points."""
+    finest = np.unique(np.floor(points / sizes[-1]).astype(np.int64), axis=0)
+    counts = []
+    for shift, eps in enumerate(reversed(sizes)):
+        last = np.maximum(np.ceil(extent / eps * (1 - 1e-12)).astype(np.int64) - 1, 0)
+        cells = np.minimum(finest >> shift, last)
+        keys = cells[:, 0] * (int(last[1]) + 1) + cells[:, 1]
+        counts.append(int(np.unique(keys).size))
+    return counts[::-1]
 
 
 def divider_dimension(

@@ -3,12 +3,13 @@ from dataclasses import astuple
 from fractions import Fraction
 from itertools import pairwise
 
+import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
 from lsyspipe.drawing import drawer
 from lsyspipe.drawing.drawer import interpret
-from lsyspipe.measurement import measure, predict
+from lsyspipe.measurement import dimensions, measure, predict
 from lsyspipe.rewriting.rewrite import expand
 from lsyspipe.spec import loads
 
@@ -99,3 +100,24 @@ def test_the_snowflake_streamed_keeps_its_area():
     rows = {row.n: row for row in measure.measure(SNOWFLAKE, 5)}
     streamed = measure.follow(drawer.plan(SNOWFLAKE, 5, stream_above=0), 5, chunk=100)
     assert streamed.closed and math.isclose(streamed.area, rows[5].area, rel_tol=1e-12)
+
+
+def _boxes_afresh(points, eps, extent):
+    """The boxes of side ``eps`` holding a point, counted from the points themselves."""
+    last = np.maximum(np.ceil(extent / eps * (1 - 1e-12)).astype(np.int64) - 1, 0)
+    cells = np.minimum(np.floor(points / eps).astype(np.int64), last)
+    return len({(int(x), int(y)) for x, y in cells})
+
+
+@given(
+    st.lists(st.tuples(st.floats(0, 1e3), st.floats(0, 1e3)), min_size=1, max_size=200),
+    st.floats(1e-3, 1e3),
+    st.integers(1, 12),
+)
+def test_box_counts_from_the_finest_boxes_equal_counting_each_size_afresh(points, largest, n):
+    points = np.asarray(points, dtype=np.float64)
+    points -= points.min(axis=0)
+    extent = points.max(axis=0)
+    sizes = [largest / 2**k for k in range(n)]
+    expected = [_boxes_afresh(points, eps, extent) for eps in sizes]
+    assert dimensions._box_counts(points, sizes, extent) == expected

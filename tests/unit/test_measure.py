@@ -157,13 +157,13 @@ SPANNING = polyline(
 
 def test_the_box_count_of_a_drawing_of_many_scales_is_bounded_before_counting(monkeypatch):
     counted = []
-    boxes = dimensions._boxes
+    boxes = dimensions._box_counts
 
-    def spied(points, eps, extent):
-        counted.append(len(points))
-        return boxes(points, eps, extent)
+    def spied(points, sizes, extent):
+        counted.append(len(points) * len(sizes))  # the points sampled times the sizes
+        return boxes(points, sizes, extent)
 
-    monkeypatch.setattr(dimensions, "_boxes", spied)
+    monkeypatch.setattr(dimensions, "_box_counts", spied)
     fit = measure.box_dimension(SPANNING)
     assert fit is not None and fit.value == pytest.approx(1, abs=0.01)
     assert 0 < sum(counted) <= dimensions.MAX_BOX_WORK

@@ -161,14 +161,34 @@ def _box_counts(points: np.ndarray, sizes: list[float], extent: np.ndarray) -> l
     shifted right by a bit, exactly (the sides are the finest times powers of two, so
     ``floor(p / 2e) == floor(p / e) // 2`` in floats too), so each coarser count takes
     the distinct finest boxes, far fewer than the points."""
-    finest = np.unique(np.floor(points / sizes[-1]).astype(np.int64), axis=0)
+    cells = np.floor(points / sizes[-1]).astype(np.int64)
+    columns, rows = (int(c) + 1 for c in cells.max(axis=0))  # a box as one number
+    finest = np.stack(
+        np.divmod(_distinct(cells[:, 0] * rows + cells[:, 1], columns * rows), rows), axis=1
+    )
     counts = []
     for shift, eps in enumerate(reversed(sizes)):
         last = np.maximum(np.ceil(extent / eps * (1 - 1e-12)).astype(np.int64) - 1, 0)
         cells = np.minimum(finest >> shift, last)
-        keys = cells[:, 0] * (int(last[1]) + 1) + cells[:, 1]
-        counts.append(int(np.unique(keys).size))
+        height = int(last[1]) + 1
+        keys = cells[:, 0] * height + cells[:, 1]
+        counts.append(_distinct(keys, (int(last[0]) + 1) * height).size)
     return counts[::-1]
+
+
+#: The most boxes :func:`_distinct` marks in a table (a byte each), rather than sorting.
+_MARKED = 1 << 26
+
+
+def _distinct(keys: np.ndarray, size: int) -> np.ndarray:
+    """The distinct values of ``keys`` (each in ``range(size)``), in order: marked in a
+    table where ``size`` is small enough, a pass over the keys and one over the table,
+    and found by sorting otherwise."""
+    if size > _MARKED:
+        return np.unique(keys)
+    marked = np.zeros(size, dtype=bool)
+    marked[keys] = True
+    return np.flatnonzero(marked)
 
 
 def divider_dimension(

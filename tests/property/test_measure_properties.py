@@ -121,3 +121,8 @@ def test_box_counts_from_the_finest_boxes_equal_counting_each_size_afresh(points
     sizes = [largest / 2**k for k in range(n)]
     expected = [_boxes_afresh(points, eps, extent) for eps in sizes]
     assert dimensions._box_counts(points, sizes, extent) == expected
+    marked, dimensions._MARKED = dimensions._MARKED, 0  # every count by sorting instead
+    try:
+        assert dimensions._box_counts(points, sizes, extent) == expected
+    finally:
+        dimensions._MARKED = marked

@@ -133,7 +133,7 @@ def render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -
     ``extras``); its metrics, which hold everything the page shows of it."""
     from ..drawing import drawer
     from ..measurement import measure
-    from ..pictures.render import png_bytes, png_drawing, svg_document, svg_strip
+    from ..pictures.render import png_drawing, png_strip, svg_document
 
     depth = spec.iterations
     drawn = list(drawer.drawings(drawer.plan(spec, limits=limits, ahead=1)))
@@ -146,10 +146,10 @@ def render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -
         write_atomic(folder / f"{spec.name}.svg", svg_document(drawing, style, title, note))
     write_atomic(folder / f"{spec.name}.png", png_drawing(drawing, style, note))
     shown = strip_depths(depth)
-    strip = svg_strip(
+    strip = png_strip(
         [drawings[n] for n in shown], replace(style, size=STRIP_PANEL), [f"n = {n}" for n in shown]
     )
-    write_atomic(folder / f"{spec.name}-strip.png", png_bytes(strip))
+    write_atomic(folder / f"{spec.name}-strip.png", strip)
     rows = measure.measure_drawings(spec, [symbols for symbols, _ in drawn], drawings)
     metrics = _metrics(spec, rows, drawing, drawer.Drawn(spec, limits, drawn))
     metrics["words"] = _words(spec, [symbols for symbols, _ in drawn]) if drawing.is_empty else None

@@ -189,10 +189,12 @@ def _render_all(
             yield (str(file), text, str(staging), task)
 
     jobs = min(jobs or os.cpu_count() or 1, len(files))
-    made = workers.run_isolated(
-        render_one, loaded(), jobs, limits=task.limits, preload=(f"{__package__}.preload",)
-    )
-    for taken, outcome in made:
+    preload = (f"{__package__}.preload",)  # what every worker imports, imported once
+    # Not held in a name: an exception here must close the generator (its workers stopped)
+    # as it leaves, before the caller removes what they were writing into.
+    for taken, outcome in workers.run_isolated(
+        render_one, loaded(), jobs, limits=task.limits, preload=preload
+    ):
         index = sent[taken]
         file = files[index]
         if isinstance(outcome, workers.Failure):

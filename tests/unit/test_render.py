@@ -1,10 +1,11 @@
 import io
 import xml.etree.ElementTree as ET
+from dataclasses import replace
 
 import numpy as np
 from PIL import Image
 
-from lsyspipe.drawing.geometry import Geometry
+from lsyspipe.drawing.geometry import Geometry, Polygon
 from lsyspipe.gallery.regress import RMS_TOLERANCE, compare_images
 from lsyspipe.pictures import render
 from lsyspipe.pictures.render import SUBPIXELS, png_bytes, png_drawing, svg_document, write_svg
@@ -93,6 +94,30 @@ def test_direct_png_has_the_pixels_cairosvg_makes_of_the_svg():
     assert compare_images(via_svg, direct) <= RMS_TOLERANCE
     pixels = np.asarray(Image.open(io.BytesIO(direct)).convert("RGB"))
     assert (pixels == (0x33, 0x66, 0x99)).all(axis=2).any()  # the stroke colour is there
+
+
+def _styled_plant() -> Geometry:
+    """A drawing with every mark a strip shows: lines of two widths and colours, a filled
+    polygon, round leaves."""
+    tree = Geometry.from_segments(
+        np.array([[[0, 0], [0, 1]], [[0, 1], [-0.5, 1.7]], [[0, 1], [0.6, 1.5]]]),
+        np.array([[-0.5, 1.7], [0.6, 1.5], [0.1, 0.33]]),
+    )
+    leaf = Polygon(np.array([[0.6, 1.5], [0.9, 1.6], [0.8, 1.9]]), color=1)
+    return replace(
+        tree, widths=np.array([3.0, 1.5, 1.5]), colors=np.array([0, 1, 2]), polygons=(leaf,)
+    )
+
+
+def test_a_strip_drawn_straight_is_byte_for_byte_the_png_cairosvg_makes_of_its_svg():
+    empty = Geometry.from_segments(np.zeros((0, 2, 2)))
+    drawings = [empty, l_shape(), _styled_plant(), _styled_plant()]
+    labels = ["n = 0", "n = 1", "n = 12", "a longer caption, set smaller to fit"]
+    style = Style(size=150, stroke="#336699", background="#fafafa", leaf_size=2.5)
+    style = replace(style, palette=("#2d6a4f", "#e76f51", "#264653"))
+    for bounds in (None, _styled_plant().bounds()):
+        svg = render.svg_strip(drawings, style, labels, bounds)
+        assert render.png_strip(drawings, style, labels, bounds) == png_bytes(svg)
 
 
 def test_drawings_are_the_same_however_many_points_go_at_a_time(monkeypatch):

@@ -63,6 +63,9 @@ CASES = [
     ("binary-tree", 14),
     ("stochastic-plant", 11),
 ]
+#: Parametric words, drawn by the pen: (spec, n).
+PARAMETRIC_CASES = [("monopodial-tree", 30), ("row-of-trees", 8)]
+QUICK_PARAMETRIC_CASES = [("monopodial-tree", 12), ("row-of-trees", 3)]
 QUICK_CASES = [
     ("koch-curve", 4),
     ("heighway-dragon", 8),
@@ -87,6 +90,8 @@ TARGETS = [
     ("interpretation", "fractal-plant", 10, 5.0),
     ("drawing", "fractal-plant", 10, 5.0),
     ("png", "heighway-dragon", 20, 4.0),
+    ("parametric drawing", "monopodial-tree", 30, 5.0),
+    ("parametric drawing", "row-of-trees", 8, 5.0),
 ]
 #: Of those, the ones whose ratio to lindenmayer has the target too (where node ran).
 AGAINST_LINDENMAYER = {("expansion", "stochastic-plant", 11)}
@@ -187,6 +192,58 @@ def turtle_loop(
             elif kind == "leaf":
                 leaves.append((x, y))
     return segments, leaves
+
+
+def pen_loop(
+    symbols: str,
+    args: tuple[tuple[float, ...], ...],
+    actions: dict[str, list[tuple[str, float]]],
+    angle: float,
+    heading: float,
+    step: float,
+    factor: float,
+) -> tuple[list[tuple[float, ...]], list[list[tuple[float, float]]]]:
+    """A Python turtle over a parametric word: one module, then one action, at a time, a
+    module's first argument in place of an action's number (a step's length, a turn's
+    degrees, a width), with the pen's width and colour, and ``{ . }`` polygons; segments
+    (with their width and colour) as tuples."""
+    x = y = 0.0
+    h, width, color = heading, 1.0, 0
+    stack: list[tuple[float, float, float, float, int]] = []
+    segments: list[tuple[float, ...]] = []
+    polygons: list[list[tuple[float, float]]] = []
+    open_polygons: list[list[tuple[float, float]]] = []
+    for c, values in zip(symbols, args, strict=True):
+        arg = values[0] if values else None
+        for kind, degrees in actions.get(c, ()):
+            if kind == "draw" or kind == "move":
+                length = step * (1.0 if arg is None else arg)
+                r = math.radians(h)
+                nx, ny = x + length * math.cos(r), y + length * math.sin(r)
+                if kind == "draw":
+                    segments.append((x, y, nx, ny, width, color))
+                x, y = nx, ny
+            elif kind == "left":
+                h += angle if arg is None else arg
+            elif kind == "right":
+                h -= angle if arg is None else arg
+            elif kind == "turn":
+                h += degrees if arg is None else arg
+            elif kind == "push":
+                stack.append((x, y, h, width, color))
+            elif kind == "pop":
+                x, y, h, width, color = stack.pop()
+            elif kind == "width":
+                width = width * factor if arg is None else arg
+            elif kind == "next_color":
+                color += 1
+            elif kind == "begin_polygon":
+                open_polygons.append([])
+            elif kind == "vertex" and open_polygons:
+                open_polygons[-1].append((x, y))
+            elif kind == "end_polygon" and open_polygons:
+                polygons.append(open_polygons.pop())
+    return segments, polygons
 
 
 def length_loop(segments: list[tuple[float, float, float, float]]) -> float:
@@ -385,6 +442,37 @@ def agreement(row: Row, segments: list[tuple[float, float, float, float]], geome
     row.note += f"; coordinates agree with the loop's to {worst:.1e} of the size"
 
 
+def run_parametric(name: str, n: int, repeat: int, log: Callable[[str], None]) -> list[Row]:
+    """Drawing a parametric word (the pen, as every stage draws it) against the plain
+    Python loop over the same modules."""
+    from lsyspipe.drawing import drawer
+
+    spec = pipeline.load(SPECS / f"{name}.yaml")
+    case = f"{name} n={n}"
+    word = rewrite.expand(spec, n)
+    assert not isinstance(word, bytes)  # parametric: modules
+    actions = {
+        symbol: [(a.kind, a.value.value if a.value else 0.0) for a in symbol_actions]
+        for symbol, symbol_actions in actions_for(spec).items()
+    }
+    step, heading, angle = spec.step_at(n), spec.heading.value, spec.angle.value
+
+    def loop() -> Any:
+        return pen_loop(
+            word.symbols, word.args, actions, angle, heading, step, spec.style.width_factor
+        )
+
+    log(f"{case}: parametric drawing")
+    timing, base = paired(lambda: drawer.interpret(spec, word, n), repeat, loop, min(repeat, 3))
+    geometry, (segments, _) = timing.result, base.result
+    if geometry.segment_count != len(segments):
+        raise AssertionError(f"{case}: the pen loop drew {len(segments)} segments")
+    row = Row(case, "parametric drawing", timing.seconds, timing.runs, timing.peak_mb)
+    row.baseline_seconds, row.baseline_runs = base.seconds, base.runs
+    row.note = f"{len(word):,} modules, {len(segments):,} segments; baseline: the pen loop"
+    return [row]
+
+
 def run_case(
     name: str, n: int, repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None]
 ) -> list[Row]:
@@ -534,7 +622,99 @@ LOOP_TARGETS = [
     ("expand to a file", "heighway-dragon n=24", 8.0),
     ("expand to a file", "koch-curve n=13", 8.0),
     ("expand to a file", "fractal-plant n=12", 8.0),
+    ("expand to a file, per symbol", "stochastic-plant n=13", 8.0),
+    ("cold gallery --full, CPU", "25 specs", 2.0),
 ]
+
+#: The commit before the work on a cold gallery's speed (issue 24): the cold build's row
+#: runs it side by side with this one, from a worktree (``--before`` names another).
+BEFORE = "21070e7"
+
+#: Runs a command and prints the CPU time (user and system) of it and of every process it
+#: started, waited for as a subreaper: a gallery's workers come from a server the command
+#: does not wait for, so the command's own children would leave them out.
+_CPU_PROCESS = """
+import ctypes, os, resource, subprocess, sys
+ctypes.CDLL(None).prctl(36, 1, 0, 0, 0)  # PR_SET_CHILD_SUBREAPER
+done = subprocess.run(sys.argv[1:], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+while True:
+    try:
+        os.wait()
+    except ChildProcessError:
+        break
+used = resource.getrusage(resource.RUSAGE_CHILDREN)
+print(used.ru_utime + used.ru_stime)
+sys.exit(done.returncode)
+"""
+
+#: A worker's start: ``jobs`` workers each take one task, which imports what a gallery's
+#: entry imports (already imported where the workers are forked from a server that did).
+_WORKERS_PROCESS = """
+import pkgutil, sys
+from lsyspipe.gallery import workers
+module = "lsyspipe.gallery.preload"
+preload = (module,) if sys.argv[1] == "ready" else ()
+jobs = int(sys.argv[2])
+# Each task imports the module (where its worker has not already) and names it.
+tasks = [(f"{module}:__name__",)] * jobs
+for _, name in workers.run_isolated(pkgutil.resolve_name, tasks, jobs, preload=preload):
+    assert name == module, name
+"""
+
+#: The random.choices loop: a stochastic word one symbol at a time.
+_CHOICES_LOOP_PROCESS = """
+import json, random, sys
+job = json.loads(sys.argv[1])
+rng = random.Random(job["seed"])
+word = job["axiom"]
+rules = job["rules"]
+for _ in range(job["n"]):
+    word = "".join(
+        rng.choices(rules[c][0], rules[c][1])[0] if c in rules else c for c in word
+    )
+with open(sys.argv[2], "w") as out:
+    out.write(word + "\\n")
+"""
+
+_NODE_STOCHASTIC_WRITER = """
+const LSystem = require('lindenmayer');
+const fs = require('fs');
+const job = JSON.parse(process.argv[2]);
+const system = new LSystem({axiom: job.axiom, productions: job.productions});
+fs.writeFileSync(process.argv[3], system.iterate(job.n) + "\\n");
+"""
+
+#: Stochastic whole-process expansions: (spec, n), timed per symbol (the words differ).
+STOCHASTIC_EXPANSIONS = [("stochastic-plant", 13)]
+
+
+def cpu_seconds(command: list[str], repeat: int, cwd: Path | None = None, env: Any = None) -> float:
+    """The median CPU time (user and system, every process it started included) of
+    ``command``, run ``repeat`` times."""
+    times = []
+    for _ in range(repeat):
+        done = subprocess.run(
+            [sys.executable, "-c", _CPU_PROCESS, *command],
+            capture_output=True,
+            text=True,
+            cwd=cwd,
+            env=env,
+        )
+        if done.returncode:
+            raise subprocess.CalledProcessError(done.returncode, command, stderr=done.stderr)
+        times.append(float(done.stdout))
+    return statistics.median(times)
+
+
+def before_worktree(ref: str, out: Path) -> Path | None:
+    """A worktree of ``ref`` under ``out`` (None where git or the commit is not here)."""
+    target = out / "before"
+    done = subprocess.run(
+        ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(target), ref],
+        capture_output=True,
+    )
+    return target if done.returncode == 0 else None
+
 
 _CHAR_LOOP_PROCESS = """
 import json, sys
@@ -570,11 +750,14 @@ def process_seconds(
     return statistics.median(times)
 
 
-def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None]) -> list[Row]:
+def loop_rows(
+    repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None], before: str = BEFORE
+) -> list[Row]:
     """The everyday loop, each row a ratio measured side by side in this run: the gallery's
-    check against a cold build, the plots' and animations' share of a cold build, validate
-    against importing its libraries, and whole-process expansion against the character loop
-    and lindenmayer."""
+    check against a cold build, a cold build's CPU against the commit ``before``'s, a
+    worker's start, the plots' and animations' share of a cold build, validate against
+    importing its libraries, and whole-process expansion against the character loop and
+    lindenmayer."""
     lsyspipe = [sys.executable, "-m", "lsyspipe"]
     specs = out / "specs"
     shutil.copytree(SPECS, specs)
@@ -595,6 +778,9 @@ def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], Non
         row.baseline_seconds, row.baseline_runs = cold, few
         row.note = f"against a cold gallery --full of the same specs ({cold:.2f} s)"
         rows.append(row)
+
+    rows += cold_against_before(before, specs, out, few, log)
+    rows += worker_start_rows(few, log)
 
     log("loop: the plots' and animations' share of a cold build")
     from lsyspipe import gallery
@@ -620,6 +806,7 @@ def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], Non
     row.note = "baseline: python -c 'import yaml, jsonschema' (target at most 1.5x it)"
     rows.append(row)
 
+    rows += stochastic_rows(npm, out, few, log)
     for name, n in PROCESS_EXPANSIONS:
         log(f"loop: expand {name} n={n} to a file")
         spec = pipeline.load(SPECS / f"{name}.yaml")
@@ -645,6 +832,103 @@ def loop_rows(repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], Non
                 row.note += "; lindenmayer failed (out of memory?)"
         rows.append(row)
         for file in (target, out / "loop.txt", out / "node.txt"):
+            file.unlink(missing_ok=True)
+    return rows
+
+
+def cold_against_before(
+    before: str, specs: Path, out: Path, runs: int, log: Callable[[str], None]
+) -> list[Row]:
+    """A cold ``gallery --full`` of the bundled specs, its CPU time (the workers included)
+    against the commit ``before``'s, the two taken in turn."""
+    log(f"loop: a cold gallery's CPU against {before}")
+    tree = before_worktree(before, out)
+    if tree is None:
+        return []
+    ours = [sys.executable, "-m", "lsyspipe", "gallery", str(specs), "-o", str(out / "cold-ours")]
+    theirs = [
+        sys.executable,
+        "-m",
+        "lsyspipe",
+        "gallery",
+        str(specs),
+        "-o",
+        str(out / "cold-before"),
+    ]
+    env = {**os.environ, "PYTHONPATH": str(tree)}
+    mine, old = [], []
+    try:
+        for _ in range(runs):
+            for folder in ("cold-ours", "cold-before"):
+                shutil.rmtree(out / folder, ignore_errors=True)
+            mine.append(cpu_seconds([*ours, "--full"], 1))
+            old.append(cpu_seconds([*theirs, "--full"], 1, cwd=tree, env=env))
+    finally:
+        subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)])
+    row = Row("25 specs", "cold gallery --full, CPU", statistics.median(mine), runs)
+    row.baseline_seconds, row.baseline_runs = statistics.median(old), runs
+    row.note = f"CPU seconds, the workers included; baseline: the same build at {before}"
+    return [row]
+
+
+def worker_start_rows(runs: int, log: Callable[[str], None]) -> list[Row]:
+    """Four workers started ready (forked from a server that imported the drawing libraries
+    once) against four that each import them, CPU time of the whole run (the server's own
+    start, a Python and the imports once, is in it)."""
+    log("loop: a worker's start")
+    ready = cpu_seconds([sys.executable, "-c", _WORKERS_PROCESS, "ready", "4"], runs)
+    cold = cpu_seconds([sys.executable, "-c", _WORKERS_PROCESS, "cold", "4"], runs)
+    row = Row("4 workers", "workers started ready, CPU", ready, runs)
+    row.baseline_seconds, row.baseline_runs = cold, runs
+    row.note = "baseline: each worker forked bare, importing numpy, cairocffi and the stages"
+    return [row]
+
+
+def stochastic_rows(
+    npm: Lindenmayer, out: Path, runs: int, log: Callable[[str], None]
+) -> list[Row]:
+    """Whole-process stochastic expansion to a file, per symbol, against the
+    ``random.choices`` loop and lindenmayer (their words are others: other random draws)."""
+    rows = []
+    for name, n in STOCHASTIC_EXPANSIONS:
+        log(f"loop: expand {name} n={n} to a file")
+        spec = pipeline.load(SPECS / f"{name}.yaml")
+        target = out / "word.txt"
+        ours = [sys.executable, "-m", "lsyspipe", "expand", str(SPECS / f"{name}.yaml")]
+        ours += ["-n", str(n), "--max-symbols", str(10**10)]
+        seconds = process_seconds(["sh", "-c", f'"$@" > {target}', "sh", *ours], runs)
+        symbols = target.stat().st_size - 1
+        rules = {s: (list(r.successors), list(r.weights)) for s, r in spec.rules.items()}
+        job = json.dumps({"axiom": spec.axiom, "rules": rules, "n": n, "seed": spec.seed})
+        loop_target = out / "loop.txt"
+        baseline = process_seconds(
+            [sys.executable, "-c", _CHOICES_LOOP_PROCESS, job, str(loop_target)], 1
+        )
+        loop_symbols = loop_target.stat().st_size - 1
+        row = Row(f"{name} n={n}", "expand to a file, per symbol", seconds / symbols, runs)
+        row.baseline_seconds, row.baseline_runs = baseline / loop_symbols, 1
+        row.note = (
+            f"{symbols:,} symbols, {seconds * 1e9 / symbols:.0f} ns each; the random.choices "
+            f"loop {loop_symbols:,} symbols, {baseline * 1e9 / loop_symbols:.0f} ns each"
+        )
+        if npm.folder is not None:
+            (npm.folder / "write-stochastic.js").write_text(_NODE_STOCHASTIC_WRITER)
+            productions = {
+                s: {"successors": [{"weight": w, "successor": x} for x, w in zip(*c, strict=True)]}
+                for s, c in rules.items()
+            }
+            node_job = json.dumps({"axiom": spec.axiom, "productions": productions, "n": n})
+            node_target = out / "node.txt"
+            node = ["node", str(npm.folder / "write-stochastic.js"), node_job, str(node_target)]
+            try:
+                node_seconds = process_seconds(node, 1, cwd=npm.folder)
+                node_symbols = node_target.stat().st_size - 1
+                row.lindenmayer_seconds = node_seconds / node_symbols
+                row.note += f"; lindenmayer {node_seconds * 1e9 / node_symbols:.0f} ns each"
+            except subprocess.CalledProcessError:
+                row.note += "; lindenmayer failed (out of memory?)"
+        rows.append(row)
+        for file in (target, loop_target, out / "node.txt"):
             file.unlink(missing_ok=True)
     return rows
 
@@ -680,6 +964,8 @@ def loop_checks(rows: list[Row]) -> list[str]:
 def _seconds(value: float | None) -> str:
     if value is None:
         return "-"
+    if value < 1e-6:  # a time per symbol
+        return f"{value * 1e9:.1f} ns"
     return f"{value * 1e3:.1f} ms" if value < 1 else f"{value:.2f} s"
 
 
@@ -759,6 +1045,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", type=Path, default=None, metavar="PATH", help="also write JSON")
     parser.add_argument("--no-npm", action="store_true", help="do not run lindenmayer")
     parser.add_argument(
+        "--before",
+        default=BEFORE,
+        metavar="REF",
+        help=f"the commit a cold gallery is measured against (default {BEFORE})",
+    )
+    parser.add_argument(
         "--no-loop", dest="loop", action="store_false", help="leave out the everyday loop's rows"
     )
     arguments = parser.parse_args(argv)
@@ -781,10 +1073,13 @@ def main(argv: list[str] | None = None) -> int:
         with tempfile.TemporaryDirectory(prefix="lsyspipe-bench-") as folder:
             for name, n in cases:
                 rows += run_case(name, n, arguments.repeat, npm, Path(folder), log)
+            for name, n in QUICK_PARAMETRIC_CASES if arguments.quick else PARAMETRIC_CASES:
+                if not arguments.only or name in arguments.only:
+                    rows += run_parametric(name, n, arguments.repeat, log)
             if not arguments.quick and arguments.loop:
                 loop_folder = Path(folder) / "loop"
                 loop_folder.mkdir()
-                rows += loop_rows(arguments.repeat, npm, loop_folder, log)
+                rows += loop_rows(arguments.repeat, npm, loop_folder, log, arguments.before)
     finally:
         npm.close()
     about = machine()

@@ -36,6 +36,8 @@ def test_the_quick_benchmark_runs_every_stage_and_writes_json(tmp_path, capsys):
         if row["stage"] == "png":
             assert row["extra"]["rms_against_cairosvg"] <= 2.0
     assert ("fractal-plant n=4", "drawing") in stages  # composed where it applies
+    for name, n in bench.QUICK_PARAMETRIC_CASES:  # the pen against the plain loop
+        assert (f"{name} n={n}", "parametric drawing") in stages
 
 
 def test_the_baselines_agree_with_lsyspipe_on_a_small_plant():

@@ -64,26 +64,74 @@ def _follow(
     heading: float,
     origin: tuple[float, float],
 ) -> Geometry:
+    """The loop over the word, its state in local names (what a module does most, a step
+    or a turn, is a few operations on them); a style action is the pen's to do."""
     pen = _Pen(spec, step, heading, origin)
     programs = {s: tuple(_Step.of(a, spec) for a in program) for s, program in actions.items()}
-    i = 0
-    while i < len(symbols):
-        arg = args[i][0] if args[i] else None
+    stack, vertices, leaves = pen.stack, pen.vertices, pen.leaves
+    draws, widths, colors = pen.draws, pen.widths, pen.colors
+    x, y, width, color, swapped = origin[0], origin[1], 1.0, 0, False
+    cos, sin, radians = math.cos, math.sin, math.radians
+    i, size = 0, len(symbols)
+    while i < size:
+        values = args[i]
+        arg = values[0] if values else None
         for primitive in programs.get(symbols[i], ()):
-            if primitive.action.kind == "cut":
+            does = primitive.does
+            if does == "draw" or does == "move":
+                length = step * (1.0 if arg is None else arg)
+                rad = radians(heading)
+                nx, ny = x + length * cos(rad), y + length * sin(rad)
+                if does == "draw":
+                    if vertices[-1] != (x, y):
+                        vertices.append((x, y))
+                    vertices.append((nx, ny))
+                    draws.append(len(vertices) - 1)
+                    widths.append(width)
+                    colors.append(color)
+                x, y = nx, ny
+            elif does == "turn":
+                if arg is None and not swapped:
+                    heading = heading + primitive.degrees
+                else:
+                    heading = heading + _degrees(primitive, arg, swapped)
+            elif does == "push":
+                stack.append((x, y, heading, step, width, color, swapped))
+            elif does == "pop":
+                if not stack:
+                    raise InterpretError(
+                        f"{symbols[i]!r} at position {i + 1} of the word pops an empty stack"
+                    )
+                x, y, heading, step, width, color, swapped = stack.pop()
+            elif does == "leaf":
+                leaves.append((x, y))
+            elif primitive.action.kind == "cut":
                 i = _end_of_branch(symbols, actions, i)
                 break
-            if primitive.does == "pop" and not pen.stack:
-                raise InterpretError(
-                    f"{symbols[i]!r} at position {i + 1} of the word pops an empty stack"
-                )
-            pen.act(primitive, arg)
+            else:  # a style action: the pen's, on the state as it stands
+                pen.x, pen.y, pen.heading, pen.step = x, y, heading, step
+                pen.width, pen.color, pen.swapped = width, color, swapped
+                pen.act(primitive, arg)
+                step, width, color, swapped = pen.step, pen.width, pen.color, pen.swapped
         i += 1
-    if pen.stack:
-        raise InterpretError(f"{len(pen.stack)} '[' of the word are never closed")
-    if any(abs(c) > MAX_COLOR for c in pen.colors):
+    pen.x, pen.y, pen.heading = x, y, heading
+    if stack:
+        raise InterpretError(f"{len(stack)} '[' of the word are never closed")
+    if colors and max(max(colors), -min(colors)) > MAX_COLOR:
         raise InterpretError(f"{spec.name}: a colour index beyond {MAX_COLOR:,}")
     return pen.geometry(origin, heading)
+
+
+def _degrees(step: _Step, arg: float | None, swapped: bool) -> float:
+    """A turn's degrees: its own, or the module's argument (against the angle for a turn
+    that goes against it); swapped turns change the sign of those that can swap."""
+    if arg is None:
+        degrees = step.degrees
+    elif step.kind.angles < 0:
+        degrees = -arg
+    else:
+        degrees = arg
+    return -degrees if swapped and step.kind.swaps else degrees
 
 
 class _Step(NamedTuple):
@@ -122,54 +170,10 @@ class _Pen:
         self.open_polygons: list[tuple[int, list[tuple[float, float]]]] = []
 
     def act(self, step: _Step, arg: float | None) -> None:
-        """Do one primitive, as :data:`lsyspipe.spec.actions.KINDS` says; a module's argument
-        ``arg`` overrides its number."""
-        does = step.does
-        if does == "draw" or does == "move":
-            self.move(does == "draw", arg)
-        elif does == "turn":
-            self.turn(step, arg)
-        elif does == "push":
-            self.stack.append(
-                (self.x, self.y, self.heading, self.step, self.width, self.color, self.swapped)
-            )
-        elif does == "pop":
-            state = self.stack.pop()
-            self.x, self.y, self.heading, self.step, self.width, self.color, self.swapped = state
-        elif does == "leaf":
-            self.leaves.append((self.x, self.y))
-        else:
-            value = step.action.value.value if step.action.value is not None else None
-            self.style(step.action.kind, value if arg is None else arg, arg)
-
-    def turn(self, step: _Step, arg: float | None) -> None:
-        """A turn: by its degrees, or by the module's argument (against the angle for a turn
-        that goes against it); swapped turns change the sign of those that can swap."""
-        if arg is None:
-            degrees = step.degrees
-        elif step.kind.angles < 0:
-            degrees = -arg
-        else:
-            degrees = arg
-        if self.swapped and step.kind.swaps:
-            degrees = -degrees
-        self.heading = self.heading + degrees
-
-    def move(self, draws: bool, arg: float | None) -> None:
-        """A step forward (times the module's argument), drawn or not."""
-        x, y = self.x, self.y
-        length = self.step * (1.0 if arg is None else arg)
-        rad = math.radians(self.heading)
-        self.x = x + length * math.cos(rad)
-        self.y = y + length * math.sin(rad)
-        if draws:
-            vertices = self.vertices
-            if vertices[-1] != (x, y):
-                vertices.append((x, y))
-            vertices.append((self.x, self.y))
-            self.draws.append(len(vertices) - 1)
-            self.widths.append(self.width)
-            self.colors.append(self.color)
+        """Do one style action, as :data:`lsyspipe.spec.actions.KINDS` says; a module's
+        argument ``arg`` overrides its number."""
+        value = step.action.value.value if step.action.value is not None else None
+        self.style(step.action.kind, value if arg is None else arg, arg)
 
     def style(self, kind: str, given: float | None, arg: float | None) -> None:
         """A style action: width, colour, polygons, the step, swapped turns."""
@@ -208,7 +212,7 @@ class _Pen:
             (self.x, self.y),
             heading,
             self.heading,
-            None if all(w == 1.0 for w in self.widths) else np.asarray(self.widths),
+            None if self.widths.count(1.0) == len(self.widths) else np.asarray(self.widths),
             None if not any(self.colors) else np.asarray(self.colors, dtype=np.int64),
             tuple(self.polygons),
         )

@@ -676,14 +676,6 @@ with open(sys.argv[2], "w") as out:
     out.write(word + "\\n")
 """
 
-_NODE_STOCHASTIC_WRITER = """
-const LSystem = require('lindenmayer');
-const fs = require('fs');
-const job = JSON.parse(process.argv[2]);
-const system = new LSystem({axiom: job.axiom, productions: job.productions});
-fs.writeFileSync(process.argv[3], system.iterate(job.n) + "\\n");
-"""
-
 #: Stochastic whole-process expansions: (spec, n), timed per symbol (the words differ).
 STOCHASTIC_EXPANSIONS = [("stochastic-plant", 13)]
 
@@ -912,14 +904,14 @@ def stochastic_rows(
             f"loop {loop_symbols:,} symbols, {baseline * 1e9 / loop_symbols:.0f} ns each"
         )
         if npm.folder is not None:
-            (npm.folder / "write-stochastic.js").write_text(_NODE_STOCHASTIC_WRITER)
+            (npm.folder / "write.js").write_text(_NODE_WRITER)
             productions = {
                 s: {"successors": [{"weight": w, "successor": x} for x, w in zip(*c, strict=True)]}
                 for s, c in rules.items()
             }
             node_job = json.dumps({"axiom": spec.axiom, "productions": productions, "n": n})
             node_target = out / "node.txt"
-            node = ["node", str(npm.folder / "write-stochastic.js"), node_job, str(node_target)]
+            node = ["node", str(npm.folder / "write.js"), node_job, str(node_target)]
             try:
                 node_seconds = process_seconds(node, 1, cwd=npm.folder)
                 node_symbols = node_target.stat().st_size - 1

@@ -109,17 +109,11 @@ def _follow(
                 i = _end_of_branch(symbols, actions, i)
                 break
             else:  # a style action: the pen's, on the state as it stands
-                pen.x, pen.y, pen.heading, pen.step = x, y, heading, step
-                pen.width, pen.color, pen.swapped = width, color, swapped
-                pen.act(primitive, arg)
-                step, width, color, swapped = pen.step, pen.width, pen.color, pen.swapped
+                state = (x, y, heading, step, width, color, swapped)
+                step, width, color, swapped = pen.styled(primitive, arg, state)
         i += 1
     pen.x, pen.y, pen.heading = x, y, heading
-    if stack:
-        raise InterpretError(f"{len(stack)} '[' of the word are never closed")
-    if colors and max(max(colors), -min(colors)) > MAX_COLOR:
-        raise InterpretError(f"{spec.name}: a colour index beyond {MAX_COLOR:,}")
-    return pen.geometry(origin, heading)
+    return pen.finished(spec.name, origin, heading)
 
 
 def _degrees(step: _Step, arg: float | None, swapped: bool) -> float:
@@ -169,11 +163,28 @@ class _Pen:
         self.polygons: list[Polygon] = []
         self.open_polygons: list[tuple[int, list[tuple[float, float]]]] = []
 
-    def act(self, step: _Step, arg: float | None) -> None:
-        """Do one style action, as :data:`lsyspipe.spec.actions.KINDS` says; a module's
-        argument ``arg`` overrides its number."""
+    def styled(
+        self,
+        step: _Step,
+        arg: float | None,
+        state: tuple[float, float, float, float, float, int, bool],
+    ) -> tuple[float, float, int, bool]:
+        """Do one style action from ``state`` (position, heading, step, width, colour,
+        swapped), as :data:`lsyspipe.spec.actions.KINDS` says, a module's argument ``arg``
+        over its number; the step, width, colour and swapped turns after it."""
+        self.x, self.y, self.heading, self.step, self.width, self.color, self.swapped = state
         value = step.action.value.value if step.action.value is not None else None
         self.style(step.action.kind, value if arg is None else arg, arg)
+        return self.step, self.width, self.color, self.swapped
+
+    def finished(self, name: str, origin: tuple[float, float], heading: float) -> Geometry:
+        """What the pen drew, refused where a ``[`` is never closed or a colour index is
+        out of range."""
+        if self.stack:
+            raise InterpretError(f"{len(self.stack)} '[' of the word are never closed")
+        if self.colors and max(max(self.colors), -min(self.colors)) > MAX_COLOR:
+            raise InterpretError(f"{name}: a colour index beyond {MAX_COLOR:,}")
+        return self.geometry(origin, heading)
 
     def style(self, kind: str, given: float | None, arg: float | None) -> None:
         """A style action: width, colour, polygons, the step, swapped turns."""

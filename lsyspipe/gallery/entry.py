@@ -133,7 +133,8 @@ def render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -
     ``extras``); its metrics, which hold everything the page shows of it."""
     from ..drawing import drawer
     from ..measurement import measure
-    from ..pictures.render import png_drawing, png_strip, svg_document
+    from ..pictures.render import png_drawing, svg_document
+    from ..pictures.strip import png_strip
 
     depth = spec.iterations
     drawn = list(drawer.drawings(drawer.plan(spec, limits=limits, ahead=1)))

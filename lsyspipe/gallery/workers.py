@@ -53,14 +53,12 @@ def run_isolated(
     limits' ``worker_memory`` (its address space); yields ``(index, result)`` as they finish
     (``index`` counts the tasks from 0 in the order taken), a :class:`Failure` as the result
     of a task whose worker died or overran ``worker_seconds`` (that worker is replaced by a
-    fresh one). Tasks are taken from ``tasks`` one ahead of the
-    workers: the first once its worker has started, each other once the one before was
-    sent, so that making them (in this process) overlaps the workers' start and work.
+    fresh one). Tasks are taken from ``tasks`` one ahead of the workers: the first once
+    its worker has started, each other once the one before was sent, so that making them
+    (in this process) overlaps the workers' start and work.
     Exceptions are the function's to catch: one that escapes is a failure too.
 
-    ``preload`` names the modules every task imports (the drawing libraries): a clean
-    server imports them once, and each worker is forked from it with them imported, rather
-    than each importing them again."""
+    ``preload``: modules every task imports, imported once by the server workers fork from."""
     waiting = enumerate(tasks)
     seconds, memory = limits.worker_seconds, limits.worker_memory
     upcoming: tuple[int, tuple[Any, ...]] | None = None

@@ -13,7 +13,8 @@ leaves as the SVG, so the pixels are those cairosvg makes of :func:`svg_document
 writing and parsing the text. The path reaches cairo in arrays that numpy fills, a million
 points at a time, not one call per point. A strip (:func:`png_strip`) is drawn straight too,
 its panels and captions placed as cairosvg places a nested ``<svg>`` and a ``<text>``, its
-leaves as it draws an SVG arc, so that it is cairosvg's picture, byte for byte. The note of
+leaves as it draws an SVG arc, so that it is cairosvg's picture, byte for byte
+(:mod:`lsyspipe.pictures.strip`). The note of
 an empty drawing goes through cairosvg (:func:`png_bytes`).
 """
 
@@ -37,12 +38,15 @@ from . import libcairo
 
 __all__ = [
     "SUBPIXELS",
+    "Frame",
+    "caption_font",
     "caption_height",
+    "fit_frame",
+    "paint_marks",
     "painted",
     "panel_pixels",
     "png_bytes",
     "png_drawing",
-    "png_strip",
     "rgb",
     "svg_document",
     "svg_drawn",
@@ -64,7 +68,7 @@ _BLOCK = 1 << 20
 
 
 @dataclass(frozen=True)
-class _Frame:
+class Frame:
     """Where the drawing lands: pixel width and height, and the map from geometry to units."""
 
     width: int
@@ -82,7 +86,7 @@ class _Frame:
         return np.rint(out * SUBPIXELS).astype(np.int64)
 
 
-def _frame(geometry: Geometry, style: Style, bounds: Bounds | None = None) -> _Frame:
+def fit_frame(geometry: Geometry, style: Style, bounds: Bounds | None = None) -> Frame:
     """The frame ``geometry`` fits, or ``bounds`` if given (frames that must all agree)."""
     bounds = bounds or geometry.bounds()
     size = style.size
@@ -90,14 +94,14 @@ def _frame(geometry: Geometry, style: Style, bounds: Bounds | None = None) -> _F
     # A stroke wider than a quarter of the picture is drawn, but widens the frame no more.
     margin = min(max(MARGIN * size, style.stroke_width, widest, style.leaf_size), size / 4) + 1
     if bounds is None:
-        return _Frame(size, size, 1.0, 0.0, 0.0, margin)
+        return Frame(size, size, 1.0, 0.0, 0.0, margin)
     extent = bounds.size or 1.0
     scale = (size - 2 * margin) / extent
     if not math.isfinite(scale):  # a drawing too small for floats to enlarge: a point
         scale = 0.0
     width = max(1, _ceil(bounds.width * scale + 2 * margin))
     height = max(1, _ceil(bounds.height * scale + 2 * margin))
-    return _Frame(width, height, scale, bounds.xmin, bounds.ymax, margin)
+    return Frame(width, height, scale, bounds.xmin, bounds.ymax, margin)
 
 
 def _ceil(pixels: float) -> int:
@@ -110,7 +114,7 @@ def svg_document(geometry: Geometry, style: Style, title: str = "", empty_note: 
 
     An empty drawing gives a blank image that says ``empty_note`` (or that it draws nothing).
     """
-    frame = _frame(geometry, style)
+    frame = fit_frame(geometry, style)
     return "".join(
         [
             _svg_open(frame.width, frame.height, SUBPIXELS),
@@ -163,7 +167,7 @@ def svg_drawn(
 ) -> str:
     """An animated SVG (SMIL, no script) of ``whole`` drawn part by part: part ``i`` appears
     at ``times[i]`` seconds and stays to the end of the ``period``; the whole repeats."""
-    frame = _frame(whole, style)
+    frame = fit_frame(whole, style)
     out = [_svg_open(frame.width, frame.height, SUBPIXELS), _background(style)]
     for part, start in zip(parts, times, strict=True):
         out.append(_shown(_marks(part, style, frame), start, period, period))
@@ -185,7 +189,7 @@ def caption_height(panel: int) -> int:
     return max(12, panel // 10)
 
 
-def _caption_font(panel: int, label: str) -> int:
+def caption_font(panel: int, label: str) -> int:
     """The caption's font size: a long one is set smaller to fit its panel (a letter is
     about 0.6 of its size wide)."""
     return min(caption_height(panel) * 2 // 3, int(panel / 0.6 / max(1, len(label) + 2)))
@@ -198,8 +202,8 @@ def _background(style: Style) -> str:
 def _panel(geometry: Geometry, style: Style, label: str, left: int, bounds: Bounds | None) -> str:
     """One square panel of a strip, ``left`` pixels from the left: the drawing, its caption."""
     panel, caption = style.size, caption_height(style.size)
-    font = _caption_font(panel, label)
-    frame = _frame(geometry, style, bounds)
+    font = caption_font(panel, label)
+    frame = fit_frame(geometry, style, bounds)
     x = left + (panel - frame.width) // 2
     y = (panel - frame.height) // 2
     return "".join(
@@ -232,7 +236,7 @@ def _shown(layer: str, start: float, end: float, period: float) -> str:
     )
 
 
-def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -> str:
+def _content(geometry: Geometry, style: Style, frame: Frame, empty_note: str) -> str:
     """The background, lines, leaves (or a note that nothing is drawn) of one frame."""
     parts = [_background(style), _marks(geometry, style, frame)]
     if geometry.is_empty:
@@ -245,7 +249,7 @@ def _content(geometry: Geometry, style: Style, frame: _Frame, empty_note: str) -
     return "".join(parts)
 
 
-def _marks(geometry: Geometry, style: Style, frame: _Frame) -> str:
+def _marks(geometry: Geometry, style: Style, frame: Frame) -> str:
     """The lines, polygons and leaves of a drawing, on no background."""
     parts = []
     for lines, color, width in _strokes(geometry, style):
@@ -290,12 +294,12 @@ def _color(style: Style, index: int) -> str:
     return colors[index % len(colors)]
 
 
-def _polygon_data(polygon: Polygon, frame: _Frame) -> str:
+def _polygon_data(polygon: Polygon, frame: Frame) -> str:
     x, *rest = frame.units(polygon.points).ravel().tolist()
     return f"M{x} " + " ".join(map(str, rest)) + "Z"
 
 
-def _path_data(geometry: Geometry, frame: _Frame) -> str:
+def _path_data(geometry: Geometry, frame: Frame) -> str:
     """``M x y x y ...`` for each polyline (after an ``M``, further pairs are line-tos).
 
     A block of points at a time, its numbers formatted at once; each polyline's ``M`` then
@@ -314,7 +318,7 @@ def _path_data(geometry: Geometry, frame: _Frame) -> str:
 
 
 def _blocks(
-    geometry: Geometry, frame: _Frame, block: int = _BLOCK
+    geometry: Geometry, frame: Frame, block: int = _BLOCK
 ) -> Iterator[tuple[np.ndarray, np.ndarray]]:
     """The drawing's polylines as integer SVG units, ``block`` points at a time, with
     whether each point begins a polyline: memory stays bounded for any drawing."""
@@ -325,7 +329,7 @@ def _blocks(
         yield frame.units(points[low : low + block]), is_first[low : low + block]
 
 
-def _circles(points: np.ndarray, frame: _Frame, radius: float) -> str:
+def _circles(points: np.ndarray, frame: Frame, radius: float) -> str:
     r = max(1, round(radius * SUBPIXELS))
     centres = frame.units(points)
     return "".join(
@@ -354,123 +358,12 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
         return png_bytes(svg_document(geometry, style, empty_note=empty_note))
     cairo = libcairo.cairocffi()  # what cairosvg draws with; imported only for a PNG
 
-    frame = _frame(geometry, style)
+    frame = fit_frame(geometry, style)
     surface, context = _canvas(cairo, frame.width, frame.height, style)
-    _paint(cairo, context, geometry, style, frame)
+    paint_marks(cairo, context, geometry, style, frame)
     out = io.BytesIO()
     surface.write_to_png(out)
     return out.getvalue()
-
-
-def png_strip(
-    geometries: Sequence[Geometry],
-    style: Style,
-    labels: Sequence[str],
-    bounds: Bounds | None = None,
-) -> bytes:
-    """The PNG of :func:`svg_strip`, drawn straight with cairo: what cairosvg makes of the
-    strip (each panel clipped to its frame and scaled as a nested ``<svg>`` is, each
-    caption set letter by letter as cairosvg sets a ``<text>``), without writing and
-    parsing its text."""
-    cairo = libcairo.cairocffi()
-
-    panel, caption = style.size, caption_height(style.size)
-    surface = cairo.ImageSurface(cairo.FORMAT_ARGB32, panel * len(geometries), panel + caption)
-    context = cairo.Context(surface)
-    context.set_source_rgb(*rgb(style.background))
-    context.paint()
-    context.set_line_cap(cairo.LINE_CAP_ROUND)
-    context.set_line_join(cairo.LINE_JOIN_ROUND)
-    for i, (geometry, label) in enumerate(zip(geometries, labels, strict=True)):
-        left = i * panel
-        frame = _frame(geometry, style, bounds)
-        context.save()
-        _nested(context, left + (panel - frame.width) // 2, (panel - frame.height) // 2, frame)
-        _paint(cairo, context, geometry, style, frame, leaves=False)
-        _svg_leaves(context, geometry, style, frame)
-        if geometry.is_empty:
-            width, height = frame.width * SUBPIXELS, frame.height * SUBPIXELS
-            _svg_text(context, "nothing to draw", width * 0.5, height * 0.5, width // 20, style)
-        context.restore()
-        font = _caption_font(panel, label)
-        _svg_text(context, label, left + panel // 2, panel + caption * 3 // 4, font, style)
-    out = io.BytesIO()
-    surface.write_to_png(out)
-    return out.getvalue()
-
-
-def _nested(context: Any, x: int, y: int, frame: _Frame) -> None:
-    """Enter a panel's nested ``<svg>`` as cairosvg does: moved to ``(x, y)``, clipped to
-    the frame, scaled from its ``viewBox`` (the same products, so the same pixels)."""
-    width, height = frame.width, frame.height
-    context.translate(x, y)
-    context.rectangle(0, 0, width, height)
-    context.clip()
-    scale = min(width / (width * SUBPIXELS), height / (height * SUBPIXELS))
-    context.scale(scale, scale)
-    context.translate(
-        (width / scale - width * SUBPIXELS) / 2, (height / scale - height * SUBPIXELS) / 2
-    )
-
-
-def _svg_leaves(context: Any, geometry: Geometry, style: Style, frame: _Frame) -> None:
-    """The leaves as cairosvg draws :func:`_circles`' path: each circle two arcs of an SVG
-    ``a`` command, turned into cairo's arcs by the same steps (its centre found from the
-    end points, its angles by ``atan2``), flattened at cairosvg's tolerance."""
-    if not geometry.leaves.shape[0]:
-        return
-    r = float(max(1, round(style.leaf_size * SUBPIXELS)))
-    context.save()
-    context.set_tolerance(0.00001)
-    context.set_source_rgb(*rgb(style.leaf_color))
-    for x, y in frame.units(geometry.leaves).tolist():
-        x1, y1 = float(x - r), float(y)
-        context.move_to(x1, y1)
-        for x3 in (2 * r, -2 * r):
-            _svg_arc(context, x1, y1, x3, r)
-            x1 += x3
-    context.fill()
-    context.restore()
-
-
-def _svg_arc(context: Any, x1: float, y1: float, x3: float, r: float) -> None:
-    """``a r r 0 1 0 x3 0`` from ``(x1, y1)``, as cairosvg draws it."""
-    xe, ye = _rotated(x3, 0.0, -0.0)
-    angle = math.atan2(ye, xe)
-    xe = math.hypot(xe, ye)
-    rx = max(r, xe / 2)
-    xc = xe / 2
-    yc = (rx**2 - xc**2) ** 0.5
-    xe, ye = _rotated(xe, 0, angle)
-    xc, yc = _rotated(xc, yc, angle)
-    context.save()
-    context.translate(x1, y1)
-    context.rotate(0.0)
-    context.scale(1, 1.0)
-    context.arc_negative(xc, yc, rx, math.atan2(0 - yc, 0 - xc), math.atan2(ye - yc, xe - xc))
-    context.restore()
-
-
-def _rotated(x: float, y: float, angle: float) -> tuple[float, float]:
-    return x * math.cos(angle) - y * math.sin(angle), y * math.cos(angle) + x * math.sin(angle)
-
-
-def _svg_text(context: Any, text: str, x: float, y: float, size: float, style: Style) -> None:
-    """``text`` centred on ``x`` on the baseline ``y``, as cairosvg sets an SVG ``<text>``
-    with ``text-anchor="middle"``: centred on its ink, one letter at a time, each where
-    the advances of the ones before end."""
-    context.select_font_face("sans-serif")
-    context.set_font_size(float(size))
-    context.set_source_rgb(*rgb(style.stroke))
-    x_bearing, _, width, _ = context.text_extents(text)[:4]
-    align, x = -(width / 2 + x_bearing), float(x)
-    for letter in text:
-        advance = context.text_extents(letter)[4]
-        context.move_to(x, float(y))
-        context.rel_move_to(align, 0)
-        if not letter.isspace():
-            context.show_text(letter)
-        x += advance
 
 
 def painted(whole: Geometry, parts: Iterable[Geometry], style: Style) -> Iterator[np.ndarray]:
@@ -479,10 +372,10 @@ def painted(whole: Geometry, parts: Iterable[Geometry], style: Style) -> Iterato
     One canvas throughout, so the work is the drawing's once, not once a frame."""
     cairo = libcairo.cairocffi()
 
-    frame = _frame(whole, style)
+    frame = fit_frame(whole, style)
     surface, context = _canvas(cairo, frame.width, frame.height, style)
     for part in parts:
-        _paint(cairo, context, part, style, frame)
+        paint_marks(cairo, context, part, style, frame)
         surface.flush()
         yield _pixels(surface, frame.width)
 
@@ -496,17 +389,15 @@ def panel_pixels(
     cairo = libcairo.cairocffi()
 
     panel, caption = style.size, caption_height(style.size)
-    frame = _frame(geometry, style, bounds)
+    frame = fit_frame(geometry, style, bounds)
     surface, context = _canvas(cairo, panel, panel + caption, style)
     x, y = (panel - frame.width) // 2, (panel - frame.height) // 2
     context.translate(x * SUBPIXELS, y * SUBPIXELS)  # in SVG units, as the canvas is
-    _paint(cairo, context, geometry, style, frame)
+    paint_marks(cairo, context, geometry, style, frame)
     context.identity_matrix()  # the text in pixels
     if geometry.is_empty:
         _centred(context, "nothing to draw", panel / 2, panel / 2, frame.width // 20, style)
-    _centred(
-        context, label, panel / 2, panel + caption * 3 // 4, _caption_font(panel, label), style
-    )
+    _centred(context, label, panel / 2, panel + caption * 3 // 4, caption_font(panel, label), style)
     surface.flush()
     return _pixels(surface, panel)
 
@@ -540,12 +431,12 @@ def _canvas(cairo: Any, width: int, height: int, style: Style) -> tuple[Any, Any
     return surface, context
 
 
-def _paint(
+def paint_marks(
     cairo: Any,
     context: Any,
     geometry: Geometry,
     style: Style,
-    frame: _Frame,
+    frame: Frame,
     leaves: bool = True,
 ) -> None:
     """Lines, then polygons, then (with ``leaves``) leaves, as :func:`_marks` writes them."""
@@ -577,7 +468,7 @@ def _paint(
             context.fill()
 
 
-def _stroke_path(cairo: Any, context: Any, geometry: Geometry, frame: _Frame) -> None:
+def _stroke_path(cairo: Any, context: Any, geometry: Geometry, frame: Frame) -> None:
     """Stroke the drawing's polylines, a block of points at a time: cairo's stroker takes
     some hundred bytes a point of the path it strokes (running out of memory inside it is a
     crash), so no path it is handed is longer than :data:`_STROKE_BLOCK`. A polyline that

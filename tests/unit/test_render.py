@@ -7,7 +7,7 @@ from PIL import Image
 
 from lsyspipe.drawing.geometry import Geometry, Polygon
 from lsyspipe.gallery.regress import RMS_TOLERANCE, compare_images
-from lsyspipe.pictures import render
+from lsyspipe.pictures import render, strip
 from lsyspipe.pictures.render import SUBPIXELS, png_bytes, png_drawing, svg_document, write_svg
 from lsyspipe.spec.model import Style
 
@@ -117,7 +117,7 @@ def test_a_strip_drawn_straight_is_byte_for_byte_the_png_cairosvg_makes_of_its_s
     style = replace(style, palette=("#2d6a4f", "#e76f51", "#264653"))
     for bounds in (None, _styled_plant().bounds()):
         svg = render.svg_strip(drawings, style, labels, bounds)
-        assert render.png_strip(drawings, style, labels, bounds) == png_bytes(svg)
+        assert strip.png_strip(drawings, style, labels, bounds) == png_bytes(svg)
 
 
 def test_drawings_are_the_same_however_many_points_go_at_a_time(monkeypatch):

@@ -473,6 +473,37 @@ def run_parametric(name: str, n: int, repeat: int, log: Callable[[str], None]) -
     return [row]
 
 
+#: Plotting: (spec, n), the default order (vpype's linemerge and greedy linesort).
+PLOT_CASES = [("heighway-dragon", 16), ("fractal-plant", 7)]
+QUICK_PLOT_CASES = [("heighway-dragon", 8)]
+
+
+def run_plot(name: str, n: int, repeat: int, out: Path, log: Callable[[str], None]) -> list[Row]:
+    """A plotter's page of a spec (drawn, laid out, merged, sorted and written as SVG),
+    timed whole; its figures in the note. Not run where vpype is not installed."""
+    try:
+        import vpype  # noqa: F401
+    except ImportError:
+        return []
+    case = f"{name} n={n}"
+    log(f"{case}: plot")
+    path = out / "plot.svg"
+
+    def page() -> Any:
+        doc = pipeline.plot(SPECS / f"{name}.yaml", n)
+        pipeline.write_plot(doc, path)
+        return pipeline.plot_figures(doc)
+
+    timing, _ = paired(page, min(repeat, 3))
+    figures = timing.result
+    row = Row(case, "plot, SVG for a pen plotter", timing.seconds, timing.runs, timing.peak_mb)
+    row.note = (
+        f"{figures.strokes:,} stroke{'' if figures.strokes == 1 else 's'}; pen up "
+        f"{figures.pen_up:,.0f} mm, {figures.pen_up_unsorted:,.0f} mm in the turtle's order"
+    )
+    return [row]
+
+
 def run_case(
     name: str, n: int, repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None]
 ) -> list[Row]:
@@ -1068,6 +1099,9 @@ def main(argv: list[str] | None = None) -> int:
             for name, n in QUICK_PARAMETRIC_CASES if arguments.quick else PARAMETRIC_CASES:
                 if not arguments.only or name in arguments.only:
                     rows += run_parametric(name, n, arguments.repeat, log)
+            for name, n in QUICK_PLOT_CASES if arguments.quick else PLOT_CASES:
+                if not arguments.only or name in arguments.only:
+                    rows += run_plot(name, n, arguments.repeat, Path(folder), log)
             if not arguments.quick and arguments.loop:
                 loop_folder = Path(folder) / "loop"
                 loop_folder.mkdir()

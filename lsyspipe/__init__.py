@@ -52,11 +52,11 @@ __all__ = ["__version__", *sorted(_PUBLIC)]
 
 def _in_a_notebook() -> None:
     """In a Jupyter kernel, specs and geometries display as their drawings (see
-    :func:`lsyspipe.pipeline.displays`); elsewhere nothing is imported."""
+    :func:`lsyspipe.notebook.displays`); elsewhere nothing is imported."""
     ipython = sys.modules.get("IPython")
     shell = ipython.get_ipython() if ipython is not None else None
     if shell is not None and hasattr(shell, "display_formatter"):
-        from .pipeline import displays
+        from .notebook import displays
 
         displays(shell)
 

@@ -61,6 +61,8 @@ class Problem:
 API_WORDS: Mapping[str, str] = {
     "max_symbols": "limits.max_symbols",
     "max_memory": "limits.max_memory",
+    "max_plot_points": "limits.max_plot_points",
+    "max_two_opt_strokes": "limits.max_two_opt_strokes",
 }
 
 

@@ -2,7 +2,7 @@
 folder: one home for their names (the commands' defaults, the API's and the gallery's). It
 imports nothing, so that ``lsyspipe --help`` can say them."""
 
-__all__ = ["FRACTINT", "GALLERY", "RENDERS", "SPECS"]
+__all__ = ["FRACTINT", "GALLERY", "PLOTS", "RENDERS", "SPECS"]
 
 #: Where the specs are: one YAML file a fractal.
 SPECS = "specs"
@@ -12,3 +12,5 @@ GALLERY = "outputs"
 RENDERS = "renders"
 #: Where ``import fractint`` writes the specs it makes.
 FRACTINT = "fractint"
+#: Where ``plot`` writes its pages.
+PLOTS = "plots"

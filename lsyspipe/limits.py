@@ -28,7 +28,9 @@ class Limits:
       worker process (its time, and its address space);
     - ``max_frames``, ``max_pixels``: an animation's frames, and its pixels over all frames;
     - ``max_fps``, ``max_seconds``: the fastest an animation's frames change (browsers slow
-      a GIF whose frames last under 20 ms) and the longest a drawing takes to draw.
+      a GIF whose frames last under 20 ms) and the longest a drawing takes to draw;
+    - ``max_plot_points``, ``max_two_opt_strokes``: the points of a plot's strokes, and
+      the strokes ordered by the 2-opt pass (whose passes grow with their square).
     """
 
     max_symbols: int = 200_000_000
@@ -39,6 +41,8 @@ class Limits:
     max_pixels: int = 100_000_000
     max_fps: float = 50.0
     max_seconds: float = 120.0
+    max_plot_points: int = 5_000_000
+    max_two_opt_strokes: int = 20_000
 
 
 #: The limits of every command and function unless told otherwise.

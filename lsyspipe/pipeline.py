@@ -51,7 +51,6 @@ __all__ = [
     "build_gallery",
     "check_gallery",
     "counts",
-    "displays",
     "draw",
     "expand",
     "export",
@@ -60,12 +59,15 @@ __all__ = [
     "loads",
     "measure_notes",
     "measure_spec",
+    "plot",
+    "plot_figures",
     "render",
     "show",
     "strip",
     "validate",
     "verify_paths",
     "word_pieces",
+    "write_plot",
 ]
 
 DEFAULT_SPECS = Path(folders.SPECS)
@@ -319,32 +321,6 @@ def strip(
     return Strip(svg_strip(drawings, style, [f"n = {k}" for k in shown]))
 
 
-def displays(shell: object) -> None:
-    """Teach an IPython shell (a Jupyter kernel) to display a :class:`~lsyspipe.spec.model.Spec`
-    as its drawing at its iterations and a :class:`~lsyspipe.drawing.geometry.Geometry` in the
-    default style, as SVG (PNG past :data:`lsyspipe.results.MAX_SVG_SEGMENTS` segments).
-    ``import lsyspipe`` in a notebook does this; the data model knows nothing of drawing."""
-    from .drawing.geometry import Geometry
-    from .spec.model import Style
-
-    last: list[tuple[object, Drawing]] = []  # the object shown last: drawn once, not per format
-
-    def drawn(shown: Spec | Geometry) -> Drawing:
-        if not last or last[0][0] is not shown:
-            if isinstance(shown, Spec):
-                last[:] = [(shown, show(shown))]
-            else:
-                last[:] = [
-                    (shown, Drawing(Spec(name="geometry", axiom="", style=Style()), 0, shown))
-                ]
-        return last[0][1]
-
-    formatters = shell.display_formatter.formatters  # type: ignore[attr-defined]
-    for kind in (Spec, Geometry):
-        formatters["image/svg+xml"].for_type(kind, lambda x: drawn(x)._repr_svg_())
-        formatters["image/png"].for_type(kind, lambda x: drawn(x)._repr_png_())
-
-
 def render(
     spec: SpecLike,
     n: int | None = None,
@@ -411,27 +387,11 @@ def measure_spec(
 def measure_notes(
     spec: SpecLike, rows: Sequence[measure.Row], max_n: int | None = None
 ) -> list[str]:
-    """What a reader of :func:`measure_spec`'s rows should know, one line each: rows
-    followed in pieces, a drawing of nothing, why a figure is not predicted, a fixed point."""
-    spec = as_spec(spec)
-    from .measurement import measure, predict
+    """What a reader of :func:`measure_spec`'s rows should know, one line each (see
+    :func:`lsyspipe.measurement.measure.notes`)."""
+    from .measurement import measure
 
-    notes = []
-    if any(row.streamed for row in rows):
-        notes.append("* followed in pieces, never held whole (no dimensions at that depth)")
-    if not rows[-1].segments:
-        notes.append(f"note: {spec.name} draws nothing")
-    for reason in (predict.predictions(spec).reason, measure.fixed_point_note(spec, max_n)):
-        if reason:
-            notes.append(f"note: {reason}")
-    caveats: dict[str, list[int]] = {}
-    for row in rows:
-        for what, fit in (("box", row.box_dimension), ("divider", row.divider_dimension)):
-            if fit is not None and fit.caveat:
-                caveats.setdefault(f"{what} dimension: {fit.caveat}", []).append(row.n)
-    for caveat, depths in caveats.items():
-        notes.append(f"note: n/a at n = {', '.join(map(str, depths))}: {caveat}")
-    return notes
+    return measure.notes(as_spec(spec), rows, max_n)
 
 
 def build_gallery(
@@ -558,6 +518,48 @@ def export(spec: SpecLike, n: int | None = None, to: str = "python-turtle") -> s
     bounds = draw(spec, depth).bounds()
     window = None if bounds is None else (bounds.xmin, bounds.ymin, bounds.xmax, bounds.ymax)
     return exporter.program(spec, depth, window)
+
+
+def plot(
+    spec: SpecLike,
+    n: int | None = None,
+    *,
+    page: str = "a4",
+    margin: str = "15mm",
+    landscape: bool = False,
+    sort: str = "greedy",
+    speed: float = 40.0,
+    limits: Limits = DEFAULT,
+) -> Any:
+    """Iteration ``n`` (default the spec's ``iterations``) as a pen plotter's page: a
+    ``vpype.Document``, a layer per pen, its strokes ordered by ``sort`` (``none``,
+    ``greedy``, ``two-opt``); its figures (:func:`plot_figures`) at ``speed`` mm/s. Needs
+    the ``plot`` extra (vpype)."""
+    spec = as_spec(spec)
+    from .drawing import drawer
+    from .exchange import plotter
+
+    sheet = plotter.page(page, margin, landscape)
+    planned = drawer.plan(spec, n, limits=limits)
+    plotter.check_strokes(spec, planned.depth, None, sort, limits=limits)  # before drawing
+    geometry = drawer.drawing(planned)[1]
+    return plotter.plotted(spec, planned.depth, geometry, sheet, sort, speed, limits=limits)
+
+
+def plot_figures(doc: Any) -> Any:
+    """What plotting the page :func:`plot` made takes (``plotter.Figures``)."""
+    from .exchange import plotter
+
+    return doc.property(plotter.FIGURES)
+
+
+def write_plot(doc: Any, path: str | Path, fmt: str = "svg", device: str | None = None) -> Path:
+    """Write the page :func:`plot` made as ``fmt`` (``svg``, or ``hpgl`` for ``device``)."""
+    from .exchange import plotter
+
+    if fmt not in plotter.FORMATS:
+        raise LsysError(f"cannot write {fmt!r} (formats: {', '.join(plotter.FORMATS)})")
+    return write_atomic(path, plotter.written(doc, fmt, doc.property(plotter.SHEET), device))
 
 
 def import_fractint(

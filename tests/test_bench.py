@@ -10,6 +10,10 @@ import pytest
 from .conftest import ROOT
 
 
+def has_vpype():
+    return importlib.util.find_spec("vpype") is not None
+
+
 def load_bench():
     spec = importlib.util.spec_from_file_location("bench", ROOT / "benchmarks" / "bench.py")
     module = importlib.util.module_from_spec(spec)
@@ -38,6 +42,8 @@ def test_the_quick_benchmark_runs_every_stage_and_writes_json(tmp_path, capsys):
     assert ("fractal-plant n=4", "drawing") in stages  # composed where it applies
     for name, n in bench.QUICK_PARAMETRIC_CASES:  # the pen against the plain loop
         assert (f"{name} n={n}", "parametric drawing") in stages
+    for name, n in bench.QUICK_PLOT_CASES:  # a plotter's page, where vpype is installed
+        assert (f"{name} n={n}", "plot, SVG for a pen plotter") in stages or not has_vpype()
 
 
 def test_the_baselines_agree_with_lsyspipe_on_a_small_plant():

@@ -31,6 +31,7 @@ from .commands import (
 )
 from .gallery import gallery_command
 from .options import count
+from .plot import plot_command
 
 __all__ = ["FLAGS", "main"]
 
@@ -39,6 +40,8 @@ FLAGS = {
     "n": "-n",
     "max_symbols": "--max-symbols",
     "max_memory": "--max-memory",
+    "max_plot_points": "--max-plot-points",
+    "max_two_opt_strokes": "--max-two-opt-strokes",
     "fps": "--fps",
     "seconds": "--seconds",
     "size": "--size",
@@ -63,6 +66,7 @@ def _parser() -> argparse.ArgumentParser:
         verify_command,
         import_command,
         export_command,
+        plot_command,
         gallery_command,
     ):
         declare(commands)

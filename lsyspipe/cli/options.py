@@ -6,6 +6,7 @@ the progress shown while a command works."""
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import math
 from collections.abc import Sequence
 from typing import Any, TextIO
@@ -99,7 +100,7 @@ def depth_option(
 
 def limits_of(arguments: argparse.Namespace) -> Limits:
     """The limits the command's flags set (the defaults where it has none of them)."""
-    flags = {name: getattr(arguments, name, None) for name in ("max_symbols", "max_memory")}
+    flags = {f.name: getattr(arguments, f.name, None) for f in dataclasses.fields(Limits)}
     return Limits(**{name: value for name, value in flags.items() if value is not None})
 
 

@@ -49,6 +49,7 @@ __all__ = [
     "is_closed",
     "measure",
     "measure_drawings",
+    "notes",
     "table",
 ]
 
@@ -415,3 +416,25 @@ def table(rows: Sequence[Row], dimension: bool = False) -> tuple[list[list[str]]
 
 def _maybe(value: float | None, form: str) -> str:
     return "-" if value is None else format(value, form)
+
+
+def notes(spec: Spec, rows: Sequence[Row], max_n: int | None = None) -> list[str]:
+    """What a reader of :func:`measure`'s rows should know, one line each: rows followed in
+    pieces, a drawing of nothing, why a figure is not predicted, a fixed point, the
+    dimensions' caveats."""
+    notes = []
+    if any(row.streamed for row in rows):
+        notes.append("* followed in pieces, never held whole (no dimensions at that depth)")
+    if not rows[-1].segments:
+        notes.append(f"note: {spec.name} draws nothing")
+    for reason in (predict.predictions(spec).reason, fixed_point_note(spec, max_n)):
+        if reason:
+            notes.append(f"note: {reason}")
+    caveats: dict[str, list[int]] = {}
+    for row in rows:
+        for what, fit in (("box", row.box_dimension), ("divider", row.divider_dimension)):
+            if fit is not None and fit.caveat:
+                caveats.setdefault(f"{what} dimension: {fit.caveat}", []).append(row.n)
+    for caveat, depths in caveats.items():
+        notes.append(f"note: n/a at n = {', '.join(map(str, depths))}: {caveat}")
+    return notes

@@ -2,7 +2,7 @@
 ``_repr_png_`` where the SVG declines."""
 
 import lsyspipe
-from lsyspipe import pipeline, results
+from lsyspipe import notebook, pipeline, results
 
 from ..conftest import SPECS
 
@@ -33,7 +33,7 @@ def test_in_a_notebook_a_spec_and_a_geometry_display_as_their_drawings(monkeypat
     from IPython.core.interactiveshell import InteractiveShell
 
     shell = InteractiveShell.instance()
-    pipeline.displays(shell)
+    notebook.displays(shell)
     spec = pipeline.load(SPECS / "koch-snowflake.yaml")
     drawn, show = [], pipeline.show
     monkeypatch.setattr(pipeline, "show", lambda *a: drawn.append(a) or show(*a))

@@ -4,8 +4,8 @@ kernel this (:func:`displays`); the data model knows nothing of drawing."""
 
 from __future__ import annotations
 
+from . import pipeline
 from .drawing.geometry import Geometry
-from .pipeline import show
 from .results import Drawing
 from .spec.model import Spec, Style
 
@@ -23,7 +23,7 @@ def displays(shell: object) -> None:
     def drawn(shown: Spec | Geometry) -> Drawing:
         if not last or last[0][0] is not shown:
             if isinstance(shown, Spec):
-                last[:] = [(shown, show(shown))]
+                last[:] = [(shown, pipeline.show(shown))]
             else:
                 last[:] = [
                     (shown, Drawing(Spec(name="geometry", axiom="", style=Style()), 0, shown))

@@ -50,6 +50,7 @@ __all__ = [
     "as_spec",
     "build_gallery",
     "check_gallery",
+    "checks",
     "counts",
     "draw",
     "expand",
@@ -62,6 +63,7 @@ __all__ = [
     "plot",
     "plot_figures",
     "render",
+    "serve",
     "show",
     "strip",
     "validate",
@@ -152,32 +154,12 @@ def _load_text(path: str | Path) -> tuple[Spec, str]:
         over = [p for p in error.problems if p.field == ("iterations",) and _TOO_MANY in p.message]
         if not over:
             raise
-        fits = _deepest_within_schema(Path(path), over[0])
+        fits = budget.deepest_within_schema(Path(path), over[0])
         if fits is None:
             raise
         said = f"{over[0].message}; the deepest that fits the budgets is {fits}: lower it to {fits}"
         problems = [replace(p, message=said) if p is over[0] else p for p in error.problems]
         raise SpecValidationError(problems) from None
-
-
-def _deepest_within_schema(path: Path, problem: Problem) -> int | None:
-    """The deepest iteration of the spec at ``path`` that fits the budgets and the schema,
-    its ``iterations`` (where ``problem`` says it is over the schema) read as 0; None
-    where the spec has other problems."""
-    import re
-
-    from .spec import loads, schema
-
-    lines = path.read_text("utf-8").split("\n")
-    line = lines[problem.line - 1]
-    start = problem.column - 1
-    lines[problem.line - 1] = line[:start] + re.sub(r"^[^\s#,}]+", "0", line[start:])
-    try:
-        spec = loads("\n".join(lines), file=str(path), stem=path.stem)
-    except SpecError:
-        return None
-    most = schema()["properties"]["iterations"]["maximum"]
-    return budget.deepest_fitting(spec, most + 1)
 
 
 def _depth(spec: Spec, n: int | None, limits: Limits, drawing: bool = True) -> int:
@@ -570,6 +552,32 @@ def import_fractint(
     from .exchange import fractint
 
     return fractint.import_file(path, out_dir, only)
+
+
+def checks(spec: SpecLike, *, limits: Limits = DEFAULT) -> list[verify.Check]:
+    """The checks of ``spec``'s ``expect`` block, one each, in the order of the format."""
+    from .measurement import verify
+
+    return verify.verify(as_spec(spec), limits=limits)
+
+
+def serve(
+    paths: Sequence[str | Path] = (DEFAULT_SPECS,),
+    host: str = "127.0.0.1",
+    port: int = 8000,
+    *,
+    ready: Any = None,
+    limits: Limits = DEFAULT,
+) -> None:
+    """Serve the live page of the specs under ``paths`` at ``http://host:port/`` until
+    interrupted; ``ready(url)`` is called once it listens. Needs the ``serve`` extra."""
+    try:
+        from .live import app
+    except ImportError:
+        from .live import INSTALL
+
+        raise LsysError(INSTALL) from None
+    app.run([Path(p) for p in paths], host, port, ready=ready, limits=limits)
 
 
 def verify_paths(

@@ -32,6 +32,7 @@ from .commands import (
 from .gallery import gallery_command
 from .options import count
 from .plot import plot_command
+from .serve import serve_command
 
 __all__ = ["FLAGS", "main"]
 
@@ -67,6 +68,7 @@ def _parser() -> argparse.ArgumentParser:
         import_command,
         export_command,
         plot_command,
+        serve_command,
         gallery_command,
     ):
         declare(commands)

@@ -13,8 +13,16 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from pathlib import Path
 
-from ..errors import Advice, ExpansionLimitError, InterpretError, Problem, SpecValidationError
+from ..errors import (
+    Advice,
+    ExpansionLimitError,
+    InterpretError,
+    Problem,
+    SpecError,
+    SpecValidationError,
+)
 from ..limits import DEFAULT, Limits
 from ..spec.model import Spec
 from .growth import MAX_ITERATIONS, effective_depth, max_word_length, word_length
@@ -29,6 +37,7 @@ __all__ = [
     "check_memory",
     "check_spec_depths",
     "check_step",
+    "deepest_within_schema",
     "most_symbols",
     "over_symbols",
 ]
@@ -268,3 +277,23 @@ def check_step(spec: Spec, n: int) -> None:
             f"{spec.scale.text} to the power {n}) is {step:g}, beyond {MAX_COORDINATE:g}",
             Advice("n", other="change step or scale"),
         )
+
+
+def deepest_within_schema(path: Path, problem: Problem) -> int | None:
+    """The deepest iteration of the spec at ``path`` that fits the budgets and the schema,
+    its ``iterations`` (where ``problem`` says it is over the schema) read as 0; None
+    where the spec has other problems."""
+    import re
+
+    from ..spec import loads, schema
+
+    lines = path.read_text("utf-8").split("\n")
+    line = lines[problem.line - 1]
+    start = problem.column - 1
+    lines[problem.line - 1] = line[:start] + re.sub(r"^[^\s#,}]+", "0", line[start:])
+    try:
+        spec = loads("\n".join(lines), file=str(path), stem=path.stem)
+    except SpecError:
+        return None
+    most = schema()["properties"]["iterations"]["maximum"]
+    return deepest_fitting(spec, most + 1)

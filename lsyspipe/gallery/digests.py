@@ -32,6 +32,7 @@ DISTRIBUTIONS = (
     "jinja2",
     "pyyaml",
     "jsonschema",
+    "vpype",  # the cards' plotting figures, where it is installed
 )
 
 

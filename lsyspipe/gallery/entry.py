@@ -157,6 +157,8 @@ def render_spec(spec: Spec, folder: Path, limits: Limits, extras: bool = True) -
     if extras:
         from ..pictures import animate
 
+        metrics["plotting"] = _plotting(spec, drawing, limits)
+
         write_atomic(folder / f"{spec.name}-plot.png", plot(spec, rows, metrics))
         grown = drawings[: min(depth, DEFAULT.max_frames - 1) + 1]
         growth = animate.growth_gif(spec, grown, GROWTH_SIZE)
@@ -185,6 +187,33 @@ def _words(spec: Spec, lengths: Sequence[int]) -> list[dict[str, Any]]:
         cut = text[:WORD_CHARACTERS] + ("…" if len(text) > WORD_CHARACTERS else "")
         shown.append({"n": n, "symbols": lengths[n], "text": cut})
     return shown
+
+
+def _plotting(spec: Spec, drawing: Geometry, limits: Limits) -> dict[str, Any] | None:
+    """What plotting the drawing on A4 takes, as ``lsyspipe plot`` would (greedy order):
+    its strokes, pen-up travel (the turtle's order's beside it) and minutes; None where
+    vpype is not installed, and the refusal where the plot is over the limits."""
+    import importlib.util
+
+    if importlib.util.find_spec("vpype") is None:
+        return None
+    from ..exchange import plotter
+
+    try:
+        doc = plotter.plotted(
+            spec, spec.iterations, drawing, plotter.page(), "greedy", limits=limits
+        )
+    except LsysError as error:
+        return {"refused": str(error)}
+    figures = doc.property(plotter.FIGURES)
+    return {
+        "strokes": figures.strokes,
+        "pen_down_mm": round(figures.pen_down),
+        "pen_up_mm": round(figures.pen_up),
+        "pen_up_unsorted_mm": round(figures.pen_up_unsorted),
+        "minutes": round(figures.seconds / 60, 1),
+        "speed": figures.speed,
+    }
 
 
 def strip_depths(depth: int) -> list[int]:

@@ -26,6 +26,11 @@ def index_html(entries: Sequence[Entry]) -> str:
     )
 
 
+#: The fields of an entry's metrics that the regression check leaves out (what a full
+#: build makes beside the pictures it compares, as ``layout.UNCOMPARED`` are of the files).
+UNCOMPARED_FIELDS = ("plotting",)
+
+
 def spec_html(metrics: dict[str, Any]) -> str:
     """What the page shows of one spec (its row of the table and its card), from its
     metrics: what ``gallery --check`` compares besides the pictures."""
@@ -35,7 +40,12 @@ def spec_html(metrics: dict[str, Any]) -> str:
 
 def page_differences(before: dict[str, Any], after: dict[str, Any]) -> list[str]:
     """The fields of a spec's metrics whose change alters what the page shows of it (a
-    field of ``summary`` by its own name): empty where the page shows the same."""
+    field of ``summary`` by its own name): empty where the page shows the same. The
+    plotting figures (:data:`UNCOMPARED_FIELDS`, made only where vpype is installed) are
+    not compared: the check holds whether or not it is."""
+    before, after = (
+        {k: v for k, v in m.items() if k not in UNCOMPARED_FIELDS} for m in (before, after)
+    )
     shown = spec_html(before)
     if spec_html(after) == shown:
         return []
@@ -50,6 +60,11 @@ def page_differences(before: dict[str, Any], after: dict[str, Any]) -> list[str]
         elif spec_html({**before, key: after.get(key)}) != shown:
             fields.append(key)
     return fields or ["the page"]
+
+
+def _compared(metrics: dict[str, Any]) -> dict[str, Any]:
+    """``metrics`` less the fields the check leaves out."""
+    return {k: v for k, v in metrics.items() if k not in UNCOMPARED_FIELDS}
 
 
 @functools.cache

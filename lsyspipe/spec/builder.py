@@ -26,7 +26,7 @@ from .modules import (
     parse_predecessor,
     parse_successor,
 )
-from .numbers import Number, parse_expression, parse_number
+from .numbers import CONSTANTS, FUNCTIONS, Number, named_numbers, parse_expression, parse_number
 
 __all__ = ["Builder"]
 
@@ -388,7 +388,30 @@ class Builder(_RuleChecks, _DrawingChecks):
 
     def build(self) -> Spec | None:
         """Run every section and build the :class:`Spec`, or None when a problem was found
-        (the problems say what)."""
+        (the problems say what); the spec's ``constants`` stand for their values in every
+        expression of it."""
+        named = self.constants(self.data.get("constants"))
+        with named_numbers(named):
+            return self._built(named)
+
+    def constants(self, raw: Any) -> dict[str, Number]:
+        """The spec's named numbers, in order, each of which may use the ones before."""
+        named: dict[str, Number] = {}
+        if not isinstance(raw, dict):
+            return named  # absent, or the schema has said what is wrong
+        for name, value in raw.items():
+            if name in RESERVED or name in FUNCTIONS or name in CONSTANTS:
+                self.fail(
+                    ("constants", name), f"{name!r} is a name expressions already have", key=True
+                )
+                continue
+            with named_numbers(named):
+                number = self.number(value, ("constants", name))
+            if number is not None:
+                named[name] = number
+        return named
+
+    def _built(self, named: dict[str, Number]) -> Spec | None:
         data = self.data
         name = data.get("name")
         if isinstance(name, str) and self.stem is not None and name != self.stem:
@@ -445,6 +468,7 @@ class Builder(_RuleChecks, _DrawingChecks):
             parametric=parametric,
             axiom_word=axiom_word,
             where=frozen_map(self.where()),
+            constants=frozen_map(named),
         )
 
     def branches(self, actions: Mapping[str, tuple[Action, ...]], unit: str) -> None:
@@ -489,6 +513,10 @@ def _unclosed(symbols: str, actions: Mapping[str, tuple[Action, ...]], unit: str
         i = opened[0]
         return f"opens a branch at {unit} {i + 1} ({symbols[i]!r}) that it never closes"
     return ""
+
+
+#: Names a constant may not take: the depth of ``expect.segments``.
+RESERVED = ("n",)
 
 
 def _float(value: int | float) -> float:

@@ -126,6 +126,8 @@ class Spec:
     ignore: str = ""
     parametric: bool = False
     axiom_word: ModuleWord | None = None
+    #: The spec's named numbers (``constants``), which its expressions use by name.
+    constants: Mapping[str, Number] = field(default_factory=frozen_map)
     #: Where the spec's fields and its rules' keys are written in ``source``: line and
     #: column by path (``("iterations",)``, ``("rules", "F")``), for errors found later.
     where: Mapping[tuple[str, ...], tuple[int, int]] = field(

@@ -25,10 +25,12 @@ True
 from __future__ import annotations
 
 import ast
+import contextlib
 import math
 import operator
 import re
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any
@@ -43,6 +45,7 @@ __all__ = [
     "Expression",
     "Number",
     "Value",
+    "named_numbers",
     "parse_expression",
     "parse_number",
 ]
@@ -161,11 +164,49 @@ class Number:
         return self.value
 
 
+#: The spec's own named numbers (its ``constants``) while its expressions are parsed.
+_NAMED: ContextVar[Mapping[str, Number] | None] = ContextVar("named", default=None)
+
+
+@contextlib.contextmanager
+def named_numbers(named: Mapping[str, Number]) -> Iterator[None]:
+    """Within this block every expression parsed may use the names of ``named`` (a spec's
+    ``constants``), each standing for its value: exactly, where it is rational."""
+    token = _NAMED.set(named)
+    try:
+        yield
+    finally:
+        _NAMED.reset(token)
+
+
+def _with_values(
+    tree: ast.expr, named: Mapping[str, Number], variables: tuple[str, ...]
+) -> ast.expr:
+    """``tree`` with each name of ``named`` (that no variable hides) put as its value."""
+
+    class Put(ast.NodeTransformer):
+        def visit_Name(self, node: ast.Name) -> ast.expr:
+            number = named.get(node.id)
+            if number is None or node.id in variables:
+                return node
+            exact = number.exact
+            if exact is None:
+                return ast.Constant(number.value)
+            if exact.denominator == 1:
+                return ast.Constant(int(exact))
+            return ast.BinOp(
+                ast.Constant(exact.numerator), ast.Div(), ast.Constant(exact.denominator)
+            )
+
+    return Put().visit(tree)  # type: ignore[no-any-return]
+
+
 def parse_expression(
     text: str, variables: tuple[str, ...] = (), conditions: bool = False
 ) -> Expression:
     """Parse and check ``text``; raise :class:`ExpressionError` saying what is not allowed.
-    With ``conditions``, comparisons and ``and``/``or``/``not`` are allowed too."""
+    With ``conditions``, comparisons and ``and``/``or``/``not`` are allowed too; the names
+    of :func:`named_numbers` in force stand for their values."""
     if len(text) > MAX_TEXT:
         raise ExpressionError(f"expression longer than {MAX_TEXT} characters")
     # "^" is written for powers, as mathematicians do; "**" gives it the right precedence
@@ -179,7 +220,10 @@ def parse_expression(
         raise ExpressionError(f"{_shown(text)} is not a valid expression") from None
     if _depth(tree) > MAX_DEPTH:
         raise ExpressionError(f"{_shown(text)} is nested more than {MAX_DEPTH} levels deep")
-    _check(tree, source, text, variables, conditions)
+    named = _NAMED.get() or {}
+    _check(tree, source, text, (*variables, *named), conditions)
+    if named:
+        tree = _with_values(tree, named, variables)
     return Expression(text=text, variables=variables, tree=tree, source=source)
 
 

@@ -248,3 +248,18 @@ def test_without_vpype_plot_says_how_to_install_it_and_exits_1(tmp_path):
     )
     assert done.returncode == 1 and not (tmp_path / "k.svg").exists()
     assert done.stderr == f"error: {plotter.INSTALL}\n"
+
+
+def test_a_gallery_card_gives_the_plotting_figures_which_the_check_leaves_out(tmp_path):
+    from lsyspipe.gallery import entry, page
+    from lsyspipe.limits import DEFAULT
+
+    spec = pipeline.load(SPECS / "fractal-plant.yaml")
+    metrics = entry.render_spec(spec, tmp_path, DEFAULT)
+    figures = pipeline.plot_figures(pipeline.plot(spec))
+    assert metrics["plotting"]["strokes"] == figures.strokes
+    assert metrics["plotting"]["pen_up_mm"] == round(figures.pen_up)
+    assert "Plotted on A4" in page.spec_html(metrics)
+    without = {k: v for k, v in metrics.items() if k != "plotting"}  # made without vpype
+    assert "Plotted on A4" not in page.spec_html(without)
+    assert page.page_differences(without, metrics) == [] == page.page_differences(metrics, without)

@@ -6,7 +6,7 @@ import pytest
 
 from lsyspipe import gallery
 from lsyspipe.errors import LsysError
-from lsyspipe.gallery import regress
+from lsyspipe.gallery import page, regress
 
 from ..conftest import SPECS
 
@@ -110,8 +110,10 @@ def test_the_check_makes_only_what_it_compares(baseline, monkeypatch):
     names = ("koch-snowflake", "heighway-dragon", "fractal-plant")
     compared = {f"{n}/{p.format(name=n)}" for n in names for p in gallery.COMPARED}
     assert set(made) == compared | {f"{n}/metrics.json" for n in names} | {gallery.MANIFEST}
-    for name in names:
-        assert json.loads(metrics[name]) == json.loads((out / name / "metrics.json").read_text())
+    for name in names:  # what the page shows, less what only a full build makes
+        kept = json.loads((out / name / "metrics.json").read_text())
+        kept = {k: v for k, v in kept.items() if k not in page.UNCOMPARED_FIELDS}
+        assert json.loads(metrics[name]) == kept
     assert all((out / n / f"{n}-growth.gif").is_file() for n in names)  # the baseline's
 
 

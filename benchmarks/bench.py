@@ -504,6 +504,35 @@ def run_plot(name: str, n: int, repeat: int, out: Path, log: Callable[[str], Non
     return [row]
 
 
+def sweep_rows(repeat: int, out: Path, log: Callable[[str], None]) -> list[Row]:
+    """The Cesàro sweep's variants per second: on two local worker processes, against a
+    local Dask cluster of two workers (its start included, as a user waits for it)."""
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        return []
+    log("loop: the Cesàro sweep, local and on Dask")
+    path = ROOT / "sweeps" / "cesaro-angle.yaml"
+
+    def local() -> Any:
+        shutil.rmtree(out / "sweep-local", ignore_errors=True)
+        return pipeline.sweep(path, out / "sweep-local", jobs=2)
+
+    def dask() -> Any:
+        shutil.rmtree(out / "sweep-dask", ignore_errors=True)
+        return pipeline.sweep(path, out / "sweep-dask", jobs=2, dask="local")
+
+    here, there = paired(local, min(repeat, 3), dask, min(repeat, 3))
+    variants = len(here.result.rows)
+    row = Row(f"cesaro-angle, {variants} variants", "sweep, local", here.seconds, here.runs)
+    row.baseline_seconds, row.baseline_runs = there.seconds, there.runs
+    row.note = (
+        f"{variants / here.seconds:.1f} variants/s here, {variants / there.seconds:.1f} on a "
+        "local Dask cluster of 2 workers (baseline, its start included)"
+    )
+    return [row]
+
+
 def run_case(
     name: str, n: int, repeat: int, npm: Lindenmayer, out: Path, log: Callable[[str], None]
 ) -> list[Row]:
@@ -803,6 +832,7 @@ def loop_rows(
         rows.append(row)
 
     rows += cold_against_before(before, specs, out, few, log)
+    rows += sweep_rows(few, out, log)
     rows += worker_start_rows(few, log)
 
     log("loop: the plots' and animations' share of a cold build")

@@ -63,6 +63,7 @@ API_WORDS: Mapping[str, str] = {
     "max_memory": "limits.max_memory",
     "max_plot_points": "limits.max_plot_points",
     "max_two_opt_strokes": "limits.max_two_opt_strokes",
+    "max_sweep_symbols": "limits.max_sweep_symbols",
 }
 
 

@@ -2,7 +2,7 @@
 folder: one home for their names (the commands' defaults, the API's and the gallery's). It
 imports nothing, so that ``lsyspipe --help`` can say them."""
 
-__all__ = ["FRACTINT", "GALLERY", "PLOTS", "RENDERS", "SPECS"]
+__all__ = ["FRACTINT", "GALLERY", "PLOTS", "RENDERS", "SPECS", "SWEEPS", "SWEPT"]
 
 #: Where the specs are: one YAML file a fractal.
 SPECS = "specs"
@@ -14,3 +14,7 @@ RENDERS = "renders"
 FRACTINT = "fractint"
 #: Where ``plot`` writes its pages.
 PLOTS = "plots"
+#: The bundled sweeps: one YAML file a family of fractals.
+SWEEPS = "sweeps"
+#: Where ``sweep`` writes each sweep's rows and page.
+SWEPT = "swept"

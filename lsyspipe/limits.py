@@ -30,7 +30,8 @@ class Limits:
     - ``max_fps``, ``max_seconds``: the fastest an animation's frames change (browsers slow
       a GIF whose frames last under 20 ms) and the longest a drawing takes to draw;
     - ``max_plot_points``, ``max_two_opt_strokes``: the points of a plot's strokes, and
-      the strokes ordered by the 2-opt pass (whose passes grow with their square).
+      the strokes ordered by the 2-opt pass (whose passes grow with their square);
+    - ``max_sweep_symbols``: the symbols of all a sweep's variants' words together.
     """
 
     max_symbols: int = 200_000_000
@@ -43,6 +44,7 @@ class Limits:
     max_seconds: float = 120.0
     max_plot_points: int = 5_000_000
     max_two_opt_strokes: int = 20_000
+    max_sweep_symbols: int = 2_000_000_000
 
 
 #: The limits of every command and function unless told otherwise.

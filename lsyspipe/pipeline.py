@@ -22,8 +22,9 @@ from .results import Drawing, Rendered, Strip
 # Only what every command needs: each function imports the stages it runs, so that
 # `lsyspipe validate` never loads numpy or cairo.
 from .rewriting import budget
-from .spec import find_spec_files, load_spec_text, schema
+from .spec import find_spec_files, load_spec_text
 from .spec.model import Spec
+from .spec.validation import checked_size
 
 if TYPE_CHECKING:  # the types of the stages' results
     from . import gallery
@@ -63,9 +64,9 @@ __all__ = [
     "plot",
     "plot_figures",
     "render",
-    "serve",
     "show",
     "strip",
+    "sweep",
     "validate",
     "verify_paths",
     "word_pieces",
@@ -299,7 +300,7 @@ def strip(
         drawings = [every[k] for k in shown]
     else:  # only the iterations shown
         drawings = [drawer.drawing(planned, k)[1] for k in shown]
-    style = replace(spec.style, size=_checked_size(panel))
+    style = replace(spec.style, size=checked_size(panel))
     return Strip(svg_strip(drawings, style, [f"n = {k}" for k in shown]))
 
 
@@ -324,7 +325,7 @@ def render(
     if unknown:
         raise LsysError(f"unknown format {', '.join(unknown)} (formats: {', '.join(FORMATS)})")
     if size is not None:
-        spec = replace(spec, style=replace(spec.style, size=_checked_size(size)))
+        spec = replace(spec, style=replace(spec.style, size=checked_size(size)))
     planned = drawer.plan(spec, n, limits=limits)
     depth, geometry = planned.depth, drawer.drawing(planned)[1]
     note = spec.empty_note
@@ -337,17 +338,6 @@ def render(
     if "png" in formats:
         paths.append(write_png(stem.with_suffix(".png"), geometry, spec.style, note))
     return Rendered(spec, depth, geometry, tuple(paths))
-
-
-def _checked_size(size: int) -> int:
-    """``size`` if it is in render.size's range (the schema's), else the reason it is not."""
-    sizes = schema()["properties"]["render"]["properties"]["size"]
-    if not sizes["minimum"] <= size <= sizes["maximum"]:
-        raise LsysError(
-            f"a size of {size:,} pixels: sizes are {sizes['minimum']} to "
-            f"{sizes['maximum']:,} pixels"
-        )
-    return size
 
 
 def measure_spec(
@@ -458,7 +448,7 @@ def _request(options: AnimationOptions) -> animate_stage.Request:
         options.get("fmt", "gif"),
         options.get("fps"),
         options.get("seconds"),
-        DEFAULT_SIZE if size is None else _checked_size(size),
+        DEFAULT_SIZE if size is None else checked_size(size),
     )
 
 
@@ -555,29 +545,21 @@ def import_fractint(
 
 
 def checks(spec: SpecLike, *, limits: Limits = DEFAULT) -> list[verify.Check]:
-    """The checks of ``spec``'s ``expect`` block, one each, in the order of the format."""
+    """The checks of ``spec``'s ``expect`` block, in the order of the format."""
     from .measurement import verify
 
     return verify.verify(as_spec(spec), limits=limits)
 
 
-def serve(
-    paths: Sequence[str | Path] = (DEFAULT_SPECS,),
-    host: str = "127.0.0.1",
-    port: int = 8000,
-    *,
-    ready: Any = None,
-    limits: Limits = DEFAULT,
-) -> None:
-    """Serve the live page of the specs under ``paths`` at ``http://host:port/`` until
-    interrupted; ``ready(url)`` is called once it listens. Needs the ``serve`` extra."""
-    try:
-        from .live import app
-    except ImportError:
-        from .live import INSTALL
+def sweep(path: str | Path, out: str | Path = folders.SWEPT, **options: Any) -> Any:
+    """The sweep file at ``path`` run into ``out/NAME`` with ``options`` (those of
+    :func:`lsyspipe.sweep.run.run`): its rows, plots and page; its ``Outcome``."""
+    from .sweep import model, report, run
 
-        raise LsysError(INSTALL) from None
-    app.run([Path(p) for p in paths], host, port, ready=ready, limits=limits)
+    swept = model.load_sweep(path)
+    done = run.run(swept, Path(out), **options)
+    report.write_report(swept, done.folder, done.rows, done.found)
+    return done
 
 
 def verify_paths(

@@ -5,25 +5,27 @@ description: >-
   Ernesto Cesàro's generalisation of the Koch curve with the peak angle opened almost to a
   slit: turn 85 degrees, back 170, then 85 again. Drawn on the sides of a square with the tears
   inwards, it looks like a square ripped from all four sides towards its centre.
+constants:
+  theta: 85  # the tear's angle, in degrees: a sweep varies it
 axiom: F+F+F+F
 rules:
   F: FlFrFlF
 angle: 90
-scale: 1/(2 + 2*cos(85*pi/180))
+scale: 1/(2 + 2*cos(theta*pi/180))
 iterations: 5
 actions:
-  l: {turn: 85}
-  r: {turn: -170}
+  l: {turn: theta}
+  r: {turn: -2*theta}
 render:
   stroke: "#264653"
 expect:
-  length_ratio: 4/(2 + 2*cos(85*pi/180))
+  length_ratio: 4/(2 + 2*cos(theta*pi/180))
   segments: 4*4^n
-  similarity_dimension: log(4)/log(2 + 2*cos(85*pi/180))
+  similarity_dimension: log(4)/log(2 + 2*cos(theta*pi/180))
   # At coarse scales the nearly touching tears make the square look filled (slope 2):
   # the fit starts at boxes of 1/32 of the square.
   box_dimension:
-    value: log(4)/log(2 + 2*cos(85*pi/180))
+    value: log(4)/log(2 + 2*cos(theta*pi/180))
     tolerance: 0.05
     iterations: 8
     largest_box: 1/32

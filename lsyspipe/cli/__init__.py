@@ -33,6 +33,7 @@ from .gallery import gallery_command
 from .options import count
 from .plot import plot_command
 from .serve import serve_command
+from .sweep import sweep_command
 
 __all__ = ["FLAGS", "main"]
 
@@ -43,6 +44,7 @@ FLAGS = {
     "max_memory": "--max-memory",
     "max_plot_points": "--max-plot-points",
     "max_two_opt_strokes": "--max-two-opt-strokes",
+    "max_sweep_symbols": "--max-sweep-symbols",
     "fps": "--fps",
     "seconds": "--seconds",
     "size": "--size",
@@ -69,6 +71,7 @@ def _parser() -> argparse.ArgumentParser:
         export_command,
         plot_command,
         serve_command,
+        sweep_command,
         gallery_command,
     ):
         declare(commands)

@@ -50,15 +50,23 @@ def _port(text: str) -> int:
 
 
 def _serve(arguments: argparse.Namespace) -> int:
-    from .. import pipeline
+    from pathlib import Path
+
+    from ..errors import LsysError
     from .options import limits_of
+
+    try:  # the live page is a face of lsyspipe.pipeline, as this command line is
+        from ..live import app
+    except ImportError:
+        from ..live import INSTALL
+
+        raise LsysError(INSTALL) from None
 
     def ready(url: str) -> None:
         print(f"serving {url} (Ctrl-C stops it)", flush=True)
         if arguments.open:
             webbrowser.open(url)
 
-    pipeline.serve(
-        arguments.paths, arguments.host, arguments.port, ready=ready, limits=limits_of(arguments)
-    )
+    paths = [Path(p) for p in arguments.paths]
+    app.run(paths, arguments.host, arguments.port, ready=ready, limits=limits_of(arguments))
     return 0

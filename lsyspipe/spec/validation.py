@@ -17,7 +17,7 @@ from .document import Document, Key
 if TYPE_CHECKING:
     import jsonschema
 
-__all__ = ["schema", "schema_problems"]
+__all__ = ["checked_size", "schema", "schema_problems"]
 
 
 @cache
@@ -26,6 +26,19 @@ def schema() -> dict[str, Any]:
     text = resources.files("lsyspipe").joinpath("lsystem.schema.json").read_text("utf-8")
     data: dict[str, Any] = json.loads(text)
     return data
+
+
+def checked_size(size: int) -> int:
+    """``size`` if it is in render.size's range (the schema's), else the reason it is not."""
+    from ..errors import LsysError
+
+    sizes = schema()["properties"]["render"]["properties"]["size"]
+    if not sizes["minimum"] <= size <= sizes["maximum"]:
+        raise LsysError(
+            f"a size of {size:,} pixels: sizes are {sizes['minimum']} to "
+            f"{sizes['maximum']:,} pixels"
+        )
+    return size
 
 
 @cache
@@ -37,11 +50,12 @@ def _validator() -> jsonschema.Draft202012Validator:
     return jsonschema.Draft202012Validator(schema())
 
 
-def schema_problems(document: Document) -> list[Problem]:
-    """What the schema says of the document, each located and, where the schema's own
-    words would puzzle, said plainly (with a guess at what was meant)."""
+def schema_problems(document: Document, validator: Any = None) -> list[Problem]:
+    """What the schema (a spec's, or ``validator``'s) says of the document, each located
+    and, where the schema's own words would puzzle, said plainly (with a guess at what was
+    meant)."""
     problems = []
-    for error in _validator().iter_errors(document.data):
+    for error in (validator or _validator()).iter_errors(document.data):
         path: Key = tuple(error.absolute_path)
         if error.validator == "additionalProperties" and isinstance(error.instance, dict):
             problems += _unknown_fields(document, error, path)

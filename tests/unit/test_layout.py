@@ -32,7 +32,14 @@ def _imports(module):
         if isinstance(node, ast.ImportFrom) and node.level >= 1:
             base = package[: len(package) - (node.level - 1)]
             if node.module:
-                found.add("/".join([*base, *node.module.split(".")]))
+                named = "/".join([*base, *node.module.split(".")])
+                found.add(named)
+                # `from .gallery import entry`: the module entry of the subpackage
+                found |= {
+                    f"{named}/{alias.name}"
+                    for alias in node.names
+                    if (PACKAGE / named / f"{alias.name}.py").is_file()
+                }
             else:
                 found |= {"/".join([*base, alias.name]) for alias in node.names}
     # A subpackage is its __init__ as the table names it.

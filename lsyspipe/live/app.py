@@ -180,7 +180,12 @@ def _controls(request: Request) -> Controls:
         except ValueError:
             return None
 
-    return Controls(number("n", int), number("angle", float), number("seed", int))
+    named = tuple(
+        (key[2:], value)
+        for key in sorted(given)
+        if key.startswith("c.") and (value := number(key, float)) is not None
+    )
+    return Controls(number("n", int), number("angle", float), number("seed", int), named)
 
 
 async def _watch(library: Library, events: _Events) -> None:

@@ -33,12 +33,17 @@ class Controls:
     n: int | None = None
     angle: float | None = None
     seed: int | None = None
+    constants: tuple[tuple[str, float], ...] = ()
 
     def yaml_lines(self) -> list[str]:
         """The lines to paste into the spec to keep the controls' values."""
         lines = [] if self.n is None else [f"iterations: {self.n}"]
         lines += [] if self.angle is None else [f"angle: {self.angle:g}"]
-        return lines + ([] if self.seed is None else [f"seed: {self.seed}"])
+        lines += [] if self.seed is None else [f"seed: {self.seed}"]
+        if self.constants:
+            named = ", ".join(f"{name}: {value:g}" for name, value in self.constants)
+            lines.append(f"constants: {{{named}}}  # with the others it has")
+        return lines
 
 
 @dataclass(frozen=True)
@@ -125,7 +130,7 @@ def _drawn(name: str, path: Path, controls: Controls, limits: Limits) -> View:
     except UnicodeDecodeError:
         raise LsysError(f"{path.name}: cannot read: not UTF-8 text") from None
     spec = pipeline.loads(text, file=str(path))
-    if controls.angle is not None or controls.seed is not None:
+    if controls.angle is not None or controls.seed is not None or controls.constants:
         spec = pipeline.loads(_overridden(text, controls), file=str(path))
     depth = spec.iterations if controls.n is None else controls.n
     drawing = pipeline.show(spec, depth, limits=limits)
@@ -155,7 +160,12 @@ def _drawn(name: str, path: Path, controls: Controls, limits: Limits) -> View:
             for c in checks
         ],
         keep=controls.yaml_lines(),
-        controls={"n": depth, "angle": spec.angle.value, "seed": spec.seed},
+        controls={
+            "n": depth,
+            "angle": spec.angle.value,
+            "seed": spec.seed,
+            "constants": {name: number.value for name, number in spec.constants.items()},
+        },
     )
 
 
@@ -168,4 +178,8 @@ def _overridden(text: str, controls: Controls) -> dict[str, Any]:
         fields["angle"] = controls.angle
     if controls.seed is not None:
         fields["seed"] = controls.seed
+    known = fields.get("constants")
+    for name, value in controls.constants:
+        if isinstance(known, dict) and name in known:  # only the spec's own
+            known[name] = value
     return fields

@@ -121,3 +121,21 @@ def test_the_list_shows_a_new_spec_and_drops_a_removed_one(live, browser):
     (spec.parent / "koch-curve.yaml").unlink()
     assert wait_for(lambda: index.locator("li[data-spec=koch-curve]").count() == 0)
     index.close()
+
+
+def test_a_constant_s_control_redraws_without_touching_the_file(tmp_path, browser):
+    folder = tmp_path / "specs"
+    folder.mkdir()
+    shutil.copy(SPECS / "cesaro-torn-square.yaml", folder)
+    spec = folder / "cesaro-torn-square.yaml"
+    text = spec.read_text()
+    with serving(folder) as (_, address):
+        page = browser.new_page()
+        page.goto(f"{address}/spec/cesaro-torn-square")
+        page.wait_for_selector("#view figure.drawing svg")
+        assert float(page.input_value("input[name='c.theta']")) == 85
+        page.fill("input[name='c.theta']", "70")
+        assert wait_for(lambda: drawing(page) == expected(text.replace("theta: 85", "theta: 70")))
+        assert spec.read_text() == text
+        assert "constants: {theta: 70}" in page.locator(".keep pre").inner_text()
+        page.close()

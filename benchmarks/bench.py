@@ -899,15 +899,10 @@ def cold_against_before(
     if tree is None:
         return []
     ours = [sys.executable, "-m", "lsyspipe", "gallery", str(specs), "-o", str(out / "cold-ours")]
-    theirs = [
-        sys.executable,
-        "-m",
-        "lsyspipe",
-        "gallery",
-        str(specs),
-        "-o",
-        str(out / "cold-before"),
-    ]
+    # Each with its own bundled specs: a spec written with what the commit before did not
+    # know (constants) is refused there.
+    theirs = [sys.executable, "-m", "lsyspipe", "gallery", str(tree / "specs")]
+    theirs += ["-o", str(out / "cold-before")]
     env = {**os.environ, "PYTHONPATH": str(tree)}
     mine, old = [], []
     try:
@@ -920,7 +915,7 @@ def cold_against_before(
         subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)])
     row = Row("25 specs", "cold gallery --full, CPU", statistics.median(mine), runs)
     row.baseline_seconds, row.baseline_runs = statistics.median(old), runs
-    row.note = f"CPU seconds, the workers included; baseline: the same build at {before}"
+    row.note = f"CPU seconds, the workers included; baseline: the build at {before}, of its specs"
     return [row]
 
 

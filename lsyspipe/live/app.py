@@ -107,28 +107,30 @@ def make_app(paths: list[Path], host: str, *, limits: Limits = DEFAULT) -> Starl
         names = sorted(await anyio.to_thread.run_sync(library.files))
         return HTMLResponse(pages.get_template("live.html").render(page="index", names=names))
 
-    async def spec_page(request: Request) -> Response:
+    async def shown(request: Request, controls: Controls | None = None) -> View | None:
+        """The view of the spec the request names, if it is one under the paths."""
         name = request.path_params["name"]
         if await anyio.to_thread.run_sync(library.path_of, name) is None:
+            return None
+        return await made(name, controls or Controls())
+
+    async def spec_page(request: Request) -> Response:
+        view_ = await shown(request)
+        if view_ is None:
             return Response("not found", status_code=404)
-        shown = await made(name, Controls())
-        return HTMLResponse(pages.get_template("live.html").render(page="spec", view=shown))
+        return HTMLResponse(pages.get_template("live.html").render(page="spec", view=view_))
 
     async def fragment(request: Request) -> Response:
-        name = request.path_params["name"]
-        if await anyio.to_thread.run_sync(library.path_of, name) is None:
+        view_ = await shown(request, _controls(request))
+        if view_ is None:
             return Response("not found", status_code=404)
-        shown = await made(name, _controls(request))
-        return HTMLResponse(pages.get_template("live.html").render(page="view", view=shown))
+        return HTMLResponse(pages.get_template("live.html").render(page="view", view=view_))
 
     async def thumb(request: Request) -> Response:
-        name = request.path_params["name"]
-        if await anyio.to_thread.run_sync(library.path_of, name) is None:
+        view_ = await shown(request)
+        if view_ is None:
             return Response("not found", status_code=404)
-        shown = await made(name, Controls())
-        if not shown.drawing:
-            return Response("", media_type="image/svg+xml")
-        return Response(shown.drawing, media_type="image/svg+xml")
+        return Response(view_.drawing, media_type="image/svg+xml")
 
     async def stream(request: Request) -> Response:
         from sse_starlette.sse import EventSourceResponse

@@ -189,7 +189,9 @@ def _render_all(
             yield (str(file), text, str(staging), task)
 
     jobs = min(jobs or os.cpu_count() or 1, len(files))
-    preload = (f"{__package__}.preload",)  # what every worker imports, imported once
+    preload: tuple[str, ...] = (f"{__package__}.preload",)  # what every worker imports
+    if task.extras:  # and the cards' plotting figures (the server skips what is missing)
+        preload += ("vpype_cli", "lsyspipe.exchange.plotter")
     # Not held in a name: an exception here must close the generator (its workers stopped)
     # as it leaves, before the caller removes what they were writing into.
     for taken, outcome in workers.run_isolated(

@@ -21,7 +21,13 @@ from typing import Any
 from . import libcairo
 from .render import rgb
 
-__all__ = ["Panel", "Series", "log_ticks", "png"]
+__all__ = [
+    "Panel",
+    "Series",
+    "linear_ticks",
+    "log_ticks",
+    "png",
+]
 
 #: Margins of a panel's plotting box, in pixels: left, right, top, bottom.
 MARGINS = (64, 14, 28, 46)
@@ -75,6 +81,25 @@ def png(*panels: Panel, width: int = 960, height: int = 380) -> bytes:
     out = io.BytesIO()
     surface.write_to_png(out)
     return out.getvalue()
+
+
+def linear_ticks(low: float, high: float) -> list[float]:
+    """Tick values between ``low`` and ``high`` on a linear axis: the multiples of 1, 2 or 5
+    times a power of ten that give at most 8 of them.
+
+    >>> linear_ticks(1.26, 1.78), linear_ticks(0, 7)
+    ([1.3, 1.4, 1.5, 1.6, 1.7], [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0])
+    """
+    span = high - low
+    if not span > 0 or not math.isfinite(span):
+        return [low] if math.isfinite(low) else []
+    exponent = math.floor(math.log10(span / 8))
+    for k in (1, 2, 5, 10):
+        step = k * 10.0**exponent
+        first, last = math.ceil(low / step - 1e-9), math.floor(high / step + 1e-9)
+        if last - first + 1 <= 8:
+            return [float(f"{i * step:.12g}") for i in range(first, last + 1)]
+    return [low, high]
 
 
 def log_ticks(low: float, high: float) -> list[float]:
@@ -165,13 +190,13 @@ class _Drawn:
         for value in xs:
             px = self.x_at(value)
             self.line(px, by + bh, px, by + bh + 3)
-            if _labelled(value, xs):
+            if not self.xs[2] or _labelled(value, xs):  # a linear axis labels every tick
                 self.text(_label(value), px, by + bh + 12, SMALL_FONT_SIZE, align=0.5)
         for value in ys:
             py = self.y_at(value)
             self.context.set_source_rgb(0, 0, 0)
             self.line(bx - 3, py, bx, py)
-            if _labelled(value, ys):
+            if not self.ys[2] or _labelled(value, ys):
                 self.text(_label(value), bx - 5, py + 2.5, SMALL_FONT_SIZE, align=1.0)
         self.text(self.panel.xlabel, bx + bw / 2, by + bh + 26, FONT_SIZE, align=0.5)
         context = self.context
@@ -182,12 +207,11 @@ class _Drawn:
         context.restore()
 
     def tick_values(self, axis: tuple[float, float, bool]) -> list[float]:
-        """The ticks of an axis: log ticks, or whole numbers on a linear one."""
+        """The ticks of an axis: log ticks, or :func:`linear_ticks`."""
         low, high, log = axis
         if log:
             return log_ticks(10**low, 10**high)
-        step = max(1, math.ceil((high - low) / 8))
-        return [float(v) for v in range(math.ceil(low), math.floor(high) + 1, step)]
+        return linear_ticks(low, high)
 
     def series(self, series: Series) -> None:
         """One series: its line (solid, dashed or dotted) and its points."""

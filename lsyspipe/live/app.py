@@ -85,58 +85,80 @@ def run(
 
 def make_app(paths: list[Path], host: str, *, limits: Limits = DEFAULT) -> Starlette:
     """The app serving the specs under ``paths`` to clients that ask for ``host``."""
-    from jinja2 import Environment, PackageLoader, select_autoescape
+    site = _Site(Library(paths), limits)
+    allowed = sorted({host, "localhost", "127.0.0.1", "[::1]", "::1"})
+    return Starlette(
+        routes=[
+            Route("/", site.index),
+            Route("/spec/{name}", site.spec_page),
+            Route("/spec/{name}/view", site.fragment),
+            Route("/thumb/{name}.svg", site.thumb),
+            Route("/events", site.stream),
+        ],
+        middleware=[Middleware(TrustedHostMiddleware, allowed_hosts=allowed)],
+        lifespan=site.watching,
+    )
 
-    library, events = Library(paths), _Events()
-    pages = Environment(loader=PackageLoader("lsyspipe"), autoescape=select_autoescape())
-    limiter = anyio.CapacityLimiter(AT_ONCE)
 
-    async def made(name: str, controls: Controls) -> View:
+class _Site:
+    """The app's handlers: over the specs of ``library``, each view made under ``limits``
+    in a worker thread (:data:`AT_ONCE` at once)."""
+
+    def __init__(self, library: Library, limits: Limits) -> None:
+        from jinja2 import Environment, PackageLoader, select_autoescape
+
+        self.library, self.limits, self.events = library, limits, _Events()
+        self.pages = Environment(loader=PackageLoader("lsyspipe"), autoescape=select_autoescape())
+        self.limiter = anyio.CapacityLimiter(AT_ONCE)
+
+    async def made(self, name: str, controls: Controls) -> View:
+        """The view of ``name``, or why it took too long."""
         try:
             with anyio.fail_after(REDRAW_SECONDS):
                 return await anyio.to_thread.run_sync(
-                    lambda: view(library, name, controls, limits=limits),
-                    limiter=limiter,
+                    lambda: view(self.library, name, controls, limits=self.limits),
+                    limiter=self.limiter,
                     abandon_on_cancel=True,
                 )
         except TimeoutError:
             said = f"{name}: drawing took longer than {REDRAW_SECONDS:g} s; lower the depth"
             return View(name, problems=[said])
 
-    async def index(request: Request) -> Response:
-        names = sorted(await anyio.to_thread.run_sync(library.files))
-        return HTMLResponse(pages.get_template("live.html").render(page="index", names=names))
-
-    async def shown(request: Request, controls: Controls | None = None) -> View | None:
+    async def shown(self, request: Request, controls: Controls | None = None) -> View | None:
         """The view of the spec the request names, if it is one under the paths."""
         name = request.path_params["name"]
-        if await anyio.to_thread.run_sync(library.path_of, name) is None:
+        if await anyio.to_thread.run_sync(self.library.path_of, name) is None:
             return None
-        return await made(name, controls or Controls())
+        return await self.made(name, controls or Controls())
 
-    async def spec_page(request: Request) -> Response:
-        view_ = await shown(request)
-        if view_ is None:
-            return Response("not found", status_code=404)
-        return HTMLResponse(pages.get_template("live.html").render(page="spec", view=view_))
+    def page(self, **values: Any) -> Response:
+        return HTMLResponse(self.pages.get_template("live.html").render(**values))
 
-    async def fragment(request: Request) -> Response:
-        view_ = await shown(request, _controls(request))
-        if view_ is None:
-            return Response("not found", status_code=404)
-        return HTMLResponse(pages.get_template("live.html").render(page="view", view=view_))
+    async def index(self, request: Request) -> Response:
+        return self.page(
+            page="index", names=sorted(await anyio.to_thread.run_sync(self.library.files))
+        )
 
-    async def thumb(request: Request) -> Response:
-        view_ = await shown(request)
-        if view_ is None:
-            return Response("not found", status_code=404)
-        return Response(view_.drawing, media_type="image/svg+xml")
+    async def spec_page(self, request: Request) -> Response:
+        shown = await self.shown(request)
+        return _not_found() if shown is None else self.page(page="spec", view=shown)
 
-    async def stream(request: Request) -> Response:
+    async def fragment(self, request: Request) -> Response:
+        shown = await self.shown(request, _controls(request))
+        return _not_found() if shown is None else self.page(page="view", view=shown)
+
+    async def thumb(self, request: Request) -> Response:
+        shown = await self.shown(request)
+        if shown is None:
+            return _not_found()
+        return Response(shown.drawing, media_type="image/svg+xml")
+
+    async def stream(self, request: Request) -> Response:
+        """The events: a change's name as each file changes, for as long as it listens."""
         from sse_starlette.sse import EventSourceResponse
 
         queue: asyncio.Queue[str] = asyncio.Queue()
-        events.queues.add(queue)
+        self.events.queues.add(queue)
 
         async def changes() -> AsyncIterator[dict[str, str]]:
             try:
@@ -144,13 +166,14 @@ def make_app(paths: list[Path], host: str, *, limits: Limits = DEFAULT) -> Starl
                 while True:
                     yield {"event": "changed", "data": await queue.get()}
             finally:
-                events.queues.discard(queue)
+                self.events.queues.discard(queue)
 
         return EventSourceResponse(changes(), ping=10)
 
     @contextlib.asynccontextmanager
-    async def watching(app: Starlette) -> AsyncIterator[None]:
-        task = asyncio.create_task(_watch(library, events))
+    async def watching(self, app: Starlette) -> AsyncIterator[None]:
+        """The file watcher, for as long as the app runs."""
+        task = asyncio.create_task(_watch(self.library, self.events))
         try:
             yield
         finally:
@@ -158,18 +181,10 @@ def make_app(paths: list[Path], host: str, *, limits: Limits = DEFAULT) -> Starl
             with contextlib.suppress(asyncio.CancelledError, Exception):
                 await task
 
-    allowed = sorted({host, "localhost", "127.0.0.1", "[::1]", "::1"})
-    return Starlette(
-        routes=[
-            Route("/", index),
-            Route("/spec/{name}", spec_page),
-            Route("/spec/{name}/view", fragment),
-            Route("/thumb/{name}.svg", thumb),
-            Route("/events", stream),
-        ],
-        middleware=[Middleware(TrustedHostMiddleware, allowed_hosts=allowed)],
-        lifespan=watching,
-    )
+
+def _not_found() -> Response:
+    """What a path that names no spec under the paths gets."""
+    return Response("not found", status_code=404)
 
 
 def _controls(request: Request) -> Controls:

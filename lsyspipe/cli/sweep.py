@@ -8,10 +8,10 @@ from typing import Any
 
 from .. import folders
 from ..limits import DEFAULT
-from .options import add_budget, add_memory, command, count, natural, out_option
+from .options import Commands, add_budget, add_memory, command, count, natural, out_option
 
 
-def sweep_command(commands: Any) -> None:
+def sweep_command(commands: Commands) -> None:
     """Declare ``lsyspipe sweep``."""
     sweep = command(
         commands,

@@ -61,6 +61,8 @@ PER_MM = 96 / 25.4
 MERGE_TOLERANCE = 0.05 * PER_MM
 #: A pen's lift and drop, in seconds, for the time estimate.
 LIFT_SECONDS = 0.1
+#: How many depths below a refused one a plot's refusal looks at for the deepest that fits.
+FITS_LOOKED_AT = 64
 #: Points a circle of a leaf is drawn with.
 LEAF_POINTS = 16
 #: The speed the time estimate assumes where none is given, in millimetres a second.
@@ -144,15 +146,13 @@ def check_strokes(
     if sort not in SORTS:
         raise LsysError(f"cannot sort by {sort!r} (sorts: {', '.join(SORTS)})")
     most = limits.max_plot_points
-    predicted = predicted_points(spec, n)
-    points = predicted if points is None else points
+    points = predicted_points(spec, n) if points is None else points
     if points is None or points <= most:
         return
-    fits = None
-    if predicted is not None:
-        fits = next(
-            (k for k in range(n - 1, -1, -1) if (predicted_points(spec, k) or 0) <= most), -1
-        )
+    fits = None  # the deepest depth known to fit: looked for among the few below n
+    if spec.predictable:
+        below = range(n - 1, max(n - 1 - FITS_LOOKED_AT, -1), -1)
+        fits = next((k for k in below if (predicted_points(spec, k) or 0) <= most), None)
     raise ExpansionLimitError(
         f"{spec.name}: plotting n={n} takes {points:,} points, over the budget of {most:,}",
         predicted=points,

@@ -194,7 +194,8 @@ class _Reader:
             return []
         try:
             if isinstance(given, list):
-                values = [parse_number(v).exact or parse_number(v).value for v in given]
+                numbers = [parse_number(v) for v in given]
+                values = [v.value if v.exact is None else v.exact for v in numbers]
             elif "step" in given:
                 values = _grid(*(parse_number(given[k]) for k in ("from", "to", "step")))
             else:

@@ -22,11 +22,5 @@ expect:
   length_ratio: 4/(2 + 2*cos(theta*pi/180))
   segments: 4*4^n
   similarity_dimension: log(4)/log(2 + 2*cos(theta*pi/180))
-  # At coarse scales the nearly touching tears make the square look filled (slope 2):
-  # the fit starts at boxes of 1/32 of the square.
-  box_dimension:
-    value: log(4)/log(2 + 2*cos(theta*pi/180))
-    tolerance: 0.05
-    iterations: 8
-    largest_box: 1/32
+  box_dimension: {value: log(4)/log(2 + 2*cos(theta*pi/180)), tolerance: 0.02, iterations: 8}
   closed: true

@@ -20,5 +20,5 @@ expect:
   length_ratio: 3/sqrt(7)
   segments: 6*3^n
   similarity_dimension: 2*log(3)/log(7)
-  box_dimension: {value: 2*log(3)/log(7), tolerance: 0.05, iterations: 8}
+  box_dimension: {value: 2*log(3)/log(7), tolerance: 0.02, iterations: 8}
   closed: true

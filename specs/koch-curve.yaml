@@ -18,5 +18,5 @@ expect:
   length_ratio: 4/3
   segments: 4^n
   similarity_dimension: log(4)/log(3)
-  box_dimension: {value: log(4)/log(3), tolerance: 0.05, iterations: 7}
+  box_dimension: {value: log(4)/log(3), tolerance: 0.02, iterations: 7}
   closed: false

@@ -18,6 +18,6 @@ expect:
   length_ratio: 4/3
   segments: 3*4^n
   similarity_dimension: log(4)/log(3)
-  box_dimension: {value: log(4)/log(3), tolerance: 0.05, iterations: 6}
+  box_dimension: {value: log(4)/log(3), tolerance: 0.02, iterations: 6}
   closed: true
   area_ratio: 8/5

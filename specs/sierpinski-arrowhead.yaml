@@ -21,5 +21,5 @@ expect:
   length_ratio: 3/2
   segments: 3^n
   similarity_dimension: log(3)/log(2)
-  box_dimension: {value: log(3)/log(2), tolerance: 0.05, iterations: 9}
+  box_dimension: {value: log(3)/log(2), tolerance: 0.02, iterations: 10}
   closed: false

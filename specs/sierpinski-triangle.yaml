@@ -17,5 +17,5 @@ render:
 expect:
   length_ratio: 3/2
   segments: 3^(n+1)
-  box_dimension: {value: log(3)/log(2), tolerance: 0.05, iterations: 7}
+  box_dimension: {value: log(3)/log(2), tolerance: 0.02, iterations: 7}
   closed: true

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from itertools import pairwise
 
 from lsyspipe.spec.actions import DEFAULT_ACTIONS, turn
 from lsyspipe.spec.model import Spec
@@ -119,3 +120,26 @@ def expand_2l_naive(word: str, rules: dict, plain: dict, ignore: str, n: int) ->
             out.append(rules.get((before, c, after), plain.get(c, c)))
         word = "".join(out)
     return word
+
+
+def boxes_crossed_naive(segments, eps, offset):
+    """The boxes of side ``eps`` (a grid moved by ``offset``; a box holds its lower and left
+    sides) that segments of any length pass through: each segment cut where it crosses a
+    line of the grid, every piece's box found from its midpoint, and the boxes of its
+    ends."""
+    boxes = set()
+    for (x0, y0), (x1, y1) in segments:
+        p = ((x0 + offset[0]) / eps, (y0 + offset[1]) / eps)
+        q = ((x1 + offset[0]) / eps, (y1 + offset[1]) / eps)
+        cuts = {0.0, 1.0}
+        for axis in (0, 1):
+            low, high = sorted((p[axis], q[axis]))
+            for line in range(math.floor(low) + 1, math.floor(high) + 1):
+                cuts.add((line - p[axis]) / (q[axis] - p[axis]))
+        cuts = sorted(cuts)
+        ends = [(0.0, 0.0), (1.0, 1.0), *list(pairwise(cuts))]
+        for a, b in ends:
+            t = (a + b) / 2
+            point = (p[0] + t * (q[0] - p[0]), p[1] + t * (q[1] - p[1]))
+            boxes.add((math.floor(point[0]), math.floor(point[1])))
+    return len(boxes)

@@ -24,8 +24,9 @@ deepest depth that fits, and the drawer chosen; :func:`drawing` and :func:`drawi
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Iterator, Mapping
+from collections.abc import Callable, Hashable, Iterable, Iterator, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 from ..errors import Advice, InterpretError
 from ..limits import DEFAULT, Limits
@@ -212,6 +213,7 @@ class Drawn:
     ) -> None:
         self.spec, self.limits = spec, limits
         self._made = dict(enumerate(made))  # depth: (the word's length, the drawing)
+        self._kept: dict[Hashable, Any] = {}
 
     def at(self, n: int | None = None) -> tuple[int, Geometry]:
         """The length of the word of iteration ``n`` and its drawing (default the spec's
@@ -224,6 +226,13 @@ class Drawn:
     def known(self, n: int) -> tuple[int, Geometry] | None:
         """:meth:`at` where iteration ``n`` is drawn already, else None."""
         return self._made.get(n)
+
+    def kept(self, key: Hashable, make: Callable[[], Any]) -> Any:
+        """``make()``, made once under ``key``: a figure measured from these drawings that
+        more than one stage asks for (the gallery's table and its checks)."""
+        if key not in self._kept:
+            self._kept[key] = make()
+        return self._kept[key]
 
 
 def interpret(

@@ -235,7 +235,12 @@ def _metrics(
     from ..measurement import measure, predict, verify
 
     similarity = predict.similarity_dimension(spec)
-    box = measure.box_dimension(drawing)
+    # The box dimension at the depth the spec states for it (deep enough to measure),
+    # else at the drawing's.
+    box_depth, box = verify.stated_box_fit(spec, drawn) or (
+        spec.iterations,
+        measure.spec_box_dimension(spec, drawing),
+    )
     divider = measure.divider_lengths(drawing)
     divider_fit = measure.divider_dimension(drawing, divider)  # the walk made once
     checks = verify.verify(spec, limits=drawn.limits, drawn=drawn)
@@ -260,6 +265,7 @@ def _metrics(
         "box_dimension": None if box is None else box.value,
         "box_dimension_r_squared": None if box is None else box.r_squared,
         "box_dimension_caveat": None if box is None else box.caveat or None,
+        "box_dimension_iterations": box_depth,
         "divider_dimension": None if divider_fit is None else divider_fit.value,
         "divider_dimension_r_squared": None if divider_fit is None else divider_fit.r_squared,
         "divider_dimension_caveat": None if divider_fit is None else divider_fit.caveat or None,

@@ -15,13 +15,17 @@ from ..drawing.geometry import Geometry
 
 __all__ = [
     "FINEST_BOX",
+    "FIT_SIZES",
     "MAX_BOX_WORK",
     "MAX_DIVIDER_STEPS",
     "MAX_SAMPLES",
+    "MIN_BOXES",
     "MIN_BOX_R_SQUARED",
     "MIN_DIVIDER_R_SQUARED",
+    "OFFSETS",
     "DimensionFit",
     "box_dimension",
+    "box_sizes",
     "divider_dimension",
     "divider_lengths",
 ]
@@ -72,33 +76,218 @@ def _fit(log_x: np.ndarray, log_y: np.ndarray) -> tuple[float, float]:
     return float(slope), r_squared
 
 
-def _samples(lengths: np.ndarray, spacing: float) -> int:
-    """How many points :func:`_sample` makes along segments of ``lengths``."""
-    return int(np.maximum(1, np.ceil(lengths / spacing)).sum()) + 1
+def _pieces(lengths: np.ndarray, longest: float) -> np.ndarray:
+    """How many equal pieces each segment of ``lengths`` is cut into, none longer than
+    ``longest``."""
+    return np.maximum(1, np.ceil(lengths / longest)).astype(np.int64)
 
 
-def _sample(segments: np.ndarray, spacing: float) -> np.ndarray:
-    """Points along every segment, no further apart than ``spacing``."""
+def _cut(segments: np.ndarray, pieces: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The starts and ends of the segments cut into ``pieces`` equal pieces each."""
     delta = segments[:, 1] - segments[:, 0]
-    lengths = np.hypot(delta[:, 0], delta[:, 1])
-    pieces = np.maximum(1, np.ceil(lengths / spacing).astype(np.int64))
+    if int(pieces.max()) == 1:
+        return segments[:, 0], segments[:, 1]
     owner = np.repeat(np.arange(len(segments)), pieces)
     first = np.cumsum(pieces) - pieces
-    t = (np.arange(owner.size) - first[owner]) / pieces[owner]
-    points = segments[owner, 0] + delta[owner] * t[:, None]
-    return np.concatenate([points, segments[-1:, 1]])
+    step = (np.arange(owner.size) - first[owner]).astype(np.float64)
+    start = segments[owner, 0] + delta[owner] * (step / pieces[owner])[:, None]
+    end = segments[owner, 0] + delta[owner] * ((step + 1) / pieces[owner])[:, None]
+    return start, end
 
 
-#: Points sampled along a drawing for box counting, at most (about 16 bytes each).
+#: Pieces of segments times box sizes times grid offsets that one fit may count, at most
+#: (about 2 s at 40 ns each).
+MAX_BOX_WORK = 50_000_000
+
+
+#: Segments are cut into pieces no longer than the finest box: at most this many pieces
+#: (about 32 bytes each).
 MAX_SAMPLES = 4_000_000
 
 
-#: The finest box, as a fraction of the drawing's size: at most 20 sizes are counted.
+#: The finest box, as a fraction of the drawing's size.
 FINEST_BOX = 1e-6
 
 
-#: Points times sizes that one box count may take, at most (about 0.6 s).
-MAX_BOX_WORK = 12_000_000
+#: A box size counts towards the fit only where this many boxes, on average, hold the
+#: drawing: a count of a few boxes says more about where the grid falls than about the
+#: drawing.
+MIN_BOXES = 200
+
+
+#: Consecutive box sizes in the fit: the range where the log-log plot is straightest.
+FIT_SIZES = 3
+
+
+#: The grid's offsets the counts are averaged over, as fractions of a box: the first
+#: points of the R2 sequence (the plastic number's low-discrepancy sequence), so that no
+#: offset is a simple fraction that a lattice curve's lines fall on.
+_PLASTIC = 1.324717957244746
+OFFSETS = np.array([((0.5 + i / _PLASTIC) % 1, (0.5 + i / _PLASTIC**2) % 1) for i in range(1, 17)])
+
+
+def box_sizes(step: float, size: float, ratio: float | None, largest: float) -> list[float]:
+    """The box sides counted, from the finest up to ``largest`` times the drawing's
+    ``size``: aligned with a self-similar curve's scale factor (``step / ratio**j``,
+    ``j = m, 2m, ...``, the least ``m`` that at least doubles the box), or from the step up
+    by doubling where there is no ``ratio``."""
+    factor, eps = 2.0, step
+    if ratio is not None and 0 < ratio < 1:
+        factor = (1 / ratio) ** max(1, math.ceil(math.log(2) / -math.log(ratio) - 1e-9))
+        eps = step * factor
+    sizes = []
+    while eps <= size * largest * (1 + 1e-9):
+        sizes.append(eps)
+        eps *= factor
+    return sizes
+
+
+def box_dimension(
+    geometry: Geometry,
+    finest: float | None = None,
+    largest: float = 1 / 4,
+    ratio: float | None = None,
+) -> DimensionFit | None:
+    """Box-counting dimension: the slope of log N(eps) against log 1/eps.
+
+    The box sides are aligned with the curve's own scale factor where ``ratio`` is given
+    (a self-similar curve then has the same shape in every box size), and double from
+    ``finest`` (default the median segment) otherwise, up to ``largest`` times the
+    drawing's size. N(eps) counts the boxes each segment passes through, exactly (no
+    points sampled), averaged over 16 offsets of the grid. Sizes held by fewer than
+    :data:`MIN_BOXES` boxes are left out; the slope is fitted over the
+    :data:`FIT_SIZES` consecutive sizes where the plot is straightest (its local slopes
+    agree best), and reported with that range and its r². A drawing whose counts over
+    every size do not fall on a line (r² below :data:`MIN_BOX_R_SQUARED`) gets a caveat.
+    """
+    bounds = geometry.bounds()
+    if bounds is None or geometry.segment_count == 0 or bounds.size == 0:
+        return None
+    segments = geometry.segments - [bounds.xmin, bounds.ymin]
+    delta = segments[:, 1] - segments[:, 0]
+    lengths = np.hypot(delta[:, 0], delta[:, 1])
+    step = finest or float(np.median(lengths))
+    # No finer than the pieces' budget allows, nor than a millionth of the drawing: a
+    # drawing whose steps span six orders of magnitude (a step of 1 beside one of 1e-12)
+    # would be cut into as many pieces.
+    step = max(step, float(lengths.sum()) / MAX_SAMPLES, bounds.size * FINEST_BOX)
+    sizes = box_sizes(step, bounds.size, ratio, largest)
+    # The work is the pieces times the sizes and offsets: known before counting, and kept
+    # within the budget by leaving out the finest sizes (whose pieces are the most).
+    while (
+        len(sizes) > FIT_SIZES
+        and int(_pieces(lengths, sizes[0]).sum()) * len(sizes) * len(OFFSETS) > MAX_BOX_WORK
+    ):
+        sizes.pop(0)
+    if len(sizes) < FIT_SIZES:
+        return None
+    boxes = _Boxes(*_cut(segments, _pieces(lengths, sizes[0])))
+    counts: list[float] = []
+    for eps in sizes:
+        count = sum(boxes.crossed(eps, offset * eps) for offset in OFFSETS)
+        if count < MIN_BOXES * len(OFFSETS) and len(counts) >= FIT_SIZES:
+            break
+        counts.append(count / len(OFFSETS))
+    return _straightest(np.asarray(sizes[: len(counts)]), np.asarray(counts))
+
+
+def _straightest(sizes: np.ndarray, counts: np.ndarray) -> DimensionFit:
+    """The fit over the :data:`FIT_SIZES` consecutive sizes whose local slopes agree best
+    (the finest of equals), with a caveat where the counts over every size do not fall on
+    a line."""
+    x, y = -np.log(sizes), np.log(counts)
+    local = np.diff(y) / np.diff(x)
+    spans = [float(np.ptp(local[i : i + FIT_SIZES - 1])) for i in range(len(sizes) - FIT_SIZES + 1)]
+    first = int(np.argmin(spans))
+    chosen = slice(first, first + FIT_SIZES)
+    slope, r_squared = _fit(x[chosen], y[chosen])
+    caveat = _poor_fit(_fit(x, y)[1], MIN_BOX_R_SQUARED)
+    if counts[0] < MIN_BOXES:
+        caveat = (
+            f"too few boxes: {counts[0]:,.0f} of the finest size, below {MIN_BOXES} "
+            "(the drawing is too small to count)"
+        )
+    return DimensionFit(
+        slope, r_squared, float(sizes[chosen][0]), float(sizes[chosen][-1]), FIT_SIZES, caveat
+    )
+
+
+class _Boxes:
+    """Counts of the boxes a drawing's segments pass through, a grid at a time: the
+    segments' ends held as one array of points (``points[i] -> points[i + 1]`` where each
+    segment begins where the one before ended, a path; ``points[2i] -> points[2i + 1]``
+    otherwise), so that each point's box is found once, a coordinate at a time, in buffers
+    made once for every grid (numpy's loops over pairs of coordinates, and a new array of
+    millions of points a grid, cost more than the arithmetic)."""
+
+    def __init__(self, starts: np.ndarray, ends: np.ndarray) -> None:
+        if np.array_equal(starts[1:], ends[:-1]):
+            self.points, self.stride = np.concatenate([starts[:1], ends]), 1
+        else:
+            self.points, self.stride = np.stack([starts, ends], axis=1).reshape(-1, 2), 2
+        self._axes = [np.ascontiguousarray(self.points[:, axis]) for axis in (0, 1)]
+        self._scaled = np.empty(len(self.points))
+        self._cells = [np.empty(len(self.points), dtype=np.int64) for _ in (0, 1)]
+        self._keys = np.empty(len(self.points), dtype=np.int64)
+
+    def crossed(self, eps: float, offset: np.ndarray) -> int:
+        """How many boxes of side ``eps`` (the grid moved by ``offset``) the segments (none
+        longer than a box, no point negative) pass through.
+
+        A segment no longer than a box crosses at most one vertical and one horizontal
+        line of the grid: it passes through the boxes of its two ends, and where it crosses
+        both lines, through the one between, beside the line it crosses first. A box holds
+        its lower and left sides (a segment that ends on a line enters the box beyond
+        it)."""
+        scaled, keys, stride = self._scaled, self._keys, self.stride
+        moved: list[np.ndarray] = []
+        for axis, cells in enumerate(self._cells):
+            np.add(self._axes[axis], offset[axis], out=scaled)
+            np.divide(scaled, eps, out=scaled)
+            np.floor(scaled, out=scaled)
+            np.copyto(cells, scaled, casting="unsafe")
+            moved.append(cells[:-1] != cells[1:] if stride == 1 else cells[0::2] != cells[1::2])
+        columns, rows = self._cells
+        crossing = np.flatnonzero(np.logical_and(moved[0], moved[1], out=moved[0]))
+        height = int(rows.max()) + 1
+        size = (int(columns.max()) + 1) * height
+        np.multiply(columns, height, out=keys)
+        keys += rows
+        ends = crossing * stride, crossing * stride + 1
+        between = _between(self.points, ends, eps, offset, self._cells)
+        between = between[:, 0] * height + between[:, 1]
+        if size > _MARKED:
+            return int(np.unique(np.concatenate([keys, between])).size)
+        marked = np.zeros(size, dtype=bool)
+        marked[keys] = True
+        marked[between] = True
+        return int(np.count_nonzero(marked))
+
+
+def _between(
+    points: np.ndarray,
+    ends: tuple[np.ndarray, np.ndarray],
+    eps: float,
+    offset: np.ndarray,
+    cells: list[np.ndarray],
+) -> np.ndarray:
+    """The boxes between the ends (indices into ``points``, whose boxes' columns and rows
+    are ``cells``) of
+    segments whose ends' boxes differ in both column and row, beside the line each crosses
+    first; none for a segment through a corner of the grid."""
+    first, last = ends
+    p, q = (points[first] + offset) / eps, (points[last] + offset) / eps
+    cp = np.stack([cells[0][first], cells[1][first]], axis=1)
+    cq = np.stack([cells[0][last], cells[1][last]], axis=1)
+    # The fraction of the way to each line crossed (the larger of the two cells' indices).
+    to_x = (np.maximum(cp[:, 0], cq[:, 0]) - p[:, 0]) / (q[:, 0] - p[:, 0])
+    to_y = (np.maximum(cp[:, 1], cq[:, 1]) - p[:, 1]) / (q[:, 1] - p[:, 1])
+    kept = to_x != to_y
+    x_first = (to_x < to_y)[kept]
+    cp, cq = cp[kept], cq[kept]
+    return np.stack(
+        [np.where(x_first, cq[:, 0], cp[:, 0]), np.where(x_first, cp[:, 1], cq[:, 1])], axis=1
+    )
 
 
 #: Steps of all the divider's walks together, at most (each is a few numpy calls, about
@@ -108,72 +297,6 @@ MAX_DIVIDER_STEPS = 100_000
 
 #: The walks' steps, all rulers together, over the first walk's: 1 + 1/sqrt(2) + 1/2 + ...
 _WALKS = 1 / (1 - 1 / math.sqrt(2))
-
-
-def box_dimension(
-    geometry: Geometry, finest: float | None = None, largest: float = 1 / 4
-) -> DimensionFit | None:
-    """Box-counting dimension: the slope of log N(eps) against log 1/eps.
-
-    The boxes tile the drawing's bounding box from its lower left corner, the last row and
-    column closing on its far sides (so a segment is k boxes, not k + 1, and a filled square
-    k^2). Their sides run from ``largest`` times the drawing's size down by halves to
-    ``finest`` (default the median segment length: below the step a curve looks like
-    straight lines). Points are sampled along the segments at half the finest box.
-    """
-    bounds = geometry.bounds()
-    if bounds is None or geometry.segment_count == 0 or bounds.size == 0:
-        return None
-    delta = geometry.segments[:, 1] - geometry.segments[:, 0]
-    lengths = np.hypot(delta[:, 0], delta[:, 1])
-    finest = finest or float(np.median(lengths))
-    # No finer than the sampling budget allows, nor than a millionth of the drawing: the
-    # work is the samples times the box sizes, and a drawing whose steps span six orders of
-    # magnitude (a step of 1 beside one of 1e-12) would count 40 sizes of 4 million points.
-    finest = max(finest, 2 * float(lengths.sum()) / MAX_SAMPLES, bounds.size * FINEST_BOX)
-    sizes = []
-    eps = bounds.size * largest
-    while eps >= finest * (1 - 1e-9):
-        sizes.append(eps)
-        eps /= 2
-    # The work is the points sampled times the sizes counted: known before counting, and
-    # kept within the budget by leaving out the finest sizes (which cost the most points).
-    while len(sizes) > 3 and _samples(lengths, sizes[-1] / 2) * len(sizes) > MAX_BOX_WORK:
-        sizes.pop()
-    if len(sizes) < 3:
-        return None
-    points = _sample(geometry.segments, sizes[-1] / 2)
-    points -= points.min(axis=0)
-    extent = points.max(axis=0)
-    counts = _box_counts(points, sizes, extent)
-    eps_array = np.asarray(sizes)
-    slope, r_squared = _fit(-np.log(eps_array), np.log(np.asarray(counts, dtype=float)))
-    caveat = _poor_fit(r_squared, MIN_BOX_R_SQUARED)
-    return DimensionFit(slope, r_squared, sizes[-1], sizes[0], len(sizes), caveat)
-
-
-def _box_counts(points: np.ndarray, sizes: list[float], extent: np.ndarray) -> list[int]:
-    """How many boxes of each side in ``sizes`` (halving, from the largest) hold a point;
-    points on the far sides of the extent belong to the last box, as a closed interval
-    would have it.
-
-    The points are put in the finest boxes once; a box twice as large is the finest ones
-    shifted right by a bit, exactly (the sides are the finest times powers of two, so
-    ``floor(p / 2e) == floor(p / e) // 2`` in floats too), so each coarser count takes
-    the distinct finest boxes, far fewer than the points."""
-    cells = np.floor(points / sizes[-1]).astype(np.int64)
-    columns, rows = (int(c) + 1 for c in cells.max(axis=0))  # a box as one number
-    finest = np.stack(
-        np.divmod(_distinct(cells[:, 0] * rows + cells[:, 1], columns * rows), rows), axis=1
-    )
-    counts = []
-    for shift, eps in enumerate(reversed(sizes)):
-        last = np.maximum(np.ceil(extent / eps * (1 - 1e-12)).astype(np.int64) - 1, 0)
-        cells = np.minimum(finest >> shift, last)
-        height = int(last[1]) + 1
-        keys = cells[:, 0] * height + cells[:, 1]
-        counts.append(_distinct(keys, (int(last[0]) + 1) * height).size)
-    return counts[::-1]
 
 
 #: The most boxes :func:`_distinct` marks in a table (a byte each), rather than sorting.

@@ -50,8 +50,20 @@ __all__ = [
     "measure",
     "measure_drawings",
     "notes",
+    "spec_box_dimension",
     "table",
 ]
+
+
+def spec_box_dimension(
+    spec: Spec, geometry: Geometry, largest: float = 1 / 4
+) -> DimensionFit | None:
+    """The box dimension of a drawing of ``spec``, its box sizes aligned with the spec's
+    scale factor where that shrinks the step (the curve then has one shape at every size
+    counted), doubling otherwise."""
+    ratio = spec.scale.value
+    return box_dimension(geometry, largest=largest, ratio=ratio if 0 < ratio < 1 else None)
+
 
 #: A curve is closed when its end is within this fraction of its size from its start.
 CLOSURE_TOLERANCE = 1e-9
@@ -243,7 +255,7 @@ def _rows(spec: Spec, drawings: Sequence[Measured], dimension: bool, last: int) 
                 closed=d.closed,
                 area=d.area,
                 area_ratio=d.area / first if d.area is not None and first else None,
-                box_dimension=box_dimension(geometry) if geometry else None,
+                box_dimension=spec_box_dimension(spec, geometry) if geometry else None,
                 divider_dimension=divider_dimension(geometry) if geometry else None,
                 predicted_segments=segments,
                 predicted_length=segments * spec.step_at(n)

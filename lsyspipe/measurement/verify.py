@@ -18,8 +18,9 @@ from ..rewriting import rewrite
 from ..spec.model import BoxDimension, Spec
 from ..spec.numbers import Expression, Number
 from . import measure, predict
+from .dimensions import DimensionFit
 
-__all__ = ["SEGMENT_DEPTHS", "Check", "verify", "verify_all"]
+__all__ = ["SEGMENT_DEPTHS", "Check", "stated_box_fit", "verify", "verify_all"]
 
 #: Segment counts are checked exactly at these depths.
 SEGMENT_DEPTHS = range(7)
@@ -116,16 +117,31 @@ def _similarity(spec: Spec, stated: Number) -> tuple[str, str, bool]:
     return _number(stated), f"{found.value:.10g}", ok
 
 
+def stated_box_fit(spec: Spec, drawn: drawer.Drawn) -> tuple[int, DimensionFit | None] | None:
+    """The box-counting fit at the depth the spec's ``expect.box_dimension`` states, with
+    its largest box, and that depth (made once for ``drawn``); None where none is stated."""
+    box = spec.expect.box_dimension
+    if box is None:
+        return None
+    depth = spec.iterations if box.iterations is None else box.iterations
+
+    def fit() -> DimensionFit | None:
+        return measure.spec_box_dimension(spec, drawn.at(depth)[1], largest=box.largest_box)
+
+    return depth, drawn.kept(("box_dimension", depth, box.largest_box), fit)
+
+
 def _box(spec: Spec, box: BoxDimension, drawn: drawer.Drawn) -> tuple[str, str, bool]:
     """The stated box-counting dimension against the fit, within the stated tolerance."""
-    depth = spec.iterations if box.iterations is None else box.iterations
-    geometry = drawn.at(depth)[1]
-    fit = measure.box_dimension(geometry, largest=box.largest_box)
+    depth, fit = stated_box_fit(spec, drawn) or (0, None)
     expected = f"{_number(box.value)} ± {box.tolerance:g}"
     if fit is None:
         return expected, f"too few box sizes at n={depth}", False
     ok = abs(fit.value - box.value.value) <= box.tolerance and fit.applies
-    shown = f"{fit.value:.4f} at n={depth} (r²={fit.r_squared:.4f}, {fit.scales} sizes)"
+    shown = (
+        f"{fit.value:.4f} at n={depth} (r²={fit.r_squared:.4f} over {fit.scales} box sizes, "
+        f"{fit.smallest:.3g} to {fit.largest:.3g})"
+    )
     if not fit.applies:
         shown += f"; {fit.caveat}"
     return expected, shown, ok

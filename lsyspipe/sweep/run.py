@@ -116,7 +116,7 @@ def measured(
     if "similarity_dimension" in measures:
         found["similarity_dimension"] = predict.similarity_dimension(spec).value
     if "box_dimension" in measures:
-        fit = measure.box_dimension(geometry)
+        fit = measure.spec_box_dimension(spec, geometry)
         found["box_dimension"] = None if fit is None else fit.value
         found["box_dimension_r2"] = None if fit is None else fit.r_squared
         found["box_dimension_smallest"] = None if fit is None else fit.smallest

@@ -13,6 +13,7 @@ from lsyspipe.measurement import dimensions, measure, predict
 from lsyspipe.rewriting.rewrite import expand
 from lsyspipe.spec import loads
 
+from ..reference import boxes_crossed_naive
 from ..strategies import specs
 
 HILBERT = loads("name: h\naxiom: A\nrules: {A: +BF-AFA-FB+, B: -AF+BFB+FA-}\nangle: 90\nscale: 1/2")
@@ -62,10 +63,13 @@ def test_measuring_never_crashes_on_a_valid_spec(spec, n):
 
 
 def test_box_dimension_of_the_hilbert_curve_tends_to_two():
+    # The grid's offsets are averaged over, so a box count of a filled square of k boxes a
+    # side is about (k + 1)^2: the estimate comes up to 2 as the boxes get finer.
     estimates = [
         measure.box_dimension(interpret(HILBERT, expand(HILBERT, n), n)).value for n in (5, 7, 9)
     ]
-    assert all(abs(e - 2) < 0.02 for e in estimates)
+    assert estimates == sorted(estimates) and all(e < 2.01 for e in estimates)
+    assert abs(estimates[-1] - 2) < 0.01
 
 
 def test_snowflake_area_ratio_tends_to_eight_fifths():
@@ -102,27 +106,39 @@ def test_the_snowflake_streamed_keeps_its_area():
     assert streamed.closed and math.isclose(streamed.area, rows[5].area, rel_tol=1e-12)
 
 
-def _boxes_afresh(points, eps, extent):
-    """The boxes of side ``eps`` holding a point, counted from the points themselves."""
-    last = np.maximum(np.ceil(extent / eps * (1 - 1e-12)).astype(np.int64) - 1, 0)
-    cells = np.minimum(np.floor(points / eps).astype(np.int64), last)
-    return len({(int(x), int(y)) for x, y in cells})
-
-
 @given(
-    st.lists(st.tuples(st.floats(0, 1e3), st.floats(0, 1e3)), min_size=1, max_size=200),
-    st.floats(1e-3, 1e3),
-    st.integers(1, 12),
+    st.lists(
+        st.tuples(st.floats(0, 100), st.floats(0, 100), st.floats(0, 2 * math.pi), st.floats(0, 1)),
+        min_size=1,
+        max_size=60,
+    ),
+    st.floats(0.01, 50),
+    st.tuples(st.floats(0, 1), st.floats(0, 1)),
 )
-def test_box_counts_from_the_finest_boxes_equal_counting_each_size_afresh(points, largest, n):
-    points = np.asarray(points, dtype=np.float64)
-    points -= points.min(axis=0)
-    extent = points.max(axis=0)
-    sizes = [largest / 2**k for k in range(n)]
-    expected = [_boxes_afresh(points, eps, extent) for eps in sizes]
-    assert dimensions._box_counts(points, sizes, extent) == expected
-    marked, dimensions._MARKED = dimensions._MARKED, 0  # every count by sorting instead
+def test_boxes_crossed_by_segments_no_longer_than_a_box_are_those_cut_at_the_grid_lines(
+    segments, eps, offset
+):
+    steps = eps * np.array([[t * math.cos(a), t * math.sin(a)] for _, _, a, t in segments])
+    starts = 2 * eps * len(segments) + np.array([[x, y] for x, y, _, _ in segments])
+    ends = starts + steps  # no end negative, nor any point of the path below
+    shift = np.asarray(offset) * eps
+    expected = boxes_crossed_naive(list(zip(starts, ends, strict=True)), eps, shift)
+    path = starts[0] + np.concatenate([[[0, 0]], np.cumsum(steps, axis=0)])  # the same steps
+    joined = boxes_crossed_naive(list(pairwise(path)), eps, shift)
+    marked = dimensions._MARKED
     try:
-        assert dimensions._box_counts(points, sizes, extent) == expected
+        for dimensions._MARKED in (marked, 0):  # boxes marked in a table, then sorted
+            assert dimensions._Boxes(starts, ends).crossed(eps, shift) == expected
+            assert dimensions._Boxes(path[:-1], path[1:]).crossed(eps, shift) == joined
     finally:
         dimensions._MARKED = marked
+
+
+@given(st.floats(1e-3, 1e3), st.floats(0.05, 0.95), st.floats(1, 1e4))
+def test_box_sizes_aligned_with_a_scale_factor_grow_by_its_power_of_at_least_two(step, ratio, size):
+    sizes = dimensions.box_sizes(step, size, ratio, 1 / 4)
+    assert all(eps <= size / 4 * (1 + 1e-9) for eps in sizes)
+    assert not sizes or sizes[0] > step
+    for a, b in pairwise(sizes):
+        power = math.log(b / a) / math.log(1 / ratio)
+        assert b / a >= 2 * (1 - 1e-9) and abs(power - round(power)) < 1e-6

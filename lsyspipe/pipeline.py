@@ -8,7 +8,7 @@
 from __future__ import annotations
 
 from collections import Counter
-from collections.abc import Iterable, Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TypedDict, Unpack
@@ -375,11 +375,25 @@ def build_gallery(
     *,
     limits: Limits = DEFAULT,
     full: bool = False,
+    sweep_progress: Callable[[gallery.Family, int, int], None] | None = None,
 ) -> gallery.GalleryResult:
     """Render the specs found in ``paths`` into the gallery ``out_dir``, keeping the entries
     whose inputs are unchanged (all rendered with ``full``); see
-    :func:`lsyspipe.gallery.build`."""
+    :func:`lsyspipe.gallery.build`. A gallery of the bundled specs holds the bundled
+    sweeps' pages too (``sweeps/NAME/``, their unchanged rows reused), ``sweep_progress``
+    told of each."""
     from . import gallery
+
+    families = None
+    sweeps = sorted(Path(folders.SWEEPS).glob("*.yaml"))
+    bundled = Path(DEFAULT_SPECS).resolve()
+    if sweeps and all(Path(p).resolve() == bundled for p in paths):
+        from .sweep import report
+
+        def families(folder: Path, previous: Path | None) -> list[gallery.Family]:
+            return report.into_gallery(
+                sweeps, folder, previous, jobs=jobs, limits=limits, progress=sweep_progress
+            )
 
     return gallery.build(
         paths,
@@ -389,6 +403,7 @@ def build_gallery(
         accept_failures=accept_failures,
         limits=limits,
         full=full,
+        families=families,
     )
 
 

@@ -50,6 +50,6 @@ def test_a_spec_added_as_the_readme_shows_leaves_the_tests_passing(tmp_path):
     assert "note: specs/sierpinski-carpet-sketch.yaml:1:1: description: add a description" in said
     code, said = run("lsyspipe", "gallery", "--update", "--jobs", "2")
     assert code == 0, said
-    assert re.search(r"\(3 rendered, \d+ unchanged\)", said), said  # only the new ones
+    assert re.search(r"\(3 rendered, \d+ unchanged[;)]", said), said  # only the new ones
     code, said = run("pytest", *READING_SPECS, "-p", "no:cacheprovider", "-q", "-n", "0")
     assert code == 0, said[-3000:]

@@ -104,9 +104,17 @@ def _gallery(arguments: argparse.Namespace) -> int:
         accept_failures=arguments.accept_failures,
         limits=limits_of(arguments),
         full=arguments.full,
+        sweep_progress=lambda family, done, total: _swept(progress, family, done, total),
     )
     progress.close()
     return _built(result)
+
+
+def _swept(progress: Progress, family: Any, done: int, total: int) -> None:
+    """A line for each sweep of the gallery made (after the specs' bar, which it ends)."""
+    progress.close()
+    status = "ok" if family.ok else f"FAIL: {len(family.failed)} of {family.variants} variants"
+    print(f"[sweep {done}/{total}] {family.name} {status}", file=sys.stderr)
 
 
 def _checked(report: Any, out: str) -> int:
@@ -136,6 +144,10 @@ def _built(result: Any) -> int:
     """Print what a build made; its exit status."""
     for entry in result.failed:
         print(f"failed: {entry.name}: {entry.problem}")
+    failing = [family for family in result.families if not family.ok]
+    for family in failing:
+        variants = ", ".join(str(v) for v in family.failed)
+        print(f"failed: sweep {family.name}: variants {variants} fail its expectations")
     if result.kept:
         shown = ", ".join(result.kept[:3])
         if len(result.kept) > 3:
@@ -148,9 +160,12 @@ def _built(result: Any) -> int:
             if result.out_dir.exists()
             else f"no gallery was written to {result.out_dir}"
         )
+        said = f"{failed} of {count(len(result.entries), 'spec')}"
+        if failing:
+            said += f" and {len(failing)} of {count(len(result.families), 'sweep')}"
         print(
-            f"{failed} of {count(len(result.entries), 'spec')} failed: {kept}; fix them, or "
-            "put the gallery in place with its failures marked with --accept-failures"
+            f"{said} failed: {kept}; fix them, or put the gallery in place with its failures "
+            "marked with --accept-failures"
         )
         return 1
     done = f"{len(result.rendered)} rendered"
@@ -159,6 +174,8 @@ def _built(result: Any) -> int:
     done += f", {len(result.unchanged)} unchanged"
     if result.removed:
         done += f", {len(result.removed)} removed ({', '.join(result.removed)})"
+    if result.families:
+        done += f"; {count(len(result.families), 'sweep')} in {result.out_dir / 'sweeps'}"
     print(
         f"{len(result.entries) - failed} of {count(len(result.entries), 'spec')} "
         f"ok in {result.out_dir / 'index.html'} ({done})"

@@ -25,7 +25,7 @@ from .cache import input_digests, previous_digests
 from .entry import Entry, strip_depths
 from .layout import COMPARED, DIFF_FOLDER, MANIFEST, SPEC_FILES, UNCOMPARED
 from .make import GalleryResult, Progress, build, spec_files
-from .page import index_html, page_differences, spec_html
+from .page import Family, index_html, page_differences, spec_html
 
 __all__ = [
     "COMPARED",
@@ -34,6 +34,7 @@ __all__ = [
     "SPEC_FILES",
     "UNCOMPARED",
     "Entry",
+    "Family",
     "GalleryResult",
     "Progress",
     "build",

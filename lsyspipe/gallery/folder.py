@@ -14,7 +14,7 @@ from pathlib import Path
 
 from ..errors import LsysError, OutputError
 from ..files import os_reason
-from .layout import DIFF_FOLDER, MANIFEST, SCRATCH, SPEC_FILES
+from .layout import DIFF_FOLDER, FAMILIES, MANIFEST, SCRATCH, SPEC_FILES
 
 __all__ = [
     "carry_foreign_files",
@@ -120,7 +120,7 @@ def carry_foreign_files(out: Path, staging: Path) -> list[str]:
 def _written_by_gallery(relative: Path) -> bool:
     """Whether a file at ``relative`` in a gallery is one the gallery (or its check) writes."""
     parts = relative.parts
-    if parts[0] == DIFF_FOLDER or parts[0].startswith(SCRATCH):
+    if parts[0] in (DIFF_FOLDER, FAMILIES) or parts[0].startswith(SCRATCH):
         return True
     if len(parts) == 1:
         return parts[0] in ("index.html", MANIFEST)

@@ -6,6 +6,7 @@ from __future__ import annotations
 __all__ = [
     "COMPARED",
     "DIFF_FOLDER",
+    "FAMILIES",
     "MANIFEST",
     "MAX_KEPT_FILE",
     "SCRATCH",
@@ -42,6 +43,11 @@ UNCOMPARED = ("{name}-plot.png", "{name}-growth.gif")
 #: Of those, the pictures ``gallery --check`` compares (with the geometry's fingerprint):
 #: all that a check's build makes.
 COMPARED = ("{name}.png", "{name}-strip.png")
+
+
+#: The gallery's folder of the bundled sweeps' pages (``sweeps/NAME/index.html``), every
+#: file in it written by the build.
+FAMILIES = "sweeps"
 
 
 #: Scratch folders beside the gallery start with this (and .gitignore names it).

@@ -30,12 +30,17 @@ from .folder import (
     scratch,
     swap_into_place,
 )
-from .layout import MANIFEST
-from .page import index_html
+from .layout import FAMILIES, MANIFEST
+from .page import Family, index_html
 
-__all__ = ["GalleryResult", "Progress", "build", "spec_files"]
+__all__ = ["Families", "GalleryResult", "Progress", "build", "spec_files"]
 
 Progress = Callable[["Entry", int, int], None]
+
+#: What makes the sweeps' pages of a gallery: given the folder being built and the previous
+#: gallery (whose rows it may reuse; None for a full build), it writes ``sweeps/NAME/`` in
+#: the first and says what the page links.
+Families = Callable[[Path, Path | None], Sequence[Family]]
 
 
 @dataclass(frozen=True)
@@ -48,6 +53,7 @@ class GalleryResult:
     kept: tuple[str, ...] = ()  # files in the folder that the gallery did not write, kept
     unchanged: tuple[str, ...] = ()  # specs whose inputs were unchanged: their files kept
     removed: tuple[str, ...] = ()  # specs of the previous gallery that are gone
+    families: tuple[Family, ...] = ()  # the sweeps whose pages it holds
 
     @property
     def rendered(self) -> tuple[str, ...]:
@@ -72,6 +78,7 @@ def build(
     full: bool = False,
     extras: bool = True,
     compare: Callable[[Path], Any] | None = None,
+    families: Families | None = None,
 ) -> GalleryResult:
     """Render every spec found in ``paths`` into a fresh gallery at ``out_dir``.
 
@@ -84,10 +91,14 @@ def build(
     ``worker_seconds`` to render; without ``extras``, the SVG, the pictures of
     :data:`UNCOMPARED` and the page are not made (what ``gallery --check`` builds).
     ``compare(folder)``, where given, is run in the worker on a spec's fresh files; what it
-    returns is the entry's ``compared``.
+    returns is the entry's ``compared``. ``families``, where given (with ``extras``), makes
+    the sweeps' pages the page links; a sweep with a variant that fails its expectations
+    fails the build as a spec would.
     """
     out = Path(out_dir)
     files = _files_to_build(paths, out)
+    if families and any(f.stem == FAMILIES for f in files):
+        raise LsysError(f"a spec named {FAMILIES!r} would share the folder of the sweeps' pages")
     with locked(out):
         remove_leftovers(out)
         made_from = input_digests(files)
@@ -102,8 +113,10 @@ def build(
             if progress:
                 for done, name in enumerate(sorted(reused), start=len(fresh) + 1):
                     progress(reused[name], done, len(files))
-            _write_index(staging, entries, made_from, page=extras)
-            kept = any(not e.ok for e in entries) and not accept_failures
+            linked = tuple(families(staging, None if full else out)) if families and extras else ()
+            _write_index(staging, entries, made_from, page=extras, families=linked)
+            failing = any(not e.ok for e in entries) or any(not f.ok for f in linked)
+            kept = failing and not accept_failures
             foreign: list[str] = []
             if kept:
                 shutil.rmtree(staging)
@@ -120,6 +133,7 @@ def build(
         kept=tuple(foreign),
         unchanged=tuple(sorted(reused)),
         removed=tuple(sorted(set(previous) - {f.stem for f in files})),
+        families=linked,
     )
 
 
@@ -207,7 +221,11 @@ def _render_all(
 
 
 def _write_index(
-    folder: Path, entries: Sequence[Entry], made_from: dict[str, str], page: bool = True
+    folder: Path,
+    entries: Sequence[Entry],
+    made_from: dict[str, str],
+    page: bool = True,
+    families: Sequence[Family] = (),
 ) -> None:
     """The manifest (fingerprints, failures, what each entry was made from) and, with
     ``page``, the page."""
@@ -221,4 +239,4 @@ def _write_index(
     }
     write_atomic(folder / MANIFEST, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
     if page:
-        write_atomic(folder / "index.html", index_html(entries))
+        write_atomic(folder / "index.html", index_html(entries, families))

@@ -5,23 +5,48 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from .. import __version__
 from .entry import Entry
+from .layout import FAMILIES
 
 if TYPE_CHECKING:
     import jinja2
 
-__all__ = ["index_html", "page_differences", "spec_html"]
+__all__ = ["Family", "index_html", "page_differences", "spec_html"]
 
 
-def index_html(entries: Sequence[Entry]) -> str:
-    """The gallery page, from ``templates/index.html``: a summary table, then one card per
-    spec that rendered (those failing a check marked so), then the specs that did not."""
+@dataclass(frozen=True)
+class Family:
+    """A sweep whose page the gallery holds (``sweeps/NAME/index.html``): what its link
+    says, and the variants that fail an expectation."""
+
+    name: str
+    title: str
+    variants: int
+    failed: tuple[int, ...] = ()
+
+    @property
+    def href(self) -> str:
+        """The sweep's page, relative to the gallery's."""
+        return f"{FAMILIES}/{self.name}/index.html"
+
+    @property
+    def ok(self) -> bool:
+        """Whether every variant meets the sweep's expectations."""
+        return not self.failed
+
+
+def index_html(entries: Sequence[Entry], families: Sequence[Family] = ()) -> str:
+    """The gallery page, from ``templates/index.html``: a summary table, the sweeps' pages
+    linked, one card per spec that rendered (those failing a check marked so), then the
+    specs that did not."""
     return _page_template().render(
         specs=[e.metrics for e in entries if e.metrics],
         failed=[e for e in entries if not e.rendered],
+        families=families,
         version=__version__,
     )
 

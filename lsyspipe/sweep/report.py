@@ -4,14 +4,57 @@ thumbnail with its values, and ``index.html`` tying them together."""
 
 from __future__ import annotations
 
-import base64
+import shutil
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
 from ..files import write_atomic
-from .model import Sweep
+from ..gallery.layout import FAMILIES
+from ..gallery.page import Family
+from ..limits import DEFAULT, Limits
+from . import run
+from .model import Sweep, load_sweep
 
-__all__ = ["write_report"]
+__all__ = ["into_gallery", "write_report"]
+
+
+def into_gallery(
+    files: Sequence[Path],
+    folder: Path,
+    previous: Path | None,
+    *,
+    jobs: int | None = None,
+    limits: Limits = DEFAULT,
+    progress: Callable[[Family, int, int], None] | None = None,
+) -> list[Family]:
+    """The sweeps of ``files`` run into the gallery being built in ``folder``
+    (``sweeps/NAME/``: its rows, plots and page, no timings), each reusing the rows of
+    ``previous`` gallery's run whose variant is unchanged; what the gallery's page links."""
+    families = []
+    for done, file in enumerate(files, start=1):
+        sweep = load_sweep(file)
+        target = folder / FAMILIES / sweep.name
+        if previous is not None:
+            _carry(previous / FAMILIES / sweep.name, target)
+        outcome = run.run(sweep, folder / FAMILIES, jobs=jobs, limits=limits, timed=False)
+        write_report(sweep, outcome.folder, outcome.rows, outcome.found)
+        family = Family(sweep.name, sweep.title, len(outcome.rows), tuple(outcome.failed))
+        families.append(family)
+        if progress:
+            progress(family, done, len(files))
+    return families
+
+
+def _carry(before: Path, target: Path) -> None:
+    """The rows and thumbnails of a sweep's run in a previous gallery, copied for its run
+    in the new one to reuse (what is not a regular file is left behind)."""
+    kept = [before / "variants.json", *sorted((before / "thumbs").glob("*.png"))]
+    for path in kept:
+        if path.is_file() and not path.is_symlink():
+            destination = target / path.relative_to(before)
+            destination.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(path, destination)
 
 
 def write_report(
@@ -28,9 +71,6 @@ def write_report(
             file = f"{measure}-by-{name}.png"
             write_atomic(folder / file, _plot(sweep, rows, measure, name))
             plots.append((measure, name, file))
-    for index, result in found.items():
-        if result.get("thumbnail"):
-            write_atomic(folder / "thumbs" / f"{index}.png", base64.b64decode(result["thumbnail"]))
     pages = Environment(loader=PackageLoader("lsyspipe"), autoescape=select_autoescape())
     html = pages.get_template("sweep.html").render(
         sweep=sweep,
@@ -38,6 +78,7 @@ def write_report(
         plots=plots,
         names=list(sweep.vary),
         failed=[r for r in rows if not r["ok"]],
+        thumbnails={index: result.get("thumbnail") for index, result in found.items()},
     )
     return write_atomic(folder / "index.html", html)
 

@@ -5,8 +5,9 @@ worker processes (or on a Dask cluster), the rows written in the sweep's order.
 range of box sizes beside it), each expectation's value and verdict. Nothing that differs
 from run to run is in it, so that two runs anywhere give the same bytes: the times and the
 hosts go in ``timings.json``. ``variants.json`` keeps each finished row under a digest of
-what made it (the variant's spec, the measures, lsyspipe's code): a run again reuses the
-rows whose digest is unchanged, and an interrupted run keeps every row it finished.
+what made it (the variant's spec, the measures, lsyspipe's code), its thumbnail in
+``thumbs/`` named by the digest: a run again reuses the rows whose digest is unchanged, and
+an interrupted run keeps every row it finished.
 """
 
 from __future__ import annotations
@@ -156,11 +157,13 @@ def run(
     dask: str | None = None,
     limits: Limits = DEFAULT,
     progress: Callable[[int, int, Variant, bool], None] | None = None,
+    timed: bool = True,
 ) -> Outcome:
     """Measure every variant of ``sweep`` into ``out/NAME`` (rows reused where unchanged),
     locally in ``jobs`` worker processes or on the Dask scheduler at ``dask`` (``local``:
     a cluster of ``jobs`` workers on this machine); interrupted, it writes the rows it has
-    finished before it stops."""
+    finished before it stops. Without ``timed`` no ``timings.json`` is written (a
+    gallery holds only what is the same on every run)."""
     variants = sweep.variants()
     cost(sweep, variants, limits=limits)
     folder = out / sweep.name
@@ -169,7 +172,8 @@ def run(
     found: dict[int, dict[str, Any]] = {}
     timings: dict[int, tuple[str, float]] = {}
     for v, d in zip(variants, digests, strict=True):
-        if d in kept:
+        thumbnail = kept.get(d, {}).get("thumbnail")
+        if d in kept and (not thumbnail or (folder / "thumbs" / str(thumbnail)).is_file()):
             found[v.index] = kept[d]
     reused = len(found)
     todo = [v for v in variants if v.index not in found]
@@ -178,15 +182,26 @@ def run(
     try:
         for k, (result, host, seconds) in runner(tasks):
             variant = todo[k]
-            found[variant.index] = result
+            found[variant.index] = _thumbnail_kept(folder, digests[variant.index], result)
             timings[variant.index] = (host, seconds)
             if progress:
                 progress(len(found), len(variants), variant, "error" not in result)
     finally:
-        _write(sweep, folder, variants, digests, found, timings)
+        _write(sweep, folder, variants, digests, found, timings if timed else None)
     rows = rows_of(sweep, variants, found)
     failed = [row["variant"] for row in rows if not row["ok"]]
     return Outcome(rows, reused, failed, folder, found)
+
+
+def _thumbnail_kept(folder: Path, digest: str, result: dict[str, Any]) -> dict[str, Any]:
+    """``result`` with its thumbnail written to ``thumbs/`` (named by the variant's digest,
+    so that a row reused keeps its own) and named in its place."""
+    data = result.get("thumbnail")
+    if not data:
+        return result
+    name = f"{digest[:16]}.png"
+    write_atomic(folder / "thumbs" / name, base64.b64decode(data))
+    return {**result, "thumbnail": name}
 
 
 def _kept(path: Path) -> dict[str, dict[str, Any]]:
@@ -262,13 +277,20 @@ def _write(
     variants: list[Variant],
     digests: list[str],
     found: dict[int, dict[str, Any]],
-    timings: dict[int, tuple[str, float]],
+    timings: dict[int, tuple[str, float]] | None,
 ) -> None:
-    """results.csv, variants.json (the rows by digest) and timings.json, of what is found."""
+    """results.csv, variants.json (the rows by digest) and timings.json (where there are
+    ``timings``), of what is found."""
     rows = rows_of(sweep, variants, found)
     write_atomic(folder / "results.csv", csv_text(rows))
     kept = {digests[i]: found[i] for i in sorted(found) if "error" not in found[i]}
-    write_atomic(folder / "variants.json", json.dumps(kept, sort_keys=True) + "\n")
+    write_atomic(folder / "variants.json", json.dumps(kept, sort_keys=True, indent=0) + "\n")
+    thumbnails = {row.get("thumbnail") for row in found.values()}
+    for stale in (folder / "thumbs").glob("*.png"):  # of variants no longer swept
+        if stale.name not in thumbnails:
+            stale.unlink()
+    if timings is None:
+        return
     shown = {str(i): {"host": h, "seconds": round(s, 4)} for i, (h, s) in sorted(timings.items())}
     write_atomic(folder / "timings.json", json.dumps(shown, indent=1) + "\n")
 

@@ -90,8 +90,11 @@ def test_the_rows_are_the_same_bytes_on_every_run_and_reused_where_unchanged(tmp
     assert rerun.reused == 6 and (tmp_path / "a" / "s" / "results.csv").read_bytes() == a
     write_sweep(tmp_path, KOCH.replace("to: 5", "to: 6"))  # one more variant
     assert pipeline.sweep(path, tmp_path / "a", jobs=2).reused == 6
-    for made in ("index.html", "segments-by-iterations.png", "thumbs/3.png", "timings.json"):
+    for made in ("index.html", "segments-by-iterations.png", "timings.json"):
         assert (tmp_path / "a" / "s" / made).is_file()
+    # A thumbnail a variant, named by its digest: those of the variants swept, no others.
+    thumbs = sorted(p.name for p in (tmp_path / "a" / "s" / "thumbs").iterdir())
+    assert len(thumbs) == 7 and all(name.endswith(".png") for name in thumbs)
 
 
 def test_a_failing_expectation_fails_the_sweep_naming_its_variants(tmp_path, capsys):
@@ -142,9 +145,44 @@ def test_ctrl_c_exits_130_keeping_the_finished_rows_which_a_rerun_reuses(tmp_pat
 
 @pytest.mark.parametrize("path", sorted(SWEEPS.glob("*.yaml")), ids=lambda p: p.stem)
 @pytest.mark.slow
-def test_a_bundled_sweep_holds(path, tmp_path):
+def test_a_bundled_sweep_holds_and_its_committed_page_is_what_it_makes(path, tmp_path):
     done = pipeline.sweep(path, tmp_path, jobs=2)
     assert done.failed == [] and done.rows
+    committed = ROOT / "outputs" / "sweeps" / done.folder.name
+    assert (committed / "results.csv").read_bytes() == (done.folder / "results.csv").read_bytes()
+    assert (committed / "index.html").read_bytes() == (done.folder / "index.html").read_bytes()
+    page = (ROOT / "outputs" / "index.html").read_text("utf-8")
+    assert f'<a href="sweeps/{done.folder.name}/index.html">' in page
+
+
+def test_a_gallery_links_each_sweep_s_page_and_a_failing_sweep_fails_it(tmp_path):
+    from lsyspipe import gallery
+    from lsyspipe.sweep import report
+
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    shutil.copy(SPECS / "koch-curve.yaml", specs)
+    sweep = write_sweep(tmp_path, KOCH)
+
+    def families(folder, previous):
+        return report.into_gallery([sweep], folder, previous, jobs=1)
+
+    out = tmp_path / "gallery"
+    built = gallery.build([specs], out, jobs=1, families=families)
+    assert built.replaced and [(f.name, f.variants, f.ok) for f in built.families] == [
+        ("s", 6, True)
+    ]
+    page = (out / "index.html").read_text("utf-8")
+    assert '<a href="sweeps/s/index.html">' in page and "6 variants, all as expected" in page
+    assert (out / "sweeps" / "s" / "index.html").is_file()
+    assert not (out / "sweeps" / "s" / "timings.json").exists()  # the same on every run
+    rows = (out / "sweeps" / "s" / "results.csv").read_bytes()
+    sweep.write_text(sweep.read_text().replace('"4^iterations"', '"4^iterations + 1"'))
+    failed = gallery.build([specs], out, jobs=1, families=families)
+    assert not failed.replaced and [f.failed for f in failed.families] == [(0, 1, 2, 3, 4, 5)]
+    assert (out / "sweeps" / "s" / "results.csv").read_bytes() == rows  # the gallery kept
+    accepted = gallery.build([specs], out, jobs=1, families=families, accept_failures=True)
+    assert accepted.replaced and "FAIL: 6 of 6 variants" in (out / "index.html").read_text()
 
 
 # --- Dask: a real scheduler and workers, on 127.0.0.1 -------------------------------------

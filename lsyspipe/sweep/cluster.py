@@ -10,6 +10,7 @@ rows are the same, whatever the cluster did.
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -24,6 +25,35 @@ INSTALL = (
 )
 #: How many times a batch is run again when its worker dies.
 RETRIES = 3
+
+
+#: What a local cluster's workers import before their first batch: a variant's stages.
+READY = ("distributed", "lsyspipe.sweep.run", "lsyspipe.gallery.preload")
+
+
+def _start_server() -> None:
+    """The server a local cluster's workers are forked from, started now with what they
+    import (Dask, a variant's stages), so that it imports them while this process imports
+    Dask itself."""
+    import multiprocessing
+    from multiprocessing import forkserver
+
+    multiprocessing.get_context("forkserver").set_forkserver_preload(list(READY))
+    forkserver.ensure_running()
+
+
+@contextlib.contextmanager
+def _forked_ready() -> Iterator[None]:
+    """Within this block, a local cluster's workers are forked from the server of
+    :func:`_start_server` (Dask's ``forkserver`` method), not each started afresh and
+    importing Dask and the stages itself (its default, ``spawn``): on two cores that takes
+    about a second off a sweep."""
+    import dask
+    from distributed import utils
+
+    with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
+        utils.get_mp_context()  # what it preloads is set already: the server is running
+        yield
 
 
 def batches(count: int, workers: int) -> list[range]:
@@ -41,20 +71,25 @@ def run(
 ) -> Iterator[tuple[int, Any]]:
     """``work`` of the tasks on the cluster at ``address``, in batches; ``(index, result)``
     as each batch finishes."""
+    import importlib.util
+
+    if address == "local" and importlib.util.find_spec("distributed") is not None:
+        _start_server()
     try:
         from distributed import Client, LocalCluster, as_completed
     except ImportError:
         raise LsysError(INSTALL) from None
     cluster = None
     if address == "local":
-        cluster = LocalCluster(
-            n_workers=jobs or 2,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-            silence_logs=50,
-        )
+        with _forked_ready():
+            cluster = LocalCluster(
+                n_workers=jobs or 2,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=None,
+                silence_logs=50,
+            )
         address = cluster.scheduler_address
     try:
         client = Client(address, timeout=30)

@@ -18,6 +18,6 @@ expect:
   segments: 4^n - 1
   # It fills the square: dimension 2. A count averaged over the grid's offsets sees the
   # square's edge too (about (k + 1)^2 boxes for k a side), so the fit comes up to 2
-  # slowly: 1.94 at n = 7, 1.985 at n = 9.
+  # slowly: 1.94 at n = 7, 1.984 at n = 9.
   box_dimension: {value: 2, tolerance: 0.02, iterations: 9}
   closed: false

@@ -17,7 +17,7 @@ expect:
   length_ratio: 2
   segments: 8^n
   similarity_dimension: 3/2
-  # A lattice curve's box counts come to the slope slowly: 0.024 under it at n = 6, the
-  # deepest the box count's budget takes whole.
-  box_dimension: {value: 3/2, tolerance: 0.05, iterations: 6}
+  # A lattice curve's box counts come to the slope slowly: 0.045 under it at n = 5,
+  # 0.018 at 6.
+  box_dimension: {value: 3/2, tolerance: 0.02, iterations: 6}
   closed: false

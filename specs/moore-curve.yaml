@@ -18,6 +18,6 @@ expect:
   segments: 4^(n+1) - 1
   # It fills the square: dimension 2. A count averaged over the grid's offsets sees the
   # square's edge too (about (k + 1)^2 boxes for k a side), so the fit comes up to 2
-  # slowly: 1.94 at n = 6, 1.985 at n = 8.
+  # slowly: 1.94 at n = 6, 1.984 at n = 8.
   box_dimension: {value: 2, tolerance: 0.02, iterations: 8}
   closed: false

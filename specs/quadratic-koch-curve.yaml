@@ -17,7 +17,7 @@ expect:
   length_ratio: 5/3
   segments: 5^n
   similarity_dimension: log(5)/log(3)
-  # A lattice curve's box counts come to the slope slowly: 0.075 under it at n = 6,
-  # 0.047 at 7, 0.029 at 8.
+  # A lattice curve's box counts come to the slope slowly: 0.065 under it at n = 6,
+  # 0.043 at 7, 0.041 at 8.
   box_dimension: {value: log(5)/log(3), tolerance: 0.05, iterations: 8}
   closed: false

@@ -172,23 +172,32 @@ def box_dimension(
     # would be cut into as many pieces.
     step = max(step, float(lengths.sum()) / MAX_SAMPLES, bounds.size * FINEST_BOX)
     sizes = box_sizes(step, bounds.size, ratio, largest)
-    # The work is the pieces times the sizes and offsets: known before counting, and kept
-    # within the budget by leaving out the finest sizes (whose pieces are the most).
+    factor = sizes[1] / sizes[0] if len(sizes) > 1 else 2.0
+    nested = abs(factor - round(factor)) < 1e-9 * factor  # each box whole boxes of the next
+    # The work is the pieces times the offsets (and the sizes, where they do not nest):
+    # known before counting, and kept within the budget by leaving out the finest sizes
+    # (whose pieces are the most).
     while (
         len(sizes) > FIT_SIZES
-        and int(_pieces(lengths, sizes[0]).sum()) * len(sizes) * len(OFFSETS) > MAX_BOX_WORK
+        and int(_pieces(lengths, sizes[0]).sum()) * (1 if nested else len(sizes)) * len(OFFSETS)
+        > MAX_BOX_WORK
     ):
         sizes.pop(0)
     if len(sizes) < FIT_SIZES:
         return None
     boxes = _Boxes(*_cut(segments, _pieces(lengths, sizes[0])))
-    counts: list[float] = []
-    for eps in sizes:
-        count = sum(boxes.crossed(eps, offset * eps) for offset in OFFSETS)
-        if count < MIN_BOXES * len(OFFSETS) and len(counts) >= FIT_SIZES:
-            break
-        counts.append(count / len(OFFSETS))
-    return _straightest(np.asarray(sizes[: len(counts)]), np.asarray(counts))
+    if nested:  # one grid origin for all the sizes, moved by a fraction of the largest
+        totals = sum(
+            np.asarray(boxes.nested(sizes[0], round(factor), len(sizes), offset * sizes[-1]))
+            for offset in OFFSETS
+        )
+    else:
+        totals = np.asarray([sum(boxes.crossed(e, o * e) for o in OFFSETS) for e in sizes])
+    counts = list(np.asarray(totals, dtype=float) / len(OFFSETS))
+    kept = FIT_SIZES + next(
+        (i for i, c in enumerate(counts[FIT_SIZES:]) if c < MIN_BOXES), len(counts) - FIT_SIZES
+    )
+    return _straightest(np.asarray(sizes[:kept]), np.asarray(counts[:kept]))
 
 
 def _straightest(sizes: np.ndarray, counts: np.ndarray) -> DimensionFit:
@@ -232,7 +241,27 @@ class _Boxes:
 
     def crossed(self, eps: float, offset: np.ndarray) -> int:
         """How many boxes of side ``eps`` (the grid moved by ``offset``) the segments (none
-        longer than a box, no point negative) pass through.
+        longer than a box, no point negative) pass through."""
+        return len(self.boxes(eps, offset)[0])
+
+    def nested(self, eps: float, factor: int, sizes: int, offset: np.ndarray) -> list[int]:
+        """How many boxes of sides ``eps * factor**k`` (``k < sizes``) the segments pass
+        through, on grids that nest (one origin, moved by ``offset``): a box of a size is
+        ``factor`` by ``factor`` boxes of the size below, so the boxes of each size are
+        those holding the finest boxes crossed, counted from those, not from the points."""
+        columns, rows = self.boxes(eps, offset)
+        counts = [len(columns)]
+        for _ in range(1, sizes):
+            columns, rows = columns // factor, rows // factor
+            height = int(rows.max()) + 1
+            keys = _distinct(columns * height + rows, (int(columns.max()) + 1) * height)
+            columns, rows = np.divmod(keys, height)
+            counts.append(len(keys))
+        return counts
+
+    def boxes(self, eps: float, offset: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The columns and rows of the boxes of side ``eps`` (the grid moved by ``offset``)
+        that the segments pass through, each box once.
 
         A segment no longer than a box crosses at most one vertical and one horizontal
         line of the grid: it passes through the boxes of its two ends, and where it crosses
@@ -257,11 +286,13 @@ class _Boxes:
         between = _between(self.points, ends, eps, offset, self._cells)
         between = between[:, 0] * height + between[:, 1]
         if size > _MARKED:
-            return int(np.unique(np.concatenate([keys, between])).size)
-        marked = np.zeros(size, dtype=bool)
-        marked[keys] = True
-        marked[between] = True
-        return int(np.count_nonzero(marked))
+            found = np.unique(np.concatenate([keys, between]))
+        else:
+            marked = np.zeros(size, dtype=bool)
+            marked[keys] = True
+            marked[between] = True
+            found = np.flatnonzero(marked)
+        return np.divmod(found, height)
 
 
 def _between(

@@ -134,6 +134,30 @@ def test_boxes_crossed_by_segments_no_longer_than_a_box_are_those_cut_at_the_gri
         dimensions._MARKED = marked
 
 
+@given(
+    st.lists(
+        st.tuples(st.floats(0, 100), st.floats(0, 100), st.floats(0, 2 * math.pi), st.floats(0, 1)),
+        min_size=1,
+        max_size=60,
+    ),
+    st.integers(-4, 3),
+    st.sampled_from([2, 4]),
+    st.tuples(st.floats(0, 1), st.floats(0, 1)),
+)
+def test_nested_grids_count_each_size_as_a_grid_of_that_size_alone_would(
+    segments, power, factor, offset
+):
+    # Box sides that are powers of two, so that the divisions are exact in floats too and
+    # a box of one size is exactly factor by factor boxes of the size below.
+    eps = 2.0**power
+    steps = eps * np.array([[t * math.cos(a), t * math.sin(a)] for _, _, a, t in segments])
+    starts = 2 * eps * len(segments) + np.array([[x, y] for x, y, _, _ in segments])
+    boxes = dimensions._Boxes(starts, starts + steps)
+    shift = np.asarray(offset) * eps * factor**3
+    alone = [boxes.crossed(eps * factor**k, shift) for k in range(4)]
+    assert boxes.nested(eps, factor, 4, shift) == alone
+
+
 @given(st.floats(1e-3, 1e3), st.floats(0.05, 0.95), st.floats(1, 1e4))
 def test_box_sizes_aligned_with_a_scale_factor_grow_by_its_power_of_at_least_two(step, ratio, size):
     sizes = dimensions.box_sizes(step, size, ratio, 1 / 4)

@@ -157,13 +157,13 @@ SPANNING = polyline(
 
 def test_the_box_count_of_a_drawing_of_many_scales_is_bounded_before_counting(monkeypatch):
     counted = []
-    crossed = dimensions._Boxes.crossed
+    crossed = dimensions._Boxes.boxes
 
     def spied(boxes, eps, offset):
-        counted.append(len(boxes.points) // boxes.stride)  # pieces, for a size and offset
+        counted.append(len(boxes.points) // boxes.stride)  # pieces, for a grid
         return crossed(boxes, eps, offset)
 
-    monkeypatch.setattr(dimensions._Boxes, "crossed", spied)
+    monkeypatch.setattr(dimensions._Boxes, "boxes", spied)
     fit = measure.box_dimension(SPANNING)
     assert fit is not None and fit.value == pytest.approx(1, abs=0.01)
     assert 0 < sum(counted) <= dimensions.MAX_BOX_WORK

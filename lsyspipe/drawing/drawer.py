@@ -189,9 +189,16 @@ def drawings(chosen: Plan) -> Iterator[tuple[int, Geometry]]:
         for n in range(last + 1):
             yield drawing(chosen, n)
         return
+    before: tuple[bytes | ModuleWord, float, Geometry] | None = None
     for n, word in enumerate(rewrite.iterate_checked(spec, last, chosen.limits)):
         budget.check_step(spec, n)  # a module's argument may grow the step as it is made
-        yield len(word), in_range(spec, n, _follow(chosen, word, n))
+        step = spec.step_at(n)
+        if before is not None and before[1] == step and before[0] == word:
+            geometry = before[2]  # a word that stopped growing: the same drawing again
+        else:
+            geometry = in_range(spec, n, _follow(chosen, word, n))
+        before = (word, step, geometry)
+        yield len(word), geometry
 
 
 def _follow(chosen: Plan, word: bytes | ModuleWord, n: int) -> Geometry:

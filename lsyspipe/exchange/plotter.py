@@ -263,11 +263,30 @@ def arranged(doc: Any, sort: str) -> Any:
     without merging first, whichever leaves the shorter travel; as it is for ``none``."""
     if sort == "none":
         return doc
-    merge = f"linemerge --tolerance {MERGE_TOLERANCE}px "
+    merge = f"linemerge --tolerance {MERGE_TOLERANCE}px " if _mergeable(doc) else ""
     steps = [merge + "linesort"]
     if sort == "two-opt":  # merging first is not always the better start for 2-opt
-        steps = [merge + "linesort --two-opt", "linesort --two-opt"]
+        steps = list(dict.fromkeys([merge + "linesort --two-opt", "linesort --two-opt"]))
     return min((_ordered(doc, pipeline) for pipeline in steps), key=_pen_up)
+
+
+def _mergeable(doc: Any) -> bool:
+    """Whether two strokes of a layer of ``doc`` have ends within the merging tolerance
+    (where none have, ``linemerge`` leaves the layers as they are: its index search, a
+    second a thousand strokes, is skipped)."""
+    from scipy.spatial import cKDTree  # type: ignore[import-untyped]  # vpype's own index
+
+    for collection in doc.layers.values():
+        lines = collection.lines
+        if len(lines) < 2:
+            continue
+        ends = np.array([end for line in lines for end in (line[0], line[-1])])
+        pairs = cKDTree(np.stack([ends.real, ends.imag], axis=1)).query_pairs(
+            MERGE_TOLERANCE * (1 + 1e-9), output_type="ndarray"
+        )
+        if np.any(pairs[:, 0] // 2 != pairs[:, 1] // 2):  # ends of two strokes, not one
+            return True
+    return False
 
 
 def _ordered(doc: Any, pipeline: str) -> Any:

@@ -274,7 +274,7 @@ def _mergeable(doc: Any) -> bool:
     """Whether two strokes of a layer of ``doc`` have ends within the merging tolerance
     (where none have, ``linemerge`` leaves the layers as they are: its index search, a
     second a thousand strokes, is skipped)."""
-    from scipy.spatial import cKDTree  # type: ignore[import-untyped]  # vpype's own index
+    from scipy.spatial import cKDTree  # vpype's own index
 
     for collection in doc.layers.values():
         lines = collection.lines

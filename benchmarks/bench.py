@@ -505,30 +505,35 @@ def run_plot(name: str, n: int, repeat: int, out: Path, log: Callable[[str], Non
 
 
 def sweep_rows(repeat: int, out: Path, log: Callable[[str], None]) -> list[Row]:
-    """The Cesàro sweep's variants per second: on two local worker processes, against a
-    local Dask cluster of two workers (its start included, as a user waits for it)."""
+    """The Cesàro sweep's variants per second: ``lsyspipe sweep`` on two local worker
+    processes, against ``--dask local``, a Dask cluster of two workers (its start included,
+    as a user waits for it), whole processes taken in turn, each into a fresh folder."""
     try:
         import distributed  # noqa: F401
     except ImportError:
         return []
     log("loop: the Cesàro sweep, local and on Dask")
     path = ROOT / "sweeps" / "cesaro-angle.yaml"
-
-    def local() -> Any:
-        shutil.rmtree(out / "sweep-local", ignore_errors=True)
-        return pipeline.sweep(path, out / "sweep-local", jobs=2)
-
-    def dask() -> Any:
-        shutil.rmtree(out / "sweep-dask", ignore_errors=True)
-        return pipeline.sweep(path, out / "sweep-dask", jobs=2, dask="local")
-
-    here, there = paired(local, min(repeat, 3), dask, min(repeat, 3))
-    variants = len(here.result.rows)
-    row = Row(f"cesaro-angle, {variants} variants", "sweep, local", here.seconds, here.runs)
-    row.baseline_seconds, row.baseline_runs = there.seconds, there.runs
+    lsyspipe = [sys.executable, "-m", "lsyspipe", "sweep", str(path), "--jobs", "2"]
+    commands = {
+        "local": [*lsyspipe, "-o", str(out / "sweep-local")],
+        "dask": [*lsyspipe, "-o", str(out / "sweep-dask"), "--dask", "local"],
+    }
+    seconds: dict[str, list[float]] = {"local": [], "dask": []}
+    for _ in range(min(repeat, 3)):
+        for where, command in commands.items():
+            shutil.rmtree(out / f"sweep-{where}", ignore_errors=True)
+            seconds[where].append(process_seconds(command, 1))
+    rows = (out / "sweep-local" / "cesaro-angle" / "results.csv").read_bytes()
+    if rows != (out / "sweep-dask" / "cesaro-angle" / "results.csv").read_bytes():
+        raise AssertionError("the sweep on Dask wrote other rows than the local run")
+    here, there = statistics.median(seconds["local"]), statistics.median(seconds["dask"])
+    variants = rows.decode().count("\n") - 1
+    row = Row(f"cesaro-angle, {variants} variants", "sweep, local", here, len(seconds["local"]))
+    row.baseline_seconds, row.baseline_runs = there, len(seconds["dask"])
     row.note = (
-        f"{variants / here.seconds:.1f} variants/s here, {variants / there.seconds:.1f} on a "
-        "local Dask cluster of 2 workers (baseline, its start included)"
+        f"{variants / here:.1f} variants/s here, {variants / there:.1f} on a local Dask "
+        "cluster of 2 workers (baseline, its start included; whole processes)"
     )
     return [row]
 

@@ -107,22 +107,14 @@ def build(
         try:
             reused = reuse(files, made_from, previous, out, staging, extras)
             fresh = [f for f in files if f.stem not in reused]
-            task = Task(limits, extras, compare)
-            rendered = _render_all(fresh, staging, jobs, progress, task)
+            rendered = _render_all(fresh, staging, jobs, progress, Task(limits, extras, compare))
             entries = [entry for _, entry in _paired(files, rendered, reused)]
-            if progress:
-                for done, name in enumerate(sorted(reused), start=len(fresh) + 1):
-                    progress(reused[name], done, len(files))
+            _announce(progress, reused, len(fresh), len(files))
             linked = tuple(families(staging, None if full else out)) if families and extras else ()
             _write_index(staging, entries, made_from, page=extras, families=linked)
             failing = any(not e.ok for e in entries) or any(not f.ok for f in linked)
             kept = failing and not accept_failures
-            foreign: list[str] = []
-            if kept:
-                shutil.rmtree(staging)
-            else:
-                foreign = carry_foreign_files(out, staging)
-                swap_into_place(staging, out)
+            foreign = _conclude(staging, out, kept)
         except BaseException:
             shutil.rmtree(staging, ignore_errors=True)
             raise
@@ -135,6 +127,25 @@ def build(
         removed=tuple(sorted(set(previous) - {f.stem for f in files})),
         families=linked,
     )
+
+
+def _announce(progress: Progress | None, reused: dict[str, Entry], fresh: int, total: int) -> None:
+    """Tell ``progress`` of the entries kept unchanged, after the ``fresh`` ones made."""
+    if progress:
+        for done, name in enumerate(sorted(reused), start=fresh + 1):
+            progress(reused[name], done, total)
+
+
+def _conclude(staging: Path, out: Path, kept: bool) -> list[str]:
+    """The gallery built in ``staging`` swapped in for ``out`` with the files of the old one
+    that the gallery did not write (their paths), or, where the old one is ``kept``, the
+    new one removed."""
+    if kept:
+        shutil.rmtree(staging)
+        return []
+    foreign = carry_foreign_files(out, staging)
+    swap_into_place(staging, out)
+    return foreign
 
 
 def _files_to_build(paths: Iterable[str | Path], out: Path) -> list[Path]:

@@ -17,7 +17,7 @@ from .document import Document, Key
 if TYPE_CHECKING:
     import jsonschema
 
-__all__ = ["checked_size", "schema", "schema_problems"]
+__all__ = ["checked_size", "schema", "schema_problems", "spec_validator"]
 
 
 @cache
@@ -42,7 +42,7 @@ def checked_size(size: int) -> int:
 
 
 @cache
-def _validator() -> jsonschema.Draft202012Validator:
+def spec_validator() -> jsonschema.Draft202012Validator:
     """The schema's validator, made when a spec is first checked: a command that loads no
     spec (``gallery --check`` deciding what changed) never imports jsonschema."""
     import jsonschema
@@ -55,7 +55,7 @@ def schema_problems(document: Document, validator: Any = None) -> list[Problem]:
     and, where the schema's own words would puzzle, said plainly (with a guess at what was
     meant)."""
     problems = []
-    for error in (validator or _validator()).iter_errors(document.data):
+    for error in (validator or spec_validator()).iter_errors(document.data):
         path: Key = tuple(error.absolute_path)
         if error.validator == "additionalProperties" and isinstance(error.instance, dict):
             problems += _unknown_fields(document, error, path)

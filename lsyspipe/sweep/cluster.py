@@ -28,7 +28,7 @@ RETRIES = 3
 
 
 #: What a local cluster's workers import before their first batch: a variant's stages.
-READY = ("distributed", "lsyspipe.sweep.run", "lsyspipe.gallery.preload")
+READY = ("distributed", "lsyspipe.sweep.ready")
 
 
 def _start_server() -> None:

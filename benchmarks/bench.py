@@ -1004,6 +1004,10 @@ def loop_checks(rows: list[Row]) -> list[str]:
             lines.append(
                 f"{stage} {case}: {ratio:.2f}x lindenmayer (target {least:.2f}x) {verdict}"
             )
+    sweep = next((r for r in rows if r.stage == "sweep, local"), None)
+    if sweep is not None and sweep.ratio is not None:  # the Dask run is the baseline here
+        verdict = "ok" if sweep.ratio <= 1.5 else "BELOW TARGET"
+        lines.append(f"sweep on Dask: {sweep.ratio:.2f}x the local run (target 1.50x) {verdict}")
     share = next((r for r in rows if r.stage == SHARE_STAGE), None)
     if share is not None:
         verdict = "ok" if share.extra["share"] <= 0.25 else "BELOW TARGET"

@@ -34,7 +34,8 @@ READY = ("distributed", "lsyspipe.sweep.ready")
 def _start_server() -> None:
     """The server a local cluster's workers are forked from, started now with what they
     import (Dask, a variant's stages), so that it imports them while this process imports
-    Dask itself."""
+    Dask itself. Where this process runs one already (another stage started it), that one
+    serves, with what it was started with."""
     import multiprocessing
     from multiprocessing import forkserver
 

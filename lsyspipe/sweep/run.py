@@ -180,7 +180,7 @@ def run(
     tasks = [(sweep.spec_of(v), str(sweep.spec_file), sweep.measures, limits) for v in todo]
     runner = _on_dask(dask, jobs) if dask else _locally(jobs)
     try:
-        for k, (result, host, seconds) in runner(tasks):
+        for k, (result, host, seconds) in runner(tasks) if tasks else ():  # none: no cluster
             variant = todo[k]
             found[variant.index] = _thumbnail_kept(folder, digests[variant.index], result)
             timings[variant.index] = (host, seconds)

@@ -66,6 +66,8 @@ def reuse(
             metrics = json.loads(read_input(folder / "metrics.json", MAX_KEPT_FILE, "metrics"))
             if not all((folder / f).is_file() for f in wanted) or not isinstance(metrics, dict):
                 continue
+            if extras and not _plotting_current(metrics):
+                continue
             (staging / name).mkdir(parents=True)
             for f in wanted:
                 _link_or_copy(folder / f, staging / name / f)
@@ -74,6 +76,17 @@ def reuse(
             continue  # made afresh, as if it had changed
         reused[name] = Entry(name, str(file), metrics)
     return reused
+
+
+def _plotting_current(metrics: dict[str, object]) -> bool:
+    """Whether an entry's plotting figures are those this build would make: made by the
+    vpype installed; or, where vpype is not installed, whatever the entry has (its figures,
+    made by another build, are kept: a build without vpype could only drop them)."""
+    installed = digests.plotter_version()
+    if installed is None:
+        return True
+    plotting = metrics.get("plotting")
+    return isinstance(plotting, dict) and plotting.get("vpype") == installed
 
 
 def _link_or_copy(source: Path, target: Path) -> None:

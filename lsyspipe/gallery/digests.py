@@ -21,7 +21,7 @@ from importlib import metadata, resources
 
 from ..pictures import libcairo
 
-__all__ = ["DISTRIBUTIONS", "code_digest", "spec_digest", "toolchain"]
+__all__ = ["DISTRIBUTIONS", "code_digest", "plotter_version", "spec_digest", "toolchain"]
 
 #: The Python distributions whose versions can change what a gallery entry holds.
 DISTRIBUTIONS = (
@@ -32,8 +32,10 @@ DISTRIBUTIONS = (
     "jinja2",
     "pyyaml",
     "jsonschema",
-    "vpype",  # the cards' plotting figures, where it is installed
 )
+# Not vpype: it makes only the cards' plotting figures, and an entry records the version
+# that made them (see :func:`plotter_version` and ``cache.reuse``), so that a build without
+# vpype keeps them rather than making the entry again without them.
 
 
 @functools.cache
@@ -72,6 +74,16 @@ def toolchain() -> dict[str, str]:
             versions[name] = "absent"
     versions["libcairo"] = _cairo_version()
     return versions
+
+
+@functools.cache
+def plotter_version() -> str | None:
+    """The version of vpype, which makes the cards' plotting figures; None where it is not
+    installed."""
+    try:
+        return metadata.version("vpype")
+    except metadata.PackageNotFoundError:
+        return None
 
 
 def _cairo_version() -> str:

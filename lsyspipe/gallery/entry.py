@@ -193,9 +193,10 @@ def _plotting(spec: Spec, drawing: Geometry, limits: Limits) -> dict[str, Any] |
     """What plotting the drawing on A4 takes, as ``lsyspipe plot`` would (greedy order):
     its strokes, pen-up travel (the turtle's order's beside it) and minutes; None where
     vpype is not installed, and the refusal where the plot is over the limits."""
-    import importlib.util
+    from . import digests
 
-    if importlib.util.find_spec("vpype") is None:
+    made_by = digests.plotter_version()
+    if made_by is None:
         return None
     from ..exchange import plotter
 
@@ -204,9 +205,10 @@ def _plotting(spec: Spec, drawing: Geometry, limits: Limits) -> dict[str, Any] |
             spec, spec.iterations, drawing, plotter.page(), "greedy", limits=limits
         )
     except LsysError as error:
-        return {"refused": str(error)}
+        return {"refused": str(error), "vpype": made_by}
     figures = doc.property(plotter.FIGURES)
     return {
+        "vpype": made_by,
         "strokes": figures.strokes,
         "pen_down_mm": round(figures.pen_down),
         "pen_up_mm": round(figures.pen_up),

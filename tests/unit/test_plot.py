@@ -263,3 +263,28 @@ def test_a_gallery_card_gives_the_plotting_figures_which_the_check_leaves_out(tm
     without = {k: v for k, v in metrics.items() if k != "plotting"}  # made without vpype
     assert "Plotted on A4" not in page.spec_html(without)
     assert page.page_differences(without, metrics) == [] == page.page_differences(metrics, without)
+
+
+def test_a_card_s_plotting_figures_are_kept_without_vpype_and_made_again_by_another(
+    tmp_path, monkeypatch
+):
+    import json
+    import shutil
+    from importlib import metadata
+
+    from lsyspipe import gallery
+    from lsyspipe.gallery import digests
+
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    shutil.copy(SPECS / "binary-tree.yaml", specs)
+    out = tmp_path / "gallery"
+    gallery.build([specs], out, jobs=1)
+    made = json.loads((out / "binary-tree" / "metrics.json").read_text())["plotting"]
+    assert made["vpype"] == metadata.version("vpype")  # what made them, recorded
+    monkeypatch.setattr(digests, "plotter_version", lambda: None)  # vpype not installed
+    kept = gallery.build([specs], out, jobs=1)
+    assert kept.unchanged == ("binary-tree",)  # its figures kept, not made again without
+    assert json.loads((out / "binary-tree" / "metrics.json").read_text())["plotting"] == made
+    monkeypatch.setattr(digests, "plotter_version", lambda: "0.0-another")
+    assert gallery.build([specs], out, jobs=1).unchanged == ()  # made again by that vpype

@@ -1,7 +1,7 @@
 """Fractal dimensions measured from a drawing: box counting (the slope of log N(eps) against
 log 1/eps) and Richardson's divider, each a least-squares fit with its quality, and each
-with its cost known before the work (the points times the box sizes, the divider's steps
-over all its rulers), kept within a budget.
+with its cost known before the work (the segments' pieces times the grids counted, the
+divider's steps over all its rulers), kept within a budget.
 """
 
 from __future__ import annotations
@@ -151,14 +151,16 @@ def box_dimension(
     """Box-counting dimension: the slope of log N(eps) against log 1/eps.
 
     The box sides are aligned with the curve's own scale factor where ``ratio`` is given
-    (a self-similar curve then has the same shape in every box size), and double from
-    ``finest`` (default the median segment) otherwise, up to ``largest`` times the
-    drawing's size. N(eps) counts the boxes each segment passes through, exactly (no
-    points sampled), averaged over 16 offsets of the grid. Sizes held by fewer than
-    :data:`MIN_BOXES` boxes are left out; the slope is fitted over the
-    :data:`FIT_SIZES` consecutive sizes where the plot is straightest (its local slopes
-    agree best), and reported with that range and its r². A drawing whose counts over
-    every size do not fall on a line (r² below :data:`MIN_BOX_R_SQUARED`) gets a caveat.
+    and below 1 (a self-similar curve then has the same shape in every box size), and
+    double from ``finest`` (default the median segment) otherwise, up to ``largest`` times
+    the drawing's size. N(eps) counts the boxes each segment passes through, exactly (no
+    points sampled), averaged over 16 offsets of the grid; where each size is a whole
+    number of times the one below, an offset's grids nest and its sizes are counted from
+    the finest boxes. Sizes held by fewer than :data:`MIN_BOXES` boxes are left out; the
+    slope is fitted over the :data:`FIT_SIZES` consecutive sizes where the plot is
+    straightest (its local slopes agree best), and reported with that range and its r².
+    A drawing whose counts over every size do not fall on a line (r² below
+    :data:`MIN_BOX_R_SQUARED`) gets a caveat.
     """
     bounds = geometry.bounds()
     if bounds is None or geometry.segment_count == 0 or bounds.size == 0:

@@ -61,8 +61,7 @@ def spec_box_dimension(
     """The box dimension of a drawing of ``spec``, its box sizes aligned with the spec's
     scale factor where that shrinks the step (the curve then has one shape at every size
     counted), doubling otherwise."""
-    ratio = spec.scale.value
-    return box_dimension(geometry, largest=largest, ratio=ratio if 0 < ratio < 1 else None)
+    return box_dimension(geometry, largest=largest, ratio=spec.scale.value)
 
 
 #: A curve is closed when its end is within this fraction of its size from its start.

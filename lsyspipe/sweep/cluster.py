@@ -50,10 +50,8 @@ def _forked_ready() -> Iterator[None]:
     importing Dask and the stages itself (its default, ``spawn``): on two cores that takes
     about a second off a sweep."""
     import dask
-    from distributed import utils
 
     with dask.config.set({"distributed.worker.multiprocessing-method": "forkserver"}):
-        utils.get_mp_context()  # what it preloads is set already: the server is running
         yield
 
 

@@ -136,7 +136,7 @@ def test_ctrl_c_exits_130_keeping_the_finished_rows_which_a_rerun_reuses(tmp_pat
     assert process.stderr.readline().startswith("[1/12]")
     process.send_signal(signal.SIGINT)
     start = time.monotonic()
-    assert process.wait(timeout=10) == 130 and time.monotonic() - start < 1.5
+    assert process.wait(timeout=10) == 130 and time.monotonic() - start < 1.0  # 0.1 to 0.2 s
     kept = (out / "s" / "results.csv").read_text().splitlines()
     assert 2 <= len(kept) < 13  # the header and the rows finished
     rerun = pipeline.sweep(path, out, jobs=2)

@@ -38,7 +38,7 @@ def into_gallery(
         if previous is not None:
             _carry(previous / FAMILIES / sweep.name, target)
         outcome = run.run(sweep, folder / FAMILIES, jobs=jobs, limits=limits, timed=False)
-        write_report(sweep, outcome.folder, outcome.rows, outcome.found)
+        write_report(sweep, outcome.folder, outcome.rows, outcome.found, "../../index.html")
         family = Family(sweep.name, sweep.title, len(outcome.rows), tuple(outcome.failed))
         families.append(family)
         if progress:
@@ -58,9 +58,14 @@ def _carry(before: Path, target: Path) -> None:
 
 
 def write_report(
-    sweep: Sweep, folder: Path, rows: list[dict[str, Any]], found: dict[int, dict[str, Any]]
+    sweep: Sweep,
+    folder: Path,
+    rows: list[dict[str, Any]],
+    found: dict[int, dict[str, Any]],
+    gallery: str | None = None,
 ) -> Path:
-    """The page of ``sweep`` in ``folder``: its plots, thumbnails and ``index.html``."""
+    """The page of ``sweep`` in ``folder``: its plots, thumbnails and ``index.html``, which
+    links back to the ``gallery`` page (relative to it) where it is one of a gallery's."""
     from jinja2 import Environment, PackageLoader, select_autoescape
 
     plots = []
@@ -79,6 +84,7 @@ def write_report(
         names=list(sweep.vary),
         failed=[r for r in rows if not r["ok"]],
         thumbnails={index: result.get("thumbnail") for index, result in found.items()},
+        gallery=gallery,
     )
     return write_atomic(folder / "index.html", html)
 

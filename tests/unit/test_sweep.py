@@ -150,7 +150,12 @@ def test_a_bundled_sweep_holds_and_its_committed_page_is_what_it_makes(path, tmp
     assert done.failed == [] and done.rows
     committed = ROOT / "outputs" / "sweeps" / done.folder.name
     assert (committed / "results.csv").read_bytes() == (done.folder / "results.csv").read_bytes()
-    assert (committed / "index.html").read_bytes() == (done.folder / "index.html").read_bytes()
+    from lsyspipe.sweep import report
+
+    as_in_a_gallery = report.write_report(
+        model.load_sweep(path), done.folder, done.rows, done.found, "../../index.html"
+    )
+    assert (committed / "index.html").read_bytes() == as_in_a_gallery.read_bytes()
     page = (ROOT / "outputs" / "index.html").read_text("utf-8")
     assert f'<a href="sweeps/{done.folder.name}/index.html">' in page
 
@@ -174,7 +179,7 @@ def test_a_gallery_links_each_sweep_s_page_and_a_failing_sweep_fails_it(tmp_path
     ]
     page = (out / "index.html").read_text("utf-8")
     assert '<a href="sweeps/s/index.html">' in page and "6 variants, all as expected" in page
-    assert (out / "sweeps" / "s" / "index.html").is_file()
+    assert '<a href="../../index.html">' in (out / "sweeps" / "s" / "index.html").read_text()
     assert not (out / "sweeps" / "s" / "timings.json").exists()  # the same on every run
     rows = (out / "sweeps" / "s" / "results.csv").read_bytes()
     sweep.write_text(sweep.read_text().replace('"4^iterations"', '"4^iterations + 1"'))

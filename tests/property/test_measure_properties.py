@@ -106,20 +106,31 @@ def test_the_snowflake_streamed_keeps_its_area():
     assert streamed.closed and math.isclose(streamed.area, rows[5].area, rel_tol=1e-12)
 
 
+#: Segments as (x, y, direction, fraction of a box): each no longer than a box.
+SHORT_SEGMENTS = st.lists(
+    st.tuples(st.floats(0, 100), st.floats(0, 100), st.floats(0, 2 * math.pi), st.floats(0, 1)),
+    min_size=1,
+    max_size=60,
+)
+
+
+def _short(segments, eps):
+    """The starts and steps of ``segments`` for boxes of side ``eps``: no step longer than
+    a box, and no point of them (nor of a path of the steps from the first start) negative."""
+    steps = eps * np.array([[t * math.cos(a), t * math.sin(a)] for _, _, a, t in segments])
+    starts = 2 * eps * len(segments) + np.array([[x, y] for x, y, _, _ in segments])
+    return starts, steps
+
+
 @given(
-    st.lists(
-        st.tuples(st.floats(0, 100), st.floats(0, 100), st.floats(0, 2 * math.pi), st.floats(0, 1)),
-        min_size=1,
-        max_size=60,
-    ),
+    SHORT_SEGMENTS,
     st.floats(0.01, 50),
     st.tuples(st.floats(0, 1), st.floats(0, 1)),
 )
 def test_boxes_crossed_by_segments_no_longer_than_a_box_are_those_cut_at_the_grid_lines(
     segments, eps, offset
 ):
-    steps = eps * np.array([[t * math.cos(a), t * math.sin(a)] for _, _, a, t in segments])
-    starts = 2 * eps * len(segments) + np.array([[x, y] for x, y, _, _ in segments])
+    starts, steps = _short(segments, eps)
     ends = starts + steps  # no end negative, nor any point of the path below
     shift = np.asarray(offset) * eps
     expected = boxes_crossed_naive(list(zip(starts, ends, strict=True)), eps, shift)
@@ -135,11 +146,7 @@ def test_boxes_crossed_by_segments_no_longer_than_a_box_are_those_cut_at_the_gri
 
 
 @given(
-    st.lists(
-        st.tuples(st.floats(0, 100), st.floats(0, 100), st.floats(0, 2 * math.pi), st.floats(0, 1)),
-        min_size=1,
-        max_size=60,
-    ),
+    SHORT_SEGMENTS,
     st.integers(-4, 3),
     st.sampled_from([2, 4]),
     st.tuples(st.floats(0, 1), st.floats(0, 1)),
@@ -150,8 +157,7 @@ def test_nested_grids_count_each_size_as_a_grid_of_that_size_alone_would(
     # Box sides that are powers of two, so that the divisions are exact in floats too and
     # a box of one size is exactly factor by factor boxes of the size below.
     eps = 2.0**power
-    steps = eps * np.array([[t * math.cos(a), t * math.sin(a)] for _, _, a, t in segments])
-    starts = 2 * eps * len(segments) + np.array([[x, y] for x, y, _, _ in segments])
+    starts, steps = _short(segments, eps)
     boxes = dimensions._Boxes(starts, starts + steps)
     shift = np.asarray(offset) * eps * factor**3
     alone = [boxes.crossed(eps * factor**k, shift) for k in range(4)]

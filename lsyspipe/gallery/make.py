@@ -217,6 +217,8 @@ def _render_all(
     preload: tuple[str, ...] = (f"{__package__}.preload",)  # what every worker imports
     if task.extras:  # and the cards' plotting figures (the server skips what is missing)
         preload += ("vpype_cli", "lsyspipe.exchange.plotter")
+    if task.compare is not None:  # a check's workers render what the page shows
+        preload += (f"{__package__}.preload_page",)
     # Not held in a name: an exception here must close the generator (its workers stopped)
     # as it leaves, before the caller removes what they were writing into.
     for taken, outcome in workers.run_isolated(

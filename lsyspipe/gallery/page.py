@@ -15,7 +15,7 @@ from .layout import FAMILIES
 if TYPE_CHECKING:
     import jinja2
 
-__all__ = ["Family", "index_html", "page_differences", "spec_html"]
+__all__ = ["Family", "compiled_templates", "index_html", "page_differences", "spec_html"]
 
 
 @dataclass(frozen=True)
@@ -90,6 +90,11 @@ def page_differences(before: dict[str, Any], after: dict[str, Any]) -> list[str]
 def _compared(metrics: dict[str, Any]) -> dict[str, Any]:
     """``metrics`` less the fields the check leaves out."""
     return {k: v for k, v in metrics.items() if k not in UNCOMPARED_FIELDS}
+
+
+def compiled_templates() -> None:
+    """Compile the page's templates now (jinja2 keeps them) rather than when first used."""
+    _page_template().environment.get_template("spec.html")
 
 
 @functools.cache

@@ -14,8 +14,10 @@ caller's death closes), so a killed build leaves no worker behind.
 from __future__ import annotations
 
 import contextlib
+import importlib
 import multiprocessing
 import multiprocessing.connection
+import multiprocessing.forkserver
 import os
 import resource
 import signal
@@ -53,12 +55,14 @@ def run_isolated(
     limits' ``worker_memory`` (its address space); yields ``(index, result)`` as they finish
     (``index`` counts the tasks from 0 in the order taken), a :class:`Failure` as the result
     of a task whose worker died or overran ``worker_seconds`` (that worker is replaced by a
-    fresh one). Tasks are taken from ``tasks`` one ahead of the workers: the first once
-    its worker has started, each other once the one before was sent, so that making them
-    (in this process) overlaps the workers' start and work.
+    fresh one). Tasks are taken from ``tasks`` one ahead of the workers: the first while
+    its worker starts (once it is forked, or while the server it is forked from imports),
+    each other once the one before was sent, so that making them (in this process)
+    overlaps the workers' start and work.
     Exceptions are the function's to catch: one that escapes is a failure too.
 
-    ``preload``: modules every task imports, imported once by the server workers fork from."""
+    ``preload``: modules every task imports, imported once by the server workers fork from
+    (by the worker itself where it is the only one, forked from the caller)."""
     waiting = enumerate(tasks)
     seconds, memory = limits.worker_seconds, limits.worker_memory
     upcoming: tuple[int, tuple[Any, ...]] | None = None
@@ -66,10 +70,18 @@ def run_isolated(
     alive: list[_Worker] = []  # each worker from its start to its stop, whatever it is doing
     idle: list[_Worker] = []
     busy: dict[Any, tuple[_Worker, int, float]] = {}  # a worker's pipe: it, its task, start
+    if _context(function, preload, jobs).get_start_method() == "forkserver":
+        # A worker's start waits for the server's imports: let them run while the first
+        # task is made here.
+        multiprocessing.forkserver.ensure_running()
+        upcoming = next(waiting, None)
+        exhausted = upcoming is None
     try:
         while True:
             while not exhausted and len(busy) < jobs:
-                worker = idle.pop() if idle else _Worker.start(function, memory, alive, preload)
+                worker = (
+                    idle.pop() if idle else _Worker.start(function, memory, alive, preload, jobs)
+                )
                 if upcoming is None:
                     upcoming = next(waiting, None)
                 if upcoming is None:  # there were no tasks at all
@@ -103,14 +115,16 @@ def run_isolated(
             alive[-1].stop(alive)
 
 
-def _context(function: Callable[..., Any], preload: Sequence[str]) -> Any:
+def _context(function: Callable[..., Any], preload: Sequence[str], jobs: int) -> Any:
     """Fork from the caller where it is clean now (a progress bar may have started a thread
-    since the last worker) and nothing is to be preloaded: a fork costs a millisecond, a
-    server's start a Python start and the function's module imported (a tenth of a second),
-    which pays where every worker would import the same libraries (a quarter of a second
-    each for numpy and cairocffi, which parses cairo's declarations as it is imported)."""
+    since the last worker) and nothing is to be preloaded or there is one worker (which
+    then imports the preload itself, while the caller makes its task): a fork costs a
+    millisecond, a server's start a Python start and the function's module imported (a
+    tenth of a second), which pays where several workers would import the same libraries
+    (a quarter of a second each for numpy and cairocffi, which parses cairo's declarations
+    as it is imported)."""
     clean = threading.active_count() == 1 and not any(name in sys.modules for name in NATIVE)
-    if clean and not preload:
+    if clean and (not preload or jobs == 1):
         return multiprocessing.get_context("fork")
     context = multiprocessing.get_context("forkserver")
     # The server imports these once; each worker is forked from it ready.
@@ -131,13 +145,14 @@ class _Worker:
         memory: int,
         alive: list[_Worker],
         preload: Sequence[str] = (),
+        jobs: int = 1,
     ) -> _Worker:
         """A worker running ``function``, in ``alive`` before its process starts: a stop
         signal may be handled at any bytecode (in whichever thread it was delivered to), and
         the caller's cleanup must find every worker. A forked one closes its copies of the
         caller's ends of its own pipes and of the other workers': a worker holding a life
         pipe's writing end would outlive the caller."""
-        context = _context(function, preload)
+        context = _context(function, preload, jobs)
         mine, theirs = context.Pipe()
         life_theirs, life = context.Pipe(duplex=False)
         forked = context.get_start_method() == "fork"
@@ -147,7 +162,9 @@ class _Worker:
             with contextlib.suppress(AttributeError, OSError, ValueError):
                 stream.flush()  # or a forked worker would write again what is buffered
         process = context.Process(
-            target=_serve, args=(function, theirs, life_theirs, memory, inherited), daemon=True
+            target=_serve,
+            args=(function, theirs, life_theirs, memory, inherited, preload if forked else ()),
+            daemon=True,
         )
         worker = cls(process, mine, life)
         alive.append(worker)
@@ -208,9 +225,16 @@ class _Escaped:
 
 
 def _serve(
-    function: Callable[..., Any], pipe: Any, life: Any, memory: int, inherited: Sequence[Any]
+    function: Callable[..., Any],
+    pipe: Any,
+    life: Any,
+    memory: int,
+    inherited: Sequence[Any],
+    preload: Sequence[str] = (),
 ) -> None:
-    """In the worker: die with the caller, cap memory, then run the tasks sent, one by one."""
+    """In the worker: die with the caller, cap memory, import ``preload`` (what a server
+    would have, skipping what is missing, as it does), then run the tasks sent, one by
+    one."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides when to stop
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not a forked caller's handler
     signal.pthread_sigmask(signal.SIG_UNBLOCK, _STOPPING)
@@ -218,6 +242,9 @@ def _serve(
         connection.close()
     threading.Thread(target=_exit_when_closed, args=(life,), daemon=True).start()
     resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
+    for name in preload:
+        with contextlib.suppress(ImportError):
+            importlib.import_module(name)
     while True:
         try:
             task = pipe.recv()

@@ -29,10 +29,16 @@ def crash(kind):
         raise ZeroDivisionError("a bug")
     if kind == "parent":
         return os.getppid()
+    if kind == "preloaded":  # PRELOADED is imported by no test but through the preload
+        return os.getppid(), PRELOADED in sys.modules
     if kind == "sleep-briefly":
         time.sleep(0.2)
         return "slept"
     return kind
+
+
+#: A module nothing here imports, preloaded where a test asks for it.
+PRELOADED = "xml.dom.minidom"
 
 
 def worker_limits(budgets):
@@ -94,6 +100,21 @@ def test_a_clean_caller_forks_its_workers_and_another_has_them_forked_by_a_serve
     assert done.stdout.strip() == str(forked), done.stderr
 
 
+@pytest.mark.parametrize(("jobs", "forked"), [(1, True), (2, False)], ids=["one", "two"])
+def test_one_worker_with_a_preload_is_forked_from_a_clean_caller_and_imports_it(jobs, forked):
+    """One worker imports the preload itself, while its caller makes the task; several are
+    forked from a server that imported it once for them."""
+    script = (
+        "import os, sys\nfrom lsyspipe.gallery.workers import run_isolated\n"
+        "from tests.unit.test_workers import PRELOADED, crash\n"
+        "got = dict(run_isolated(crash, [('preloaded',)] * 2, jobs=JOBS, preload=[PRELOADED]))\n"
+        "print(all(p == os.getpid() for p, _ in got.values()), all(i for _, i in got.values()))\n"
+        "assert PRELOADED not in sys.modules  # only the workers imported it\n"
+    ).replace("JOBS", str(jobs))
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True)
+    assert done.stdout.split() == [str(forked), "True"], done.stderr
+
+
 def test_a_task_killed_by_a_signal_is_its_own_failure_and_the_others_finish(results):
     got = results(["segfault", "fine", "also fine"])
     assert (got[1], got[2]) == ("fine", "also fine")
@@ -146,8 +167,10 @@ def test_workers_die_with_a_caller_killed_outright(server):
     assert members() == []
 
 
-def test_the_first_task_is_made_once_its_worker_has_started_and_the_others_one_ahead():
-    """So the caller's work of making a task overlaps the workers' start and work."""
+def test_the_first_task_is_made_while_the_server_starts_and_the_others_one_ahead():
+    """So the caller's work of making a task overlaps the workers' start and work: the
+    first before any worker (this process has numpy loaded: its workers come from a server,
+    which imports while the task is made), each other while a worker runs the one before."""
     import multiprocessing
 
     events = []
@@ -160,7 +183,7 @@ def test_the_first_task_is_made_once_its_worker_has_started_and_the_others_one_a
     for index, result in run_isolated(crash, tasks(), jobs=1):
         events.append(f"got {index}: {result}")
     assert events == [
-        "made fine with 1 worker",
+        "made fine with 0 worker",
         "made sleep-briefly with 1 worker",  # while the worker runs the first
         "got 0: fine",
         "made third with 1 worker",

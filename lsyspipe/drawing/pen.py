@@ -8,9 +8,11 @@ turtle carries and ``[ ]`` save and restore: ``!`` line width, ``'`` the next co
 of the branch, ``{scale_step: r}`` (the step times r), and ``swap_turns`` (Fractint's ``!``:
 left and right trade places until it comes again or the branch ends).
 
-These words are short (plants, not space-filling curves), so a plain loop is the clearest
-code and fast enough; the result is the same :class:`~lsyspipe.drawing.geometry.Geometry`, with
-widths, colours and polygons where the drawing has them.
+Most of these words are followed in bulk, by numpy over all their modules at once
+(:mod:`lsyspipe.drawing.bulk`); the loop here follows the rest, one module at a time, and
+says what is wrong with a word. Either gives the same
+:class:`~lsyspipe.drawing.geometry.Geometry`, with widths, colours and polygons where the
+drawing has them.
 """
 
 from __future__ import annotations
@@ -25,9 +27,10 @@ from ..errors import Advice, InterpretError
 from ..spec.actions import KINDS, Action, Kind, turn
 from ..spec.model import Spec
 from ..spec.modules import ModuleWord
+from . import bulk
 from .geometry import Geometry, Polygon
 
-__all__ = ["run"]
+__all__ = ["loop", "run"]
 
 #: The largest colour index (an index into the palette, counted round it).
 MAX_COLOR = 2**31 - 1
@@ -41,7 +44,22 @@ def run(
     heading: float,
     origin: tuple[float, float] = (0.0, 0.0),
 ) -> Geometry:
-    """Follow ``word`` with the given ``actions`` of its symbols; every ``[`` must close."""
+    """Follow ``word`` with the given ``actions`` of its symbols; every ``[`` must close.
+    In bulk (:mod:`lsyspipe.drawing.bulk`) where its actions allow, else one module at a
+    time (:func:`loop`)."""
+    drawn = bulk.run(spec, actions, word, step, heading, origin)
+    return drawn if drawn is not None else loop(spec, actions, word, step, heading, origin)
+
+
+def loop(
+    spec: Spec,
+    actions: Mapping[str, tuple[Action, ...]],
+    word: bytes | ModuleWord,
+    step: float,
+    heading: float,
+    origin: tuple[float, float] = (0.0, 0.0),
+) -> Geometry:
+    """:func:`run`, one module at a time, whatever the word's actions."""
     if isinstance(word, ModuleWord):
         symbols, args = word.symbols, word.args
     else:
@@ -66,7 +84,7 @@ def _follow(
 ) -> Geometry:
     """The loop over the word, its state in local names (what a module does most, a step
     or a turn, is a few operations on them); a style action is the pen's to do."""
-    pen = _Pen(spec, step, heading, origin)
+    pen, start_heading = _Pen(spec, step, heading, origin), heading
     programs = {s: tuple(_Step.of(a, spec) for a in program) for s, program in actions.items()}
     stack, vertices, leaves = pen.stack, pen.vertices, pen.leaves
     draws, widths, colors = pen.draws, pen.widths, pen.colors
@@ -113,7 +131,7 @@ def _follow(
                 step, width, color, swapped = pen.styled(primitive, arg, state)
         i += 1
     pen.x, pen.y, pen.heading = x, y, heading
-    return pen.finished(spec.name, origin, heading)
+    return pen.finished(spec.name, origin, start_heading)
 
 
 def _degrees(step: _Step, arg: float | None, swapped: bool) -> float:

@@ -9,8 +9,8 @@ deterministic, context-free, on a     ``compose``: :mod:`lsyspipe.drawing.compos
 unit grid, balanced rules             drawings of the iteration before, no word
 any other word of plain operations    ``turtle``: :mod:`lsyspipe.drawing.turtle`, a few numpy
                                       passes per piece of the word
-parameters, ABOP's drawing state      ``pen``: :mod:`lsyspipe.drawing.pen`, in bulk without
-                                      brackets (:mod:`~lsyspipe.drawing.bulk`), else one
+parameters, ABOP's drawing state      ``pen``: :mod:`lsyspipe.drawing.pen`, in bulk where its
+                                      actions allow (:mod:`~lsyspipe.drawing.bulk`), else one
                                       module at a time
 a word too long to hold, measured     ``stream``: the turtle over the word's pieces
 only (:func:`lsyspipe.measurement.measure.follow`)  (deterministic words of plain operations)

@@ -136,7 +136,9 @@ class Geometry:
 
     def within_range(self) -> bool:
         """Whether every point is finite and within :data:`MAX_COORDINATE` of the origin."""
-        arrays = [self.vertices, self.leaves, *(p.points for p in self.polygons)]
+        arrays = [self.vertices, self.leaves]
+        if self.polygons:  # their points together: a plant has thousands of small ones
+            arrays.append(np.concatenate([p.points for p in self.polygons]))
         return all(
             bool(np.all(np.abs(a) <= MAX_COORDINATE)) for a in arrays if a.size
         )  # NaN compares false, so it fails too

@@ -9,10 +9,10 @@ of the branch, ``{scale_step: r}`` (the step times r), and ``swap_turns`` (Fract
 left and right trade places until it comes again or the branch ends).
 
 Most of these words are followed in bulk, by numpy over all their modules at once
-(:mod:`lsyspipe.drawing.bulk`); the loop here follows the rest, one module at a time, and
-says what is wrong with a word. Either gives the same
-:class:`~lsyspipe.drawing.geometry.Geometry`, with widths, colours and polygons where the
-drawing has them.
+(:mod:`lsyspipe.drawing.bulk`); the loop here follows the rest (a cut, swapped turns, a
+scaled step or width), one module at a time, and says what is wrong with a word. Either
+gives the same :class:`~lsyspipe.drawing.geometry.Geometry`, with widths, colours and
+polygons where the drawing has them.
 """
 
 from __future__ import annotations

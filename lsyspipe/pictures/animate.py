@@ -182,10 +182,11 @@ def _growth(spec: Spec, drawings: Sequence[Geometry], style: Style, chosen: Fram
     if chosen.fmt == "svg":
         svg = render.svg_growth(drawings, style, labels, times, period, bounds)
         return Animation(svg.encode("utf-8"), len(drawings), period, ".svg")
-    frames = [
-        render.panel_pixels(g, style, label, bounds)
-        for g, label in zip(drawings, labels, strict=True)
-    ]
+    frames, painted, before = [], None, None
+    for geometry, label in zip(drawings, labels, strict=True):
+        if geometry is not before:  # a word that stopped growing is one drawing, painted once
+            painted, before = render.painted_panel(geometry, style, bounds), geometry
+        frames.append(render.panel_pixels(geometry, style, label, bounds, painted))
     return _raster(frames, chosen)
 
 

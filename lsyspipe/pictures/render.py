@@ -20,6 +20,7 @@ an empty drawing goes through cairosvg (:func:`png_bytes`).
 
 from __future__ import annotations
 
+import functools
 import io
 import math
 from collections.abc import Iterable, Iterator, Sequence
@@ -44,6 +45,7 @@ __all__ = [
     "fit_frame",
     "paint_marks",
     "painted",
+    "painted_panel",
     "panel_pixels",
     "png_bytes",
     "png_drawing",
@@ -381,13 +383,34 @@ def painted(whole: Geometry, parts: Iterable[Geometry], style: Style) -> Iterato
 
 
 def panel_pixels(
-    geometry: Geometry, style: Style, label: str, bounds: Bounds | None = None
+    geometry: Geometry,
+    style: Style,
+    label: str,
+    bounds: Bounds | None = None,
+    painted: Any = None,
 ) -> np.ndarray:
     """One panel of :func:`svg_strip` (the drawing fitted to its square, the caption under
     it) as ``(height, width, 3)`` RGB pixels, drawn straight with cairo: what cairosvg makes
-    of the panel, without writing and parsing its text."""
+    of the panel, without writing and parsing its text. ``painted``: the drawing's panel
+    without a caption (:func:`painted_panel`) when it is painted already, as for frames of
+    a drawing that stopped growing; the caption is drawn over a copy."""
     cairo = libcairo.cairocffi()
+    drawn = painted if painted is not None else painted_panel(geometry, style, bounds)
+    surface = cairo.ImageSurface(cairo.FORMAT_ARGB32, drawn.get_width(), drawn.get_height())
+    context = cairo.Context(surface)
+    context.set_source_surface(drawn)
+    context.set_operator(cairo.OPERATOR_SOURCE)  # its pixels as they are
+    context.paint()
+    context.set_operator(cairo.OPERATOR_OVER)
+    panel, caption = style.size, caption_height(style.size)
+    _centred(context, label, panel / 2, panel + caption * 3 // 4, caption_font(panel, label), style)
+    surface.flush()
+    return _pixels(surface, panel)
 
+
+def painted_panel(geometry: Geometry, style: Style, bounds: Bounds | None = None) -> Any:
+    """The cairo surface of a panel of :func:`panel_pixels` before its caption."""
+    cairo = libcairo.cairocffi()
     panel, caption = style.size, caption_height(style.size)
     frame = fit_frame(geometry, style, bounds)
     surface, context = _canvas(cairo, panel, panel + caption, style)
@@ -397,9 +420,8 @@ def panel_pixels(
     context.identity_matrix()  # the text in pixels
     if geometry.is_empty:
         _centred(context, "nothing to draw", panel / 2, panel / 2, frame.width // 20, style)
-    _centred(context, label, panel / 2, panel + caption * 3 // 4, caption_font(panel, label), style)
     surface.flush()
-    return _pixels(surface, panel)
+    return surface
 
 
 def _centred(context: Any, text: str, x: float, y: float, size: float, style: Style) -> None:
@@ -444,19 +466,8 @@ def paint_marks(
         context.set_line_width(width * SUBPIXELS)
         context.set_source_rgb(*rgb(color))
         _stroke_path(cairo, context, lines, frame)
-    if geometry.polygons:  # their points turned to units at once, filled one by one
-        points = np.concatenate([polygon.points for polygon in geometry.polygons])
-        units = frame.units(points).tolist()
-        at = 0
-        for polygon in geometry.polygons:
-            (x, y), *rest = units[at : at + len(polygon.points)]
-            at += len(polygon.points)
-            context.move_to(x, y)
-            for x, y in rest:
-                context.line_to(x, y)
-            context.close_path()
-            context.set_source_rgb(*rgb(_color(style, polygon.color)))
-            context.fill()
+    if geometry.polygons:
+        _fill_polygons(cairo, context, geometry, style, frame)
     if leaves and geometry.leaves.shape[0]:
         radius = max(1, round(style.leaf_size * SUBPIXELS))
         context.set_source_rgb(*rgb(style.leaf_color))
@@ -466,6 +477,31 @@ def paint_marks(
                 context.new_sub_path()
                 context.arc(x, y, radius, 0, 2 * math.pi)
             context.fill()
+
+
+def _fill_polygons(
+    cairo: Any, context: Any, geometry: Geometry, style: Style, frame: Frame
+) -> None:
+    """Fill each polygon in turn, its points turned to units at once. A plant has
+    thousands of small leaves, so the path of each is made by cairo's own functions, its
+    colour set only where it changes, and the context's status checked once at the end
+    (cairocffi's methods check it after every call, which costs more than the call)."""
+    lib, pointer = cairo.cairo, context._pointer
+    points = np.concatenate([polygon.points for polygon in geometry.polygons])
+    units = frame.units(points).tolist()
+    at, color = 0, None
+    for polygon in geometry.polygons:
+        (x, y), *rest = units[at : at + len(polygon.points)]
+        at += len(polygon.points)
+        lib.cairo_move_to(pointer, x, y)
+        for x, y in rest:
+            lib.cairo_line_to(pointer, x, y)
+        lib.cairo_close_path(pointer)
+        if polygon.color != color:
+            lib.cairo_set_source_rgb(pointer, *rgb(_color(style, polygon.color)))
+            color = polygon.color
+        lib.cairo_fill(pointer)
+    context._check_status()
 
 
 def _stroke_path(cairo: Any, context: Any, geometry: Geometry, frame: Frame) -> None:
@@ -496,6 +532,7 @@ def _stroke_path(cairo: Any, context: Any, geometry: Geometry, frame: Frame) -> 
         last = units[-1]
 
 
+@functools.cache
 def rgb(color: str) -> tuple[float, float, float]:
     """A CSS hex colour (#rgb or #rrggbb, as the schema allows) as cairo's 0..1 floats."""
     digits = color.lstrip("#")

@@ -33,8 +33,16 @@ import numpy as np
 from ..errors import ExpressionError
 from ..limits import DEFAULT, Limits
 from ..spec.model import Rule, Spec
-from ..spec.modules import ModuleWord, Neighbours, Production, match_left, match_right
-from . import budget
+from ..spec.modules import (
+    ModuleWord,
+    Neighbours,
+    Production,
+    match_left,
+    match_right,
+    productions_by_symbol,
+)
+from . import budget, columns
+from . import draws as seeded
 from .budget import check_budget, over_symbols
 from .growth import effective_depth, reachable_from
 
@@ -53,9 +61,6 @@ Word = bytes | ModuleWord
 
 #: Symbols per piece of :func:`expand_chunks`.
 DEFAULT_CHUNK = 1 << 22
-
-_GOLDEN = 0x9E3779B97F4A7C15
-_MASK = (1 << 64) - 1
 
 
 def expand(spec: Spec, n: int, *, limits: Limits = DEFAULT) -> Word:
@@ -211,8 +216,9 @@ def _expand_modules(spec: Spec, n: int, limits: Limits) -> ModuleWord:
 
 def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, limits: Limits) -> ModuleWord:
     """Iteration ``k``: every module of ``word`` rewritten by the first production that
-    applies to it (see the module's docstring), or kept."""
-    table = _productions_by_symbol(spec.productions)
+    applies to it (see the module's docstring), or kept; in bulk where the rules allow
+    (:mod:`lsyspipe.rewriting.columns`), else a module at a time."""
+    table = productions_by_symbol(spec.productions)
     longest = {c: max([1, *(len(s) for p in ps for s in p.successors)]) for c, ps in table.items()}
     bound = len(word) + sum(
         (longest[c] - 1) * word.symbols.count(c) for c in longest if longest[c] > 1
@@ -224,16 +230,26 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, limits: Limits) -> Mo
             bound,
             limits,
         )
+    made = columns.rewritten(spec, word, k) if len(word) >= columns.FROM else None
+    return made if made is not None else _rewrite_loop(spec, word, k)
+
+
+def _rewrite_loop(spec: Spec, word: ModuleWord, k: int) -> ModuleWord:
+    """:func:`_rewrite_modules` a module at a time (whatever the rules), each error
+    located."""
+    table = productions_by_symbol(spec.productions)
     symbols, args = word.symbols, word.args
     context = any(p.has_context for p in spec.productions)
     near = Neighbours.of(symbols, spec.ignore) if context else None
     draws = (
-        _draws(spec.seed, k, np.arange(len(symbols), dtype=np.uint64)).tolist()
+        seeded.draws(spec.seed, k, np.arange(len(symbols), dtype=np.uint64)).tolist()
         if spec.stochastic
         else []
     )
     # The bounds of each stochastic production's choices, as the core computes them.
-    bounds = {id(p): _thresholds(p.weights).tolist() for p in spec.productions if p.stochastic}
+    bounds = {
+        id(p): seeded.thresholds(p.weights).tolist() for p in spec.productions if p.stochastic
+    }
     out_symbols: list[str] = []
     out_args: list[tuple[float, ...]] = []
     for i, symbol in enumerate(symbols):
@@ -259,13 +275,6 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, limits: Limits) -> Mo
             out_symbols.append(symbol)
             out_args.append(args[i])
     return ModuleWord("".join(out_symbols), tuple(out_args))
-
-
-def _productions_by_symbol(productions: tuple[Production, ...]) -> dict[str, list[Production]]:
-    table: dict[str, list[Production]] = {}
-    for production in productions:
-        table.setdefault(production.strict.symbol, []).append(production)
-    return table
 
 
 def _bind(
@@ -316,7 +325,7 @@ def _expand_stochastic(
     """Each iteration at once, over the whole word: by markers (:func:`_by_markers`) where
     the rules have at most 128 choices in all, as every spec bundled has, else by the index
     of each output symbol in a pool of the successors (:func:`_by_index`). Both give the
-    choice of each position by :func:`_draws` and :func:`_thresholds`. A word growing past
+    choice of each position by :mod:`~lsyspipe.rewriting.draws`. A word growing past
     ``most`` symbols is stopped the moment it does (:class:`_Over`)."""
     if sum(len(rule.successors) for rule in rules.values()) <= MARKERS:
         return _by_markers(word, rules, n, seed, most)
@@ -365,8 +374,8 @@ def _by_markers(
             for code, thresholds in bounds.items():
                 where = np.flatnonzero(symbols == code)
                 if where.size:  # a position is where's (not negative) plus the piece's start
-                    draws = _draws(seed, k, where.view(np.uint64), start)
-                    markers[where] = _chosen(draws, thresholds, first[code])
+                    draws = seeded.draws(seed, k, where.view(np.uint64), start)
+                    markers[where] = seeded.chosen(draws, thresholds, first[code])
             for marker, replacement in successors:
                 marked = marked.replace(marker, replacement)
             pieces.append(marked)
@@ -402,7 +411,9 @@ def _by_index(
         for code, thresholds in bounds.items():
             where = np.flatnonzero(current == code)
             if where.size:
-                ids[where] += _chosen(_draws(seed, k, where.view(np.uint64)), thresholds)
+                ids[where] += seeded.chosen(
+                    seeded.draws(seed, k, where.view(np.uint64)), thresholds
+                )
         sizes = lengths[ids]
         ends = np.cumsum(sizes)
         if most is not None and len(ends) and int(ends[-1]) > most:  # before it is laid out
@@ -416,50 +427,4 @@ def _by_index(
 
 def _bounds(rules: Mapping[str, Rule]) -> dict[int, np.ndarray]:
     """For each stochastic symbol (its byte), the bounds of its choices."""
-    return {ord(s): _thresholds(rule.weights) for s, rule in rules.items() if rule.stochastic}
-
-
-def _draws(seed: int, iteration: int, positions: np.ndarray, offset: int = 0) -> np.ndarray:
-    """A uniform 53-bit integer for each position (plus ``offset``), from (seed, iteration,
-    position): the SplitMix64 of the position plus a key of the seed and the iteration, its
-    top 53 bits. The same on every machine (``u = draw / 2**53`` is the uniform number in
-    [0, 1)). Arrays of unsigned integers wrap modulo 2**64 without a warning, as SplitMix64
-    multiplies."""
-    key = _splitmix((_splitmix(seed & _MASK) ^ iteration) & _MASK)
-    z: np.ndarray = positions + np.uint64((key + _GOLDEN + offset) & _MASK)
-    shifted = np.empty_like(z)  # one buffer for the three shifts
-    z ^= np.right_shift(z, np.uint64(30), out=shifted)
-    z *= np.uint64(0xBF58476D1CE4E5B9)
-    z ^= np.right_shift(z, np.uint64(27), out=shifted)
-    z *= np.uint64(0x94D049BB133111EB)
-    z ^= np.right_shift(z, np.uint64(31), out=shifted)
-    z >>= np.uint64(11)
-    return z
-
-
-def _thresholds(weights: tuple[float, ...]) -> np.ndarray:
-    """The bounds between a stochastic rule's choices, as 53-bit integers: a draw takes the
-    first choice whose share of the weights, summed so far, exceeds ``draw / 2**53``. The
-    last choice has no bound, so a draw just under 2**53 still picks it. ``u >= share`` is
-    ``draw >= ceil(share * 2**53)`` exactly (both sides are integers times 2**-53)."""
-    shares = np.cumsum(np.asarray(weights, dtype=np.float64))
-    shares = shares[:-1] / shares[-1]
-    thresholds: np.ndarray = np.ceil(shares * (1 << 53)).astype(np.uint64)
-    return thresholds
-
-
-def _chosen(draws: np.ndarray, thresholds: np.ndarray, first: int = 0) -> np.ndarray:
-    """Each draw's choice: ``first`` plus how many thresholds it reaches (as bytes where
-    ``first`` and the choices fit in one, as markers do)."""
-    dtype = np.uint8 if first + len(thresholds) < 256 else np.int64
-    chosen: np.ndarray = np.full(draws.size, first, dtype=dtype)
-    for threshold in thresholds:
-        chosen += draws >= threshold
-    return chosen
-
-
-def _splitmix(x: int) -> int:
-    z = (x + _GOLDEN) & _MASK
-    z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & _MASK
-    z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & _MASK
-    return z ^ (z >> 31)
+    return {ord(s): seeded.thresholds(rule.weights) for s, rule in rules.items() if rule.stochastic}

@@ -28,7 +28,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from ..errors import ExpressionError
-from .numbers import Compiled, parse_expression
+from .numbers import Compiled, Expression, parse_expression
 
 __all__ = [
     "ANY",
@@ -44,6 +44,7 @@ __all__ = [
     "parse_predecessor",
     "parse_successor",
     "partners",
+    "productions_by_symbol",
 ]
 
 #: A context written as this matches anything (ABOP's notation).
@@ -91,6 +92,8 @@ class Template:
     symbol: str
     args: tuple[Compiled, ...] = field(default=(), compare=False)
     texts: tuple[str, ...] = ()
+    #: The parsed expressions of ``args`` (rewritten in bulk: lsyspipe/rewriting/columns.py).
+    expressions: tuple[Expression, ...] = field(default=(), compare=False)
 
     def text(self) -> str:
         """The module as written: ``F(x, 2)``."""
@@ -108,6 +111,7 @@ class Production:
     right: tuple[Pattern, ...] = ()
     condition: Compiled | None = field(default=None, compare=False)
     condition_text: str = ""
+    condition_expression: Expression | None = field(default=None, compare=False)
     successors: tuple[tuple[Template, ...], ...] = ()
     weights: tuple[float, ...] = (1.0,)
 
@@ -129,6 +133,15 @@ class Production:
     def successor_texts(self) -> list[str]:
         """The successors as they were written (white space aside)."""
         return ["".join(t.text() for t in successor) for successor in self.successors]
+
+
+def productions_by_symbol(productions: tuple[Production, ...]) -> dict[str, list[Production]]:
+    """The productions of each symbol they rewrite, in the order given (the first that
+    applies to a module rewrites it)."""
+    table: dict[str, list[Production]] = {}
+    for production in productions:
+        table.setdefault(production.strict.symbol, []).append(production)
+    return table
 
 
 def is_parametric(text: str) -> bool:
@@ -190,14 +203,15 @@ def parse_predecessor(key: str, parametric: bool) -> Production:
     if repeated:
         raise ExpressionError(f"the parameter {repeated[0]!r} is named twice")
     if condition_text:
-        condition = parse_expression(condition_text.strip(), names, conditions=True).compile()
+        expression = parse_expression(condition_text.strip(), names, conditions=True)
         return Production(
             key=key,
             strict=strict[0],
             left=left,
             right=right,
-            condition=condition,
+            condition=expression.compile(),
             condition_text=condition_text.strip(),
+            condition_expression=expression,
         )
     return production
 
@@ -206,8 +220,9 @@ def parse_successor(text: str, variables: tuple[str, ...]) -> tuple[Template, ..
     """A successor as module templates whose arguments are expressions over ``variables``."""
     templates = []
     for symbol, args in parse_modules(text):
-        compiled = tuple(parse_expression(a, variables).compile() for a in args)
-        templates.append(Template(symbol, compiled, tuple(a.strip() for a in args)))
+        expressions = tuple(parse_expression(a, variables) for a in args)
+        compiled = tuple(e.compile() for e in expressions)
+        templates.append(Template(symbol, compiled, tuple(a.strip() for a in args), expressions))
     return tuple(templates)
 
 

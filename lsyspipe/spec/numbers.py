@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import ast
 import contextlib
+import functools
 import math
 import operator
 import re
@@ -41,6 +42,7 @@ from ..files import excerpt
 __all__ = [
     "CONSTANTS",
     "FUNCTIONS",
+    "Columns",
     "Compiled",
     "Expression",
     "Number",
@@ -53,6 +55,9 @@ __all__ = [
 Value = Fraction | float
 #: A compiled expression: its variables' values, in order, to a float (a bool for a condition).
 Compiled = Callable[..., float]
+#: An expression over arrays: the variables' values, each an array (or a number), in,
+#: an array (or a number) out (:meth:`Expression.over_columns`).
+Columns = Callable[[Any], Any]
 
 #: The most binary digits of an exact value's numerator or denominator (about 1,200 decimal
 #: digits, well under Python's 4,300-digit limit for printing one). A power is refused before
@@ -135,6 +140,18 @@ class Expression:
                 raise ExpressionError(f"{text!r} cannot be evaluated: {error}") from None
 
         return evaluate
+
+    def over_columns(self) -> Columns | None:
+        """The expression over arrays of the variables' values, all at once (numpy),
+        operation for operation as the compiled one computes each, so bit for bit; None
+        where it takes a power or a function other than ``sqrt`` (numpy's are not the
+        ``math`` module's to the last bit). Run it under ``np.errstate(all="raise")``: what
+        would raise in floats raises ``FloatingPointError`` (or, between constants, the
+        float's own error)."""
+        import numpy as np  # only where words are rewritten in bulk
+
+        slots = {name: i for i, name in enumerate(self.variables)}
+        return _columns(self.tree, slots, np)
 
     def evaluate(self, **values: int | Value) -> Value:
         """The value for the given variables: a Fraction where exact, a float otherwise."""
@@ -424,6 +441,63 @@ def _compile(node: ast.expr, slots: Mapping[str, int]) -> Callable[[tuple[float,
             parts = [_compile(child, slots) for child in children]
             return lambda values: any(part(values) for part in parts)
     raise ExpressionError(f"cannot compile {ast.dump(node)}")  # unreachable after _check
+
+
+def _columns(node: ast.expr, slots: Mapping[str, int], np: Any) -> Columns | None:
+    """:func:`_compile` over arrays, None for what numpy does not compute as floats do."""
+    match node:
+        case ast.Constant(value=int() | float() as value):
+            constant = float(value)  # compiled already: it fits
+            return lambda values: constant
+        case ast.Name(id=name) if name in slots:
+            slot = slots[name]
+            return lambda values: values[slot]
+        case ast.Name(id=name):
+            constant = CONSTANTS[name]
+            return lambda values: constant
+        case ast.UnaryOp(op=ast.UAdd(), operand=operand):
+            return _columns(operand, slots, np)
+    function, children = _over_arrays(node, np)
+    parts = [_columns(child, slots, np) for child in children]
+    if function is None or any(part is None for part in parts):
+        return None
+    return _applied(function, [part for part in parts if part is not None])
+
+
+def _over_arrays(node: ast.expr, np: Any) -> tuple[Callable[..., Any] | None, list[ast.expr]]:
+    """What a node computes from its children's values, over arrays, and its children;
+    None for a power or a function other than sqrt."""
+    match node:
+        case ast.UnaryOp(op=ast.USub(), operand=operand):
+            return operator.neg, [operand]
+        case ast.UnaryOp(op=ast.Not(), operand=operand):
+            return np.logical_not, [operand]
+        case ast.BinOp(op=op, left=left, right=right) if type(op) in _BINARY:
+            return _BINARY[type(op)], [left, right]
+        case ast.Call(func=ast.Name(id="sqrt"), args=[arg]):
+            return np.sqrt, [arg]
+        case ast.Compare(left=left, ops=ops, comparators=rest):
+            tests = [_COMPARE[type(op)] for op in ops]
+
+            def chained(*held: Any) -> Any:  # every term computed, as the compiled one does
+                pairs = zip(tests, held, held[1:], strict=False)
+                return functools.reduce(np.logical_and, [t(a, b) for t, a, b in pairs])
+
+            return chained, [left, *rest]
+        case ast.BoolOp(op=op, values=children):
+            join = np.logical_and if isinstance(op, ast.And) else np.logical_or
+            return (lambda *parts: functools.reduce(join, parts)), list(children)
+    return None, []
+
+
+def _applied(function: Callable[..., Any], parts: list[Columns]) -> Columns:
+    if len(parts) == 1:
+        (only,) = parts
+        return lambda values: function(only(values))
+    if len(parts) == 2:
+        first, second = parts
+        return lambda values: function(first(values), second(values))
+    return lambda values: function(*[part(values) for part in parts])
 
 
 def _float_power(base: float, exponent: float) -> float:

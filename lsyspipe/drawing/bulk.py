@@ -81,9 +81,10 @@ def run(
     codes = table.codes[symbols]
     arguments = _first_arguments(word, codes)
     given = ~np.isnan(arguments)
+    # A step's length, a turn's degrees, a width: the module's argument or the action's own.
+    lengths = step * np.where(given, arguments, 1.0)
     numbers = np.where(given, arguments * table.signs[symbols], table.numbers[symbols])
-    steps = (codes == DRAW) | (codes == MOVE)
-    numbers[steps] = step * np.where(given[steps], arguments[steps], 1.0)
+    numbers = np.where((codes == DRAW) | (codes == MOVE), lengths, numbers)
     if np.isnan(numbers[codes == WIDTH]).any() or given[codes == NEXT_COLOR].any():
         return None  # a width scaled, a colour set by number: the pen's
     try:
@@ -101,11 +102,10 @@ def run(
     if polygons is None:
         return None
     draws = np.flatnonzero(codes == DRAW)
-    vertices, ends = _vertices(followed.starts, followed.ends, origin)
     colors = None if followed.colors is None else followed.colors[draws]
     return Geometry(
-        vertices,
-        ends,
+        followed.vertices,
+        followed.ends,
         followed.leaves,
         origin,
         followed.end,
@@ -119,12 +119,13 @@ def run(
 
 @dataclass
 class _Followed:
-    """What following a word found: each drawn segment's start and end, where each leaf
-    and each polygon's ``.`` stood, where the turtle ends and its heading there, each drawn
+    """What following a word found: the drawn segments' vertices as the pen lays them out
+    and the index of each segment's end among them (:func:`_vertices`), where each leaf and
+    each polygon's ``.`` stood, where the turtle ends and its heading there, each drawn
     segment's width (None where no ``!`` sets one) and each module's colour index (None
     without any ``'``)."""
 
-    starts: np.ndarray
+    vertices: np.ndarray
     ends: np.ndarray
     leaves: np.ndarray
     dots: np.ndarray
@@ -135,8 +136,7 @@ class _Followed:
 
     def finite(self) -> bool:
         return bool(
-            np.isfinite(self.ends).all()
-            and np.isfinite(self.starts).all()
+            np.isfinite(self.vertices).all()
             and math.isfinite(self.end_heading)
             and math.isfinite(self.end[0] + self.end[1])
         )
@@ -148,13 +148,16 @@ def _straight(
     """A word without brackets: the heading after 0, 1, ... turns and the position after
     0, 1, ... steps, each summed from the start one after another, as the pen sums them."""
     steps = np.flatnonzero((codes == DRAW) | (codes == MOVE))
-    turns = np.flatnonzero(codes == TURN)
-    headings = np.cumsum(np.concatenate([[heading], numbers[turns]]))
-    radians = np.radians(headings[np.searchsorted(turns, steps)])
+    turns = np.where(codes == TURN, numbers, 0.0)  # adding 0 leaves a sum as it is
+    headings = np.cumsum(np.concatenate([[heading], turns]))  # before each module, and the end
+    radians = np.radians(headings[steps])
     lengths = numbers[steps]
-    xs = np.cumsum(np.concatenate([[origin[0]], lengths * np.cos(radians)]))
-    ys = np.cumsum(np.concatenate([[origin[1]], lengths * np.sin(radians)]))
-    points = np.stack([xs, ys], axis=1)  # after 0, 1, ... steps
+    moves = np.empty(steps.size + 1, dtype=np.complex128)  # x + iy: each part summed alone
+    moves[0] = complex(*origin)
+    moves.real[1:] = lengths * np.cos(radians)
+    moves.imag[1:] = lengths * np.sin(radians)
+    points = np.cumsum(moves).view(np.float64).reshape(-1, 2)  # after 0, 1, ... steps
+    xs, ys = points[:, 0], points[:, 1]
 
     def at(kind: int) -> np.ndarray:  # where each module of ``kind`` stands
         return points[np.searchsorted(steps, np.flatnonzero(codes == kind))]
@@ -168,9 +171,13 @@ def _straight(
         widths = np.where(last >= 0, numbers[sets][np.maximum(last, 0)], 1.0)
     counted = (codes == NEXT_COLOR).astype(np.int64)
     colors = np.cumsum(counted) - counted if counted.any() else None  # the ' before each
+    if drawn.size == steps.size:  # every step draws: one line, its points the vertices
+        vertices, ends = points, np.arange(1, steps.size + 1)
+    else:
+        vertices, ends = _vertices(points[drawn], points[drawn + 1], origin)
     return _Followed(
-        points[drawn],
-        points[drawn + 1],
+        vertices,
+        ends,
         at(LEAF),
         at(VERTEX),
         (float(xs[-1]), float(ys[-1])),
@@ -209,8 +216,7 @@ def _branched(
     last = tree.last_at_top
     end = origin if last < 0 else (float(after[last, 0]), float(after[last, 1]))
     return _Followed(
-        before[draws],
-        after[draws],
+        *_vertices(before[draws], after[draws], origin),
         after[codes == LEAF],
         after[codes == VERTEX],
         end,
@@ -401,6 +407,9 @@ def _first_arguments(word: bytes | ModuleWord, codes: np.ndarray) -> np.ndarray:
     argument is a finite number (an expression giving another is refused as it is made)."""
     if isinstance(word, bytes):
         return np.full(codes.size, math.nan)
+    if word.firsts is not None:  # made in bulk, with them
+        made: np.ndarray = word.firsts
+        return made
     nan = math.nan
     firsts: np.ndarray = np.asarray([v[0] if v else nan for v in word.args], dtype=np.float64)
     return firsts

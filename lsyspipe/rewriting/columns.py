@@ -45,11 +45,13 @@ _FAILED = (FloatingPointError, ZeroDivisionError, OverflowError, ValueError)
 @dataclass
 class _Piece:
     """The modules (their places in the word, in order) that one successor replaces, and
-    each of its templates' arguments for them, as lists of floats (one list a parameter)."""
+    each of its templates' arguments for them, as lists of floats (one list a parameter),
+    and the first as an array (None for a template without arguments)."""
 
     modules: np.ndarray
     templates: tuple[Template, ...]
     arguments: list[list[list[float]]]
+    firsts: list[np.ndarray | None]
 
 
 def rewritten(spec: Spec, word: ModuleWord, k: int) -> ModuleWord | None:
@@ -126,9 +128,11 @@ def _piece(
     """The successor ``templates`` for the modules at ``modules`` whose arguments are
     ``columns``: each template's arguments evaluated over them; None where one is not an
     expression numpy computes as the loop does, or gives a number that is not finite."""
-    arguments = []
+    arguments: list[list[list[float]]] = []
+    firsts: list[np.ndarray | None] = []
     for template in templates:
-        values = []
+        values: list[list[float]] = []
+        first = None
         for expression in template.expressions:
             function = expression.over_columns()
             if function is None:
@@ -137,8 +141,10 @@ def _piece(
             if not np.isfinite(result).all():
                 raise FloatingPointError
             values.append(result.tolist())
+            first = result if first is None else first
         arguments.append(values)
-    return _Piece(modules, templates, arguments)
+        firsts.append(first)
+    return _Piece(modules, templates, arguments, firsts)
 
 
 def _laid_out(word: ModuleWord, codes: np.ndarray, pieces: list[_Piece]) -> ModuleWord:
@@ -156,14 +162,30 @@ def _laid_out(word: ModuleWord, codes: np.ndarray, pieces: list[_Piece]) -> Modu
     at = starts[kept]
     symbols[at] = codes[kept]
     arguments[at] = np.fromiter(word.args, dtype=object, count=codes.size)[kept]
+    firsts = np.full(total, np.nan)
+    firsts[at] = _firsts(word, kept)
     for piece in pieces:
-        for j, (template, values) in enumerate(zip(piece.templates, piece.arguments, strict=True)):
+        made_by = zip(piece.templates, piece.arguments, piece.firsts, strict=True)
+        for j, (template, values, first) in enumerate(made_by):
             at = starts[piece.modules] + j
             symbols[at] = ord(template.symbol)
+            if first is not None:
+                firsts[at] = first
             made = np.empty(at.size, dtype=object)
             if values:
                 made[:] = np.fromiter(zip(*values, strict=True), dtype=object, count=at.size)
             else:
                 made.fill(())
             arguments[at] = made
-    return ModuleWord(symbols.tobytes().decode("ascii"), tuple(arguments.tolist()))
+    return ModuleWord(symbols.tobytes().decode("ascii"), tuple(arguments.tolist()), firsts)
+
+
+def _firsts(word: ModuleWord, kept: np.ndarray) -> np.ndarray:
+    """The first parameters of the modules ``kept`` (a mask), NaN where one has none: the
+    word's own where it was made in bulk, else read from its arguments."""
+    if word.firsts is not None:
+        own: np.ndarray = np.asarray(word.firsts)[kept]
+        return own
+    nan = np.nan
+    chosen = np.flatnonzero(kept).tolist()
+    return np.asarray([word.args[i][0] if word.args[i] else nan for i in chosen], np.float64)

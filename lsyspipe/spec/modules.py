@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..errors import ExpressionError
 from .numbers import Compiled, Expression, parse_expression
@@ -54,10 +55,13 @@ _SYNTAX = "(),"
 
 @dataclass(frozen=True, eq=False)
 class ModuleWord:
-    """A word of modules: ``symbols[i]`` with the parameters ``args[i]``."""
+    """A word of modules: ``symbols[i]`` with the parameters ``args[i]``; ``firsts``, where
+    the word was made in bulk (:mod:`lsyspipe.rewriting.columns`), each module's first
+    parameter as an array (NaN where it has none), which the bulk pen draws from."""
 
     symbols: str
     args: tuple[tuple[float, ...], ...]
+    firsts: Any = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.symbols)

@@ -89,6 +89,18 @@ def test_an_unbranched_word_in_bulk_is_the_pens_loop_bit_for_bit(word, angle, st
         _same(drawn, pen.loop(spec, actions, word, step, heading, (0.5, -2.0)))
 
 
+@given(branched_words())
+def test_a_word_with_its_first_arguments_as_an_array_is_drawn_from_them(word):
+    """A word rewritten in bulk carries each module's first argument as an array: drawn
+    from it, the drawing is the loop's from the arguments."""
+    spec = loads("name: b\naxiom: F\nrules: {}\nangle: 86\n")
+    actions = actions_for(spec)
+    firsts = np.asarray([v[0] if v else np.nan for v in word.args], dtype=np.float64)
+    drawn = bulk.run(spec, actions, ModuleWord(word.symbols, word.args, firsts), 1.5, 90.0)
+    if drawn is not None:
+        _same(drawn, pen.loop(spec, actions, word, 1.5, 90.0))
+
+
 @given(unbranched_words())
 def test_a_word_of_symbols_in_bulk_is_the_pens_loop_bit_for_bit(word):
     """A word without parameters (bytes), of ABOP's drawing symbols."""

@@ -3,7 +3,9 @@ word, argument for argument and bit for bit, wherever the bulk takes an iteratio
 it does not (an expression that would raise), the loop says where."""
 
 import json
+import math
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -100,6 +102,8 @@ def test_a_parametric_iteration_in_bulk_is_the_loops_word_bit_for_bit(text, n):
         if bulk is not None:
             assert bulk == loop
             assert all(type(value) is float for module in bulk.args for value in module)
+            firsts = [module[0] if module else math.nan for module in bulk.args]
+            assert np.array_equal(bulk.firsts, firsts, equal_nan=True)  # what the pen draws
         word = loop
 
 

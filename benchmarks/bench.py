@@ -469,8 +469,33 @@ def run_parametric(name: str, n: int, repeat: int, log: Callable[[str], None]) -
         raise AssertionError(f"{case}: the pen loop drew {len(segments)} segments")
     row = Row(case, "parametric drawing", timing.seconds, timing.runs, timing.peak_mb)
     row.baseline_seconds, row.baseline_runs = base.seconds, base.runs
-    row.note = f"{len(word):,} modules, {len(segments):,} segments; baseline: the pen loop"
-    return [row]
+    made_in_bulk = "its first arguments an array" if word.firsts is not None else "tuples only"
+    row.note = (
+        f"{len(word):,} modules ({made_in_bulk}), {len(segments):,} segments; "
+        "baseline: the pen loop"
+    )
+    return [row, rewriting_row(spec, n, repeat, log)]
+
+
+def rewriting_row(spec: Any, n: int, repeat: int, log: Callable[[str], None]) -> Row:
+    """Rewriting a parametric word (in bulk where it is long enough, as every stage does)
+    against the loop a module at a time (lsyspipe's own, as it was before the bulk)."""
+    case = f"{spec.name} n={n}"
+
+    def loop() -> Any:
+        word = spec.axiom_word
+        for k in range(1, n + 1):
+            word = rewrite._rewrite_loop(spec, word, k)
+        return word
+
+    log(f"{case}: parametric rewriting")
+    timing, base = paired(lambda: rewrite.expand(spec, n), repeat, loop, min(repeat, 3))
+    if timing.result != base.result:
+        raise AssertionError(f"{case}: the bulk and the loop made different words")
+    row = Row(case, "parametric rewriting", timing.seconds, timing.runs, timing.peak_mb)
+    row.baseline_seconds, row.baseline_runs = base.seconds, base.runs
+    row.note = f"{len(timing.result):,} modules; baseline: the loop, a module at a time"
+    return row
 
 
 #: Plotting: (spec, n), the default order (vpype's linemerge and greedy linesort).

@@ -95,24 +95,36 @@ def run_isolated(
                 exhausted = upcoming is None
             if not busy:
                 break
-            now = time.monotonic()
-            deadline = min(started + seconds for _, _, started in busy.values())
-            for pipe in multiprocessing.connection.wait(list(busy), max(0.0, deadline - now)):
-                worker, index, _ = busy.pop(pipe)
-                outcome = worker.receive()
-                if isinstance(outcome, Failure):
-                    worker.stop(alive)
-                else:
-                    idle.append(worker)
-                yield index, outcome
-            for pipe, (worker, index, started) in list(busy.items()):
-                if time.monotonic() - started > seconds:
-                    del busy[pipe]
-                    worker.stop(alive)
-                    yield index, Failure(f"took longer than {seconds:g} s (the time budget)")
+            yield from _finished(busy, idle, alive, seconds)
     finally:
         while alive:  # one left running could write into what the caller removes next
             alive[-1].stop(alive)
+
+
+def _finished(
+    busy: dict[Any, tuple[_Worker, int, float]],
+    idle: list[_Worker],
+    alive: list[_Worker],
+    seconds: float,
+) -> Iterator[tuple[int, Any]]:
+    """Wait for a busy worker to answer, or the first time budget to run out; yield what
+    each that answered gave (it is idle again, or stopped where it died), and a failure for
+    each over its budget (stopped)."""
+    now = time.monotonic()
+    deadline = min(started + seconds for _, _, started in busy.values())
+    for pipe in multiprocessing.connection.wait(list(busy), max(0.0, deadline - now)):
+        worker, index, _ = busy.pop(pipe)
+        outcome = worker.receive()
+        if isinstance(outcome, Failure):
+            worker.stop(alive)
+        else:
+            idle.append(worker)
+        yield index, outcome
+    for pipe, (worker, index, started) in list(busy.items()):
+        if time.monotonic() - started > seconds:
+            del busy[pipe]
+            worker.stop(alive)
+            yield index, Failure(f"took longer than {seconds:g} s (the time budget)")
 
 
 def _context(function: Callable[..., Any], preload: Sequence[str], jobs: int) -> Any:

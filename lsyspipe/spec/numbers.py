@@ -390,8 +390,9 @@ def _power(base: Value, exponent: Value, text: str) -> Value:
     return math.pow(float(base), float(exponent))
 
 
-def _compile(node: ast.expr, slots: Mapping[str, int]) -> Callable[[tuple[float, ...]], Any]:
-    """A closure evaluating a checked tree in floats, from the variables' values."""
+def _leaf(node: ast.expr, slots: Mapping[str, int]) -> Callable[[Any], Any] | None:
+    """A closure giving a number or a variable's value (from the values, numbers or arrays,
+    in the order of ``slots``); None for any other node."""
     match node:
         case ast.Constant(value=int() | float() as value):
             try:
@@ -408,6 +409,15 @@ def _compile(node: ast.expr, slots: Mapping[str, int]) -> Callable[[tuple[float,
         case ast.Name(id=name):
             constant = CONSTANTS[name]
             return lambda values: constant
+    return None
+
+
+def _compile(node: ast.expr, slots: Mapping[str, int]) -> Callable[[tuple[float, ...]], Any]:
+    """A closure evaluating a checked tree in floats, from the variables' values."""
+    leaf = _leaf(node, slots)
+    if leaf is not None:
+        return leaf
+    match node:
         case ast.UnaryOp(op=ast.USub(), operand=operand):
             inner = _compile(operand, slots)
             return lambda values: -inner(values)
@@ -445,18 +455,11 @@ def _compile(node: ast.expr, slots: Mapping[str, int]) -> Callable[[tuple[float,
 
 def _columns(node: ast.expr, slots: Mapping[str, int], np: Any) -> Columns | None:
     """:func:`_compile` over arrays, None for what numpy does not compute as floats do."""
-    match node:
-        case ast.Constant(value=int() | float() as value):
-            constant = float(value)  # compiled already: it fits
-            return lambda values: constant
-        case ast.Name(id=name) if name in slots:
-            slot = slots[name]
-            return lambda values: values[slot]
-        case ast.Name(id=name):
-            constant = CONSTANTS[name]
-            return lambda values: constant
-        case ast.UnaryOp(op=ast.UAdd(), operand=operand):
-            return _columns(operand, slots, np)
+    leaf = _leaf(node, slots)
+    if leaf is not None:
+        return leaf
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.UAdd):
+        return _columns(node.operand, slots, np)
     function, children = _over_arrays(node, np)
     parts = [_columns(child, slots, np) for child in children]
     if function is None or any(part is None for part in parts):

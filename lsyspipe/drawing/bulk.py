@@ -243,8 +243,7 @@ class _Instances:
     length, each group as wide as its longest row, so that a few long rows do not widen
     every other."""
 
-    def __init__(self, size: int, levels: list[list[_Rows]], last_at_top: int) -> None:
-        self.size = size
+    def __init__(self, levels: list[list[_Rows]], last_at_top: int) -> None:
         self.levels = levels
         self.last_at_top = last_at_top  # the last operation at the top level, -1 for none
 
@@ -276,7 +275,7 @@ class _Instances:
             levels.append(_Rows.grouped(ops, rows, parents))
             openers = ops[pushes[ops]]
         top = order[: counts[0]]
-        return cls(codes.size, levels, int(top[-1]) if top.size else -1)
+        return cls(levels, int(top[-1]) if top.size else -1)
 
     def running(self, deltas: np.ndarray, initial: Any) -> tuple[np.ndarray, np.ndarray]:
         """The value before and after each operation of a part of the state that each

@@ -402,15 +402,10 @@ class _Table:
 
 
 def _first_arguments(word: bytes | ModuleWord, codes: np.ndarray) -> np.ndarray:
-    """Each module's first argument, NaN where it has none (a word of symbols has none): an
-    argument is a finite number (an expression giving another is refused as it is made)."""
+    """Each module's first argument, NaN where it has none (a word of symbols has none)."""
     if isinstance(word, bytes):
         return np.full(codes.size, math.nan)
-    if word.firsts is not None:  # made in bulk, with them
-        made: np.ndarray = word.firsts
-        return made
-    nan = math.nan
-    firsts: np.ndarray = np.asarray([v[0] if v else nan for v in word.args], dtype=np.float64)
+    firsts: np.ndarray = word.first_arguments()
     return firsts
 
 

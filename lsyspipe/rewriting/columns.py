@@ -163,7 +163,7 @@ def _laid_out(word: ModuleWord, codes: np.ndarray, pieces: list[_Piece]) -> Modu
     symbols[at] = codes[kept]
     arguments[at] = np.fromiter(word.args, dtype=object, count=codes.size)[kept]
     firsts = np.full(total, np.nan)
-    firsts[at] = _firsts(word, kept)
+    firsts[at] = word.first_arguments()[kept]
     for piece in pieces:
         made_by = zip(piece.templates, piece.arguments, piece.firsts, strict=True)
         for j, (template, values, first) in enumerate(made_by):
@@ -171,21 +171,10 @@ def _laid_out(word: ModuleWord, codes: np.ndarray, pieces: list[_Piece]) -> Modu
             symbols[at] = ord(template.symbol)
             if first is not None:
                 firsts[at] = first
-            made = np.empty(at.size, dtype=object)
             if values:
-                made[:] = np.fromiter(zip(*values, strict=True), dtype=object, count=at.size)
-            else:
+                arguments[at] = np.fromiter(zip(*values, strict=True), dtype=object, count=at.size)
+            else:  # the one empty tuple in each place (assigned whole, () is no sequence)
+                made = np.empty(at.size, dtype=object)
                 made.fill(())
-            arguments[at] = made
+                arguments[at] = made
     return ModuleWord(symbols.tobytes().decode("ascii"), tuple(arguments.tolist()), firsts)
-
-
-def _firsts(word: ModuleWord, kept: np.ndarray) -> np.ndarray:
-    """The first parameters of the modules ``kept`` (a mask), NaN where one has none: the
-    word's own where it was made in bulk, else read from its arguments."""
-    if word.firsts is not None:
-        own: np.ndarray = np.asarray(word.firsts)[kept]
-        return own
-    nan = np.nan
-    chosen = np.flatnonzero(kept).tolist()
-    return np.asarray([word.args[i][0] if word.args[i] else nan for i in chosen], np.float64)

@@ -24,6 +24,7 @@ leaves the branch it starts in.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -65,6 +66,17 @@ class ModuleWord:
 
     def __len__(self) -> int:
         return len(self.symbols)
+
+    def first_arguments(self) -> Any:
+        """Each module's first parameter as a numpy array, NaN where it has none (a
+        parameter is a finite number: an expression giving another is refused as it is
+        made): ``firsts`` where the word has them, else read from ``args``."""
+        import numpy as np  # only where words are rewritten or drawn in bulk
+
+        if self.firsts is not None:
+            return self.firsts
+        nan = math.nan
+        return np.asarray([v[0] if v else nan for v in self.args], dtype=np.float64)
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ModuleWord):

@@ -112,3 +112,13 @@ def documents(draw: st.DrawFn) -> str:
     if draw(st.booleans()):  # often a spec that is nearly right
         data = {"name": "doc", "axiom": "F", "rules": {"F": "F+F"}, **data}
     return yaml.safe_dump(data, allow_unicode=draw(st.booleans()))
+
+
+@st.composite
+def stroke_sets(draw: st.DrawFn, spacing: float = 0.01) -> list[list[complex]]:
+    """Strokes (2 to 4 points each) on a small grid of ``spacing``, so that many ends
+    coincide or lie within a merging tolerance of a few spacings (ties included)."""
+    side = draw(st.integers(1, 6))
+    point = st.builds(complex, st.integers(0, side), st.integers(0, side))
+    strokes = st.lists(point, min_size=2, max_size=4).map(lambda s: [p * spacing for p in s])
+    return draw(st.lists(strokes, min_size=2, max_size=120))

@@ -129,8 +129,7 @@ def plotted(
     check_strokes(spec, n, points_of(geometry), sort, limits=limits)  # as drawn
     turtle_order = document(geometry, spec.style, sheet)
     if sort == "two-opt":
-        strokes = sum(len(layer) for layer in turtle_order.layers.values())
-        check_two_opt(spec.name, n, strokes, limits=limits)
+        check_two_opt(spec.name, n, _strokes(turtle_order), limits=limits)
     doc = arranged(turtle_order, sort)
     doc.set_property(FIGURES, figures(doc, turtle_order, speed))
     doc.set_property(SHEET, sheet)
@@ -257,43 +256,37 @@ def _layers(
 
 
 def arranged(doc: Any, sort: str) -> Any:
-    """``doc`` as it is best plotted: strokes meeting end to end merged and ordered by
-    vpype (``linemerge``, then ``linesort``), each closed stroke begun where the travel to
-    and from it is shortest; for ``two-opt``, ordered with ``linesort --two-opt`` with and
-    without merging first, whichever leaves the shorter travel; as it is for ``none``."""
+    """``doc`` as it is best plotted: strokes meeting end to end merged (as vpype's
+    ``linemerge`` merges them, :func:`lsyspipe.exchange.merging.merge`) and ordered by
+    vpype's ``linesort``, each closed stroke begun where the travel to and from it is
+    shortest; for ``two-opt``, ordered with ``linesort --two-opt`` with and without merging
+    first, whichever leaves the shorter travel; as it is for ``none``."""
     if sort == "none":
         return doc
-    merge = f"linemerge --tolerance {MERGE_TOLERANCE}px " if _mergeable(doc) else ""
-    steps = [merge + "linesort"]
-    if sort == "two-opt":  # merging first is not always the better start for 2-opt
-        steps = list(dict.fromkeys([merge + "linesort --two-opt", "linesort --two-opt"]))
-    return min((_ordered(doc, pipeline) for pipeline in steps), key=_pen_up)
+    from .merging import merge
+
+    merged = copy.deepcopy(doc)  # vpype's commands change the layers
+    for collection in merged.layers.values():
+        merge(collection, MERGE_TOLERANCE)
+    if sort == "greedy":
+        return _ordered(merged, "linesort")
+    starts = [merged]
+    if _strokes(merged) < _strokes(doc):  # merging first is not always the better start
+        starts.append(copy.deepcopy(doc))
+    return min((_ordered(start, "linesort --two-opt") for start in starts), key=_pen_up)
 
 
-def _mergeable(doc: Any) -> bool:
-    """Whether two strokes of a layer of ``doc`` have ends within the merging tolerance
-    (where none have, ``linemerge`` leaves the layers as they are: its index search, a
-    second a thousand strokes, is skipped)."""
-    from scipy.spatial import cKDTree  # vpype's own index
-
-    for collection in doc.layers.values():
-        lines = collection.lines
-        if len(lines) < 2:
-            continue
-        ends = np.array([end for line in lines for end in (line[0], line[-1])])
-        pairs = cKDTree(np.stack([ends.real, ends.imag], axis=1)).query_pairs(
-            MERGE_TOLERANCE * (1 + 1e-9), output_type="ndarray"
-        )
-        if np.any(pairs[:, 0] // 2 != pairs[:, 1] // 2):  # ends of two strokes, not one
-            return True
-    return False
+def _strokes(doc: Any) -> int:
+    """The strokes of ``doc``, all its layers'."""
+    return sum(len(layer) for layer in doc.layers.values())
 
 
 def _ordered(doc: Any, pipeline: str) -> Any:
-    """A copy of ``doc`` through the vpype ``pipeline``, its closed strokes reseamed."""
+    """``doc`` through the vpype ``pipeline`` (which changes it), its closed strokes
+    reseamed."""
     import vpype_cli
 
-    done = vpype_cli.execute(pipeline, copy.deepcopy(doc))  # its commands change the layers
+    done = vpype_cli.execute(pipeline, doc)
     for collection in done.layers.values():
         _reseamed(collection)
     return done
@@ -333,7 +326,7 @@ class Figures:
 
 def figures(doc: Any, unsorted: Any, speed: float) -> Figures:
     """The figures of ``doc``, against the ``unsorted`` one's pen-up travel."""
-    strokes = sum(len(layer) for layer in doc.layers.values())
+    strokes = _strokes(doc)
     down, up = float(doc.length()) / PER_MM, _pen_up(doc) / PER_MM
     seconds = (down + up) / speed + strokes * LIFT_SECONDS
     return Figures(strokes, down, up, _pen_up(unsorted) / PER_MM, seconds, speed)

@@ -262,8 +262,8 @@ def _arrival(whole: Geometry, points: np.ndarray) -> np.ndarray:
 
 
 def _raster(frames: list[np.ndarray], chosen: Frames) -> Animation:
-    """GIF or APNG bytes of RGB frames, on one palette (:class:`_Palette`), the last frame
-    held :data:`HOLD_SECONDS` longer."""
+    """GIF or APNG bytes of frames (colours ``0xRRGGBB``), on one palette
+    (:class:`_Palette`), the last frame held :data:`HOLD_SECONDS` longer."""
     from PIL import Image
 
     palette = _Palette(np.concatenate([frames[0], frames[-1]], axis=0))
@@ -295,7 +295,7 @@ class _Palette:
     bits first, which turns a white background off-white."""
 
     def __init__(self, sample: np.ndarray) -> None:
-        colours, counts = np.unique(_packed(sample), return_counts=True)
+        colours, counts = np.unique(sample, return_counts=True)
         chosen = colours[np.lexsort((colours, -counts))[:256]]
         chosen = np.concatenate([chosen, np.repeat(chosen[-1:], 256 - len(chosen))])
         self.colours = np.stack([chosen >> 16, (chosen >> 8) & 255, chosen & 255], axis=1)
@@ -304,24 +304,16 @@ class _Palette:
         self._found = np.zeros(1 << 24, dtype=np.int16)
 
     def indices(self, frame: np.ndarray) -> np.ndarray:
-        """The frame as palette indices, ``(height, width)`` bytes."""
-        packed = _packed(frame)
-        known = self._found[packed]
+        """The frame (colours ``0xRRGGBB``) as palette indices, ``(height, width)`` bytes."""
+        known = self._found[frame]
         if not known.all():
-            new = np.unique(packed[known == 0])
+            new = np.unique(frame[known == 0])
             channels = np.stack([new >> 16, (new >> 8) & 255, new & 255], axis=1)
             palette = self.colours.astype(np.int32)
             for low in range(0, len(new), 4096):  # nearest by squared distance, in blocks
                 block = channels[low : low + 4096].astype(np.int32)
                 distances = ((block[:, None, :] - palette[None]) ** 2).sum(axis=2)
                 self._found[new[low : low + 4096]] = distances.argmin(axis=1) + 1
-            known = self._found[packed]
+            known = self._found[frame]
         indices: np.ndarray = (known - 1).astype(np.uint8)
         return indices
-
-
-def _packed(pixels: np.ndarray) -> np.ndarray:
-    """RGB pixels as one 24-bit integer each."""
-    wide = pixels.astype(np.uint32)
-    packed: np.ndarray = (wide[..., 0] << 16) | (wide[..., 1] << 8) | wide[..., 2]
-    return packed

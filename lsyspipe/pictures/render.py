@@ -370,7 +370,7 @@ def png_drawing(geometry: Geometry, style: Style, empty_note: str = "") -> bytes
 
 def painted(whole: Geometry, parts: Iterable[Geometry], style: Style) -> Iterator[np.ndarray]:
     """The picture of ``whole`` as it is drawn: after each of ``parts`` (pieces of it, in
-    order) is painted over the ones before, the pixels so far, ``(height, width, 3)`` RGB.
+    order) is painted over the ones before, the pixels so far (:func:`_colours`).
     One canvas throughout, so the work is the drawing's once, not once a frame."""
     cairo = libcairo.cairocffi()
 
@@ -379,7 +379,7 @@ def painted(whole: Geometry, parts: Iterable[Geometry], style: Style) -> Iterato
     for part in parts:
         paint_marks(cairo, context, part, style, frame)
         surface.flush()
-        yield _pixels(surface, frame.width)
+        yield _colours(surface, frame.width)
 
 
 def panel_pixels(
@@ -390,7 +390,7 @@ def panel_pixels(
     painted: Any = None,
 ) -> np.ndarray:
     """One panel of :func:`svg_strip` (the drawing fitted to its square, the caption under
-    it) as ``(height, width, 3)`` RGB pixels, drawn straight with cairo: what cairosvg makes
+    it) as pixels (:func:`_colours`), drawn straight with cairo: what cairosvg makes
     of the panel, without writing and parsing its text. ``painted``: the drawing's panel
     without a caption (:func:`painted_panel`) when it is painted already, as for frames of
     a drawing that stopped growing; the caption is drawn over a copy."""
@@ -405,7 +405,7 @@ def panel_pixels(
     panel, caption = style.size, caption_height(style.size)
     _centred(context, label, panel / 2, panel + caption * 3 // 4, caption_font(panel, label), style)
     surface.flush()
-    return _pixels(surface, panel)
+    return _colours(surface, panel)
 
 
 def painted_panel(geometry: Geometry, style: Style, bounds: Bounds | None = None) -> Any:
@@ -433,11 +433,13 @@ def _centred(context: Any, text: str, x: float, y: float, size: float, style: St
     context.show_text(text)
 
 
-def _pixels(surface: Any, width: int) -> np.ndarray:
-    """A cairo surface's pixels as ``(height, width, 3)`` RGB (cairo's are BGRA words)."""
+def _colours(surface: Any, width: int) -> np.ndarray:
+    """A cairo surface's pixels as ``(height, width)`` colours ``0xRRGGBB``: cairo's are
+    words ``0xAARRGGBB`` (native-endian), and every pixel of ours is opaque."""
     stride = surface.get_stride() // 4
-    pixels = np.frombuffer(surface.get_data(), np.uint8).reshape(-1, stride, 4)
-    return pixels[:, :width, 2::-1].copy()
+    words = np.frombuffer(surface.get_data(), np.uint32).reshape(-1, stride)
+    colours: np.ndarray = words[:, :width] & 0xFFFFFF
+    return colours
 
 
 def _canvas(cairo: Any, width: int, height: int, style: Style) -> tuple[Any, Any]:

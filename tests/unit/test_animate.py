@@ -53,7 +53,8 @@ def test_each_frame_of_the_iterations_is_that_iterations_picture(fmt):
     for n, (frame, geometry) in enumerate(zip(frames, drawings, strict=True)):
         label = animate._label(n, geometry)
         assert label.startswith(f"n = {n} · {3 * 4**n:,} segments · L = ")
-        expected = render.panel_pixels(geometry, style, label, bounds)
+        colours = render.panel_pixels(geometry, style, label, bounds)  # 0xRRGGBB
+        expected = np.stack([colours >> 16, (colours >> 8) & 255, colours & 255], axis=2)
         assert rms(frame, expected) <= RMS_TOLERANCE
     assert durations == [1000] * 4 + [1000 + 1000 * animate.HOLD_SECONDS]
 

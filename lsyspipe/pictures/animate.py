@@ -300,6 +300,10 @@ class _Palette:
         chosen = np.concatenate([chosen, np.repeat(chosen[-1:], 256 - len(chosen))])
         self.colours = np.stack([chosen >> 16, (chosen >> 8) & 255, chosen & 255], axis=1)
         self.colours = self.colours.astype(np.uint8)
+        # The nearest colour c to a colour q minimises |c|^2 - 2 c.q (|q - c|^2 less |q|^2):
+        # whole numbers under 2^53, so exact in floats, ties and all.
+        self._palette = self.colours.astype(np.float64)
+        self._squares = (self._palette**2).sum(axis=1)
         # Each colour's index plus one, once known; zeros cost nothing until touched.
         self._found = np.zeros(1 << 24, dtype=np.int16)
 
@@ -309,10 +313,9 @@ class _Palette:
         if not known.all():
             new = np.unique(frame[known == 0])
             channels = np.stack([new >> 16, (new >> 8) & 255, new & 255], axis=1)
-            palette = self.colours.astype(np.int32)
-            for low in range(0, len(new), 4096):  # nearest by squared distance, in blocks
-                block = channels[low : low + 4096].astype(np.int32)
-                distances = ((block[:, None, :] - palette[None]) ** 2).sum(axis=2)
+            for low in range(0, len(new), 4096):  # in blocks of a few megabytes
+                block = channels[low : low + 4096].astype(np.float64)
+                distances = self._squares - 2 * (block @ self._palette.T)
                 self._found[new[low : low + 4096]] = distances.argmin(axis=1) + 1
             known = self._found[frame]
         indices: np.ndarray = (known - 1).astype(np.uint8)

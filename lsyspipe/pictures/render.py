@@ -484,21 +484,31 @@ def paint_marks(
 def _fill_polygons(
     cairo: Any, context: Any, geometry: Geometry, style: Style, frame: Frame
 ) -> None:
-    """Fill each polygon in turn, its points turned to units at once. A plant has
-    thousands of small leaves, so the path of each is made by cairo's own functions, its
-    colour set only where it changes, and the context's status checked once at the end
-    (cairocffi's methods check it after every call, which costs more than the call)."""
-    lib, pointer = cairo.cairo, context._pointer
-    points = np.concatenate([polygon.points for polygon in geometry.polygons])
-    units = frame.units(points).tolist()
-    at, color = 0, None
-    for polygon in geometry.polygons:
-        (x, y), *rest = units[at : at + len(polygon.points)]
-        at += len(polygon.points)
-        lib.cairo_move_to(pointer, x, y)
-        for x, y in rest:
-            lib.cairo_line_to(pointer, x, y)
-        lib.cairo_close_path(pointer)
+    """Fill each polygon in turn. A plant has thousands of small leaves, so the path data
+    of them all (as :func:`_stroke_path` lays them out: a move, lines, a close) are laid out
+    at once by numpy and each polygon's handed to cairo as a slice of them, its colour set
+    only where it changes, and the context's status checked once at the end (cairocffi's
+    methods check it after every call, which costs more than the call)."""
+    lib, pointer, constants = cairo.cairo, context._pointer, cairo.constants
+    polygons = geometry.polygons
+    sizes = np.array([len(polygon.points) for polygon in polygons])
+    items = 2 * sizes + 1  # a header and a point for each point, and a close
+    starts = np.cumsum(items) - items
+    points = np.repeat(starts - 2 * (np.cumsum(sizes) - sizes), sizes) + 1
+    points += 2 * np.arange(len(points))  # each point's item, after its header
+    data = np.zeros((int(items.sum()), 2))
+    data[points] = frame.units(np.concatenate([polygon.points for polygon in polygons]))
+    headers = data.view(np.int32)  # the first two ints of each item: its kind and length
+    headers[points - 1, 0], headers[points - 1, 1] = constants.PATH_LINE_TO, 2
+    headers[starts, 0] = constants.PATH_MOVE_TO
+    headers[starts + items - 1, 0], headers[starts + items - 1, 1] = constants.PATH_CLOSE_PATH, 1
+    path = cairo.ffi.new("cairo_path_t *")
+    path.status = constants.STATUS_SUCCESS
+    first = cairo.ffi.cast("cairo_path_data_t *", cairo.ffi.from_buffer(data))
+    color = None
+    for polygon, start, length in zip(polygons, starts.tolist(), items.tolist(), strict=True):
+        path.data, path.num_data = first + start, length
+        lib.cairo_append_path(pointer, path)
         if polygon.color != color:
             lib.cairo_set_source_rgb(pointer, *rgb(_color(style, polygon.color)))
             color = polygon.color

@@ -705,6 +705,10 @@ PROCESS_EXPANSIONS = [("heighway-dragon", 24), ("koch-curve", 13), ("fractal-pla
 #: The row of what --check never makes (each card's plot and animation) in a cold build.
 SHARE_STAGE = "plots' and animations' share of a cold build"
 
+#: The spec whose card (everything its gallery entry makes) is timed against the commit
+#: before: the slowest card of that commit.
+CARD = "monopodial-tree"
+
 LOOP_TARGETS = [
     ("gallery --check, nothing changed", "25 specs", 10.0),
     ("gallery --check, one spec changed", "25 specs", 5.0),
@@ -714,7 +718,26 @@ LOOP_TARGETS = [
     ("expand to a file", "fractal-plant n=12", 8.0),
     ("expand to a file, per symbol", "stochastic-plant n=13", 8.0),
     ("cold gallery --full, CPU", "25 specs", 2.0),
+    ("a card, CPU", CARD, 5.0),
 ]
+
+#: Prints the median CPU time of rendering a spec's card (its entry in a gallery) in this
+#: process, ``runs`` times after one to import and warm what it uses.
+_CARD_PROCESS = """
+import statistics, sys, tempfile, time
+from pathlib import Path
+from lsyspipe import pipeline
+from lsyspipe.gallery import entry
+from lsyspipe.limits import DEFAULT
+spec, runs = pipeline.load(sys.argv[1]), int(sys.argv[2])
+times = []
+for _ in range(runs + 1):
+    with tempfile.TemporaryDirectory() as folder:
+        start = time.process_time()
+        entry.render_spec(spec, Path(folder), DEFAULT)
+        times.append(time.process_time() - start)
+print(statistics.median(times[1:]))
+"""
 
 #: The commit before the work on a cold gallery's speed (issue 24): the cold build's row
 #: runs it side by side with this one, from a worktree (``--before`` names another).
@@ -923,7 +946,8 @@ def cold_against_before(
     before: str, specs: Path, out: Path, runs: int, log: Callable[[str], None]
 ) -> list[Row]:
     """A cold ``gallery --full`` of the bundled specs, its CPU time (the workers included)
-    against the commit ``before``'s, the two taken in turn."""
+    against the commit ``before``'s, and :data:`CARD`'s card alone (warm, in one process),
+    each pair taken in turn."""
     log(f"loop: a cold gallery's CPU against {before}")
     tree = before_worktree(before, out)
     if tree is None:
@@ -934,19 +958,31 @@ def cold_against_before(
     theirs = [sys.executable, "-m", "lsyspipe", "gallery", str(tree / "specs")]
     theirs += ["-o", str(out / "cold-before")]
     env = {**os.environ, "PYTHONPATH": str(tree)}
-    mine, old = [], []
+    card = [sys.executable, "-c", _CARD_PROCESS, f"specs/{CARD}.yaml", "5"]
+    mine, old, my_card, old_card = [], [], [], []
     try:
         for _ in range(runs):
             for folder in ("cold-ours", "cold-before"):
                 shutil.rmtree(out / folder, ignore_errors=True)
             mine.append(cpu_seconds([*ours, "--full"], 1))
             old.append(cpu_seconds([*theirs, "--full"], 1, cwd=tree, env=env))
+            my_card.append(_printed(card, ROOT))
+            old_card.append(_printed(card, tree, env))
     finally:
         subprocess.run(["git", "-C", str(ROOT), "worktree", "remove", "--force", str(tree)])
     row = Row("25 specs", "cold gallery --full, CPU", statistics.median(mine), runs)
     row.baseline_seconds, row.baseline_runs = statistics.median(old), runs
     row.note = f"CPU seconds, the workers included; baseline: the build at {before}, of its specs"
-    return [row]
+    card_row = Row(CARD, "a card, CPU", statistics.median(my_card), runs)
+    card_row.baseline_seconds, card_row.baseline_runs = statistics.median(old_card), runs
+    card_row.note = f"warm, in one process, median of 5 each; baseline: the card at {before}"
+    return [row, card_row]
+
+
+def _printed(command: list[str], cwd: Path, env: Any = None) -> float:
+    """The number ``command`` prints, run in ``cwd``."""
+    done = subprocess.run(command, capture_output=True, text=True, cwd=cwd, env=env, check=True)
+    return float(done.stdout)
 
 
 def worker_start_rows(runs: int, log: Callable[[str], None]) -> list[Row]:

@@ -27,7 +27,6 @@ every number is the pen's (``np.cumsum`` adds one after another):
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -450,15 +449,15 @@ def _polygons(
     closed = opening & np.concatenate([~opening[1:], [False]])  # followed by a }
     mark = np.searchsorted(marks, np.flatnonzero(codes == VERTEX)) - 1  # the last before
     inside = (mark >= 0) & closed[np.maximum(mark, 0)]
-    mark, points = mark[inside], vertices[inside]
-    # Each polygon's first point, and the end of the last one's.
-    bounds = [*np.flatnonzero(np.diff(mark, prepend=-1)).tolist(), mark.size]
-    polygons = []
-    for first, last in itertools.pairwise(bounds):
-        if last - first >= 3:
-            color = 0 if colors is None else int(colors[marks[mark[first]]])
-            polygons.append(Polygon(points[first:last].copy(), color))
-    return tuple(polygons)
+    mark, points = mark[inside], vertices[inside]  # a new array: its pieces are theirs
+    firsts = np.flatnonzero(np.diff(mark, prepend=-1))  # each polygon's first point
+    lasts = np.append(firsts[1:], mark.size)
+    shown = lasts - firsts >= 3
+    firsts, lasts = firsts[shown].tolist(), lasts[shown].tolist()
+    if colors is None:
+        return tuple(Polygon(points[a:b]) for a, b in zip(firsts, lasts, strict=True))
+    at = colors[marks[mark[firsts]]].tolist()  # the colour at each one's {
+    return tuple(Polygon(points[a:b], c) for a, b, c in zip(firsts, lasts, at, strict=True))
 
 
 def _vertices(

@@ -11,11 +11,11 @@ operation for operation as the loop evaluates it, so the numbers are the loop's,
 bit); a stochastic production's choice is drawn from the same hash of the same positions;
 and each module's successor is laid out where it goes in the new word.
 
-It says None, and the loop does the iteration, where a rule has a context (a module's
-neighbours are the loop's to find), an expression takes a power or a function other than
-``sqrt``, the modules of one symbol differ in their number of arguments, or anything
-would raise (a division by zero, a square root of a negative number, a number too large):
-the loop says where.
+It says None, and the loop does the iteration, where a rule has a context (words without
+parameters are :mod:`lsyspipe.rewriting.contexts`' to rewrite in bulk), an expression
+takes a power or a function other than ``sqrt``, the modules of one symbol differ in their
+number of arguments, or anything would raise (a division by zero, a square root of a
+negative number, a number too large): the loop says where.
 """
 
 from __future__ import annotations

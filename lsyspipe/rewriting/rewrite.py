@@ -41,7 +41,7 @@ from ..spec.modules import (
     match_right,
     productions_by_symbol,
 )
-from . import budget, columns
+from . import budget, columns, contexts
 from . import draws as seeded
 from .budget import check_budget, over_symbols
 from .growth import effective_depth, reachable_from
@@ -230,7 +230,11 @@ def _rewrite_modules(spec: Spec, word: ModuleWord, k: int, limits: Limits) -> Mo
             bound,
             limits,
         )
-    made = columns.rewritten(spec, word, k) if len(word) >= columns.FROM else None
+    made = None
+    if any(p.has_context for p in spec.productions):
+        made = contexts.rewritten(spec, word, k) if len(word) >= contexts.FROM else None
+    elif len(word) >= columns.FROM:
+        made = columns.rewritten(spec, word, k)
     return made if made is not None else _rewrite_loop(spec, word, k)
 
 

@@ -243,7 +243,8 @@ def _layers(
     for index in dict.fromkeys(colors.tolist()):  # in the order the pen first used them
         part = Geometry(geometry.vertices, geometry.draws[colors == index], geometry.leaves[:0])
         lines = pens.setdefault(style.colors[index % len(style.colors)], [])
-        lines += [placed(run) for run in part.runs()]
+        points, firsts = part.paths()  # placed at once, then cut into runs
+        lines += np.split(placed(points), firsts[1:]) if firsts.size else []
     for polygon in geometry.polygons:
         outline = placed(np.concatenate([polygon.points, polygon.points[:1]]))
         pens.setdefault(style.colors[polygon.color % len(style.colors)], []).append(outline)

@@ -5,10 +5,12 @@ walking the text)."""
 import json
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
 from lsyspipe.drawing import drawer
+from lsyspipe.rewriting import contexts
 from lsyspipe.rewriting.rewrite import expand
 from lsyspipe.spec import loads
 
@@ -46,14 +48,17 @@ def two_l_systems(draw):
     return {t: draw(successors) for t in chosen}
 
 
+@pytest.mark.parametrize("bulk_from", [contexts.FROM, 0])  # long words in bulk, or all
 @given(signal_words(), two_l_systems(), st.booleans(), st.integers(0, 5))
-def test_two_l_rewriting_equals_the_reference(axiom, rules, ignore_turns, n):
+def test_two_l_rewriting_equals_the_reference(bulk_from, axiom, rules, ignore_turns, n):
     ignore = "+-F" if ignore_turns else ""
     written = {f"{a}<{b}>{c}": s for (a, b, c), s in rules.items()}
     written.update({"+": "-", "-": "+"})
     spec = loads(yaml_spec(axiom, written, f"ignore: {json.dumps(ignore)}\n" if ignore else ""))
     expected = expand_2l_naive(axiom, rules, {"+": "-", "-": "+"}, ignore, n)
-    assert expand(spec, n).decode() == expected
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(contexts, "FROM", bulk_from)
+        assert expand(spec, n).decode() == expected
 
 
 @given(words(max_size=6).filter(bool), rule_sets(), st.integers(0, 4))

@@ -21,8 +21,7 @@ from lsyspipe.spec.modules import (
     partners,
 )
 
-from ..reference import expand_2l_naive
-from .test_context_parametric_properties import signal_words, two_l_systems, yaml_spec
+from .test_context_parametric_properties import signal_words, yaml_spec
 
 SUCCESSORS = st.sampled_from(["0", "1", "1F1", "1[+F1F1]", "1[-F1F1]", "0F", "", "[1]0"])
 
@@ -113,18 +112,6 @@ def test_each_iteration_in_bulk_is_the_loops(axiom, rules, ignore):
         assert made == word
         if len(word) > 3000:
             break
-
-
-@given(signal_words(), two_l_systems(), st.booleans(), st.integers(0, 5))
-def test_two_l_rewriting_in_bulk_equals_the_reference(axiom, rules, ignore_turns, n):
-    ignore = "+-F" if ignore_turns else ""
-    written = {f"{a}<{b}>{c}": s for (a, b, c), s in rules.items()}
-    written.update({"+": "-", "-": "+"})
-    spec = loads(yaml_spec(axiom, written, f"ignore: {json.dumps(ignore)}\n" if ignore else ""))
-    expected = expand_2l_naive(axiom, rules, {"+": "-", "-": "+"}, ignore, n)
-    with pytest.MonkeyPatch.context() as patch:
-        patch.setattr(contexts, "FROM", 0)  # every word in bulk
-        assert expand(spec, n).decode() == expected
 
 
 @pytest.mark.parametrize("symbols", ["0]1[0", "0[1"])

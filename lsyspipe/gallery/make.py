@@ -250,6 +250,11 @@ def _write_index(
         "code": digests.code_digest(),
         "toolchain": digests.toolchain(),
     }
+    if families:  # what each sweep's page was made from, and what the gallery's page says
+        manifest[FAMILIES] = {
+            f.name: {"made_from": f.made_from, "variants": f.variants, "failed": list(f.failed)}
+            for f in families
+        }
     write_atomic(folder / MANIFEST, json.dumps(manifest, indent=2, sort_keys=True) + "\n")
     if page:
         write_atomic(folder / "index.html", index_html(entries, families))

@@ -27,6 +27,7 @@ class Family:
     title: str
     variants: int
     failed: tuple[int, ...] = ()
+    made_from: str = ""  # a digest of what its page was made from (the manifest keeps it)
 
     @property
     def href(self) -> str:

@@ -190,6 +190,41 @@ def test_a_gallery_links_each_sweep_s_page_and_a_failing_sweep_fails_it(tmp_path
     assert accepted.replaced and "FAIL: 6 of 6 variants" in (out / "index.html").read_text()
 
 
+def test_a_gallery_keeps_a_sweep_s_page_made_from_the_same_inputs(tmp_path, monkeypatch):
+    from lsyspipe import gallery
+    from lsyspipe.limits import DEFAULT, Limits
+    from lsyspipe.sweep import report, run
+
+    specs = tmp_path / "specs"
+    specs.mkdir()
+    shutil.copy(SPECS / "koch-curve.yaml", specs)
+    sweep = write_sweep(tmp_path, KOCH)
+    limits = [DEFAULT]
+
+    def families(folder, previous):
+        return report.into_gallery([sweep], folder, previous, jobs=1, limits=limits[0])
+
+    def pages():
+        return {p.relative_to(out): p.read_bytes() for p in (out / "sweeps").rglob("*.*")}
+
+    out = tmp_path / "gallery"
+    gallery.build([specs], out, jobs=1, families=families)
+    page = pages()
+    runs = []
+    real_run = run.run
+    monkeypatch.setattr(run, "run", lambda *a, **k: runs.append(1) or real_run(*a, **k))
+    again = gallery.build([specs], out, jobs=1, families=families)
+    assert runs == [] and [(f.name, f.variants, f.ok) for f in again.families] == [("s", 6, True)]
+    assert pages() == page  # the page kept, byte for byte
+    assert '<a href="sweeps/s/index.html">' in (out / "index.html").read_text("utf-8")
+    limits[0] = Limits(max_sweep_symbols=DEFAULT.max_sweep_symbols - 1)  # other limits: run
+    gallery.build([specs], out, jobs=1, families=families)
+    sweep.write_text(sweep.read_text() + "title: Another title\n")  # another page: run
+    retitled = gallery.build([specs], out, jobs=1, families=families)
+    assert runs == [1, 1] and [f.title for f in retitled.families] == ["Another title"]
+    assert "Another title" in (out / "sweeps" / "s" / "index.html").read_text("utf-8")
+
+
 # --- Dask: a real scheduler and workers, on 127.0.0.1 -------------------------------------
 
 

@@ -25,6 +25,7 @@ import numpy as np
 from ..spec.model import Spec
 from ..spec.modules import ModuleWord, Pattern, productions_by_symbol
 from .draws import chosen, draws, thresholds
+from .pool import Pool
 
 __all__ = ["FROM", "rewritten"]
 
@@ -49,9 +50,8 @@ def rewritten(spec: Spec, word: ModuleWord, k: int) -> ModuleWord | None:
         return None
     ignored = np.isin(codes, np.frombuffer(spec.ignore.encode("ascii"), dtype=np.uint8))
     before, after = _before(codes, partner, ignored), _after(codes, partner, ignored)
-    # Each module's successor, by its place in a pool: 0..255 the symbols themselves (a
-    # module kept), the rules' successors after them.
-    pool = [bytes(range(256))]
+    # Each module's successor, by its id in a pool: its own symbol (kept), or a rule's.
+    successors: list[bytes] = []
     ids = codes.astype(np.int64)
     for symbol, productions in productions_by_symbol(spec.productions).items():
         left = np.flatnonzero(codes == ord(symbol))
@@ -60,8 +60,8 @@ def rewritten(spec: Spec, word: ModuleWord, k: int) -> ModuleWord | None:
                 break
             found = _matched(codes, before, after, left, production.left, production.right)
             taken = left[found]
-            first = 255 + len(pool)  # the place its first successor takes
-            pool += [
+            first = 256 + len(successors)  # the id its first successor takes
+            successors += [
                 "".join(t.symbol for t in successor).encode("ascii")
                 for successor in production.successors
             ]
@@ -71,7 +71,8 @@ def rewritten(spec: Spec, word: ModuleWord, k: int) -> ModuleWord | None:
             else:
                 ids[taken] = first
             left = left[~found]
-    return _laid_out(ids, pool)
+    symbols = Pool.of(successors).laid_out(ids).tobytes().decode("ascii")
+    return ModuleWord(symbols, ((),) * len(symbols))
 
 
 def _bulk_rules(spec: Spec) -> bool:
@@ -169,15 +170,3 @@ def _matched(
         found &= (j < size) & (symbol != _CLOSE) & (symbol == ord(pattern.symbol))
         j += 1
     return found
-
-
-def _laid_out(ids: np.ndarray, pool: list[bytes]) -> ModuleWord:
-    """The word of each module's successor (its place in ``pool``), one after the other."""
-    lengths = np.asarray([1] * 256 + [len(p) for p in pool[1:]], dtype=np.int64)
-    starts = np.cumsum(lengths) - lengths
-    sizes = lengths[ids]
-    ends = np.cumsum(sizes)
-    source = np.repeat(starts[ids] - (ends - sizes), sizes)
-    source += np.arange(source.size, dtype=np.int64)
-    symbols = np.frombuffer(b"".join(pool), dtype=np.uint8)[source].tobytes().decode("ascii")
-    return ModuleWord(symbols, ((),) * len(symbols))

@@ -45,6 +45,7 @@ from . import budget, columns, contexts
 from . import draws as seeded
 from .budget import check_budget, over_symbols
 from .growth import effective_depth, reachable_from
+from .pool import Pool
 
 __all__ = [
     "DEFAULT_CHUNK",
@@ -400,14 +401,12 @@ def _by_index(
     """Every successor in one pool (ids 0..255 are the symbols themselves, the rules'
     choices follow); each output symbol is read from the pool at the index of its place in
     its chosen successor."""
-    pieces = [bytes(range(256))]
+    successors: list[bytes] = []
     first = np.arange(256, dtype=np.int64)  # each byte's first choice
     for symbol, rule in rules.items():
-        first[ord(symbol)] = 256 + len(pieces) - 1
-        pieces += [successor.encode("ascii") for successor in rule.successors]
-    lengths = np.asarray([1] * 256 + [len(p) for p in pieces[1:]], np.int64)
-    starts = np.cumsum(lengths) - lengths  # the symbols' own bytes come first, in order
-    pool = np.frombuffer(b"".join(pieces), dtype=np.uint8)
+        first[ord(symbol)] = 256 + len(successors)
+        successors += [successor.encode("ascii") for successor in rule.successors]
+    pool = Pool.of(successors)
     bounds = _bounds(rules)
     current = np.frombuffer(word, dtype=np.uint8)
     for k in range(1, n + 1):
@@ -418,14 +417,11 @@ def _by_index(
                 ids[where] += seeded.chosen(
                     seeded.draws(seed, k, where.view(np.uint64)), thresholds
                 )
-        sizes = lengths[ids]
-        ends = np.cumsum(sizes)
-        if most is not None and len(ends) and int(ends[-1]) > most:  # before it is laid out
-            raise _Over(k, int(ends[-1]))
-        # Output position j of symbol i reads its successor at start[i] + (j - offset[i]).
-        source = np.repeat(starts[ids] - (ends - sizes), sizes)
-        source += np.arange(len(source), dtype=np.int64)
-        current = pool[source]
+        sizes = pool.lengths[ids]
+        size = int(sizes.sum())
+        if most is not None and size > most:  # before it is laid out
+            raise _Over(k, size)
+        current = pool.laid_out(ids, sizes)
     return current.tobytes()
 
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..rewriting.budget import MAX_COORDINATE
 
-__all__ = ["GRID_OFFSET", "Bounds", "Geometry", "Polygon", "fingerprint"]
+__all__ = ["GRID_OFFSET", "Bounds", "Geometry", "Polygon", "fingerprint", "polylines", "run_starts"]
 
 
 #: Where a fingerprint's grid cells begin, in cells. Drawings are full of coordinates that
@@ -235,9 +235,7 @@ class Geometry:
         """The segments that do not start where the one before ended (segment 0 included)."""
         if self._every_step_draws:
             return np.zeros(min(1, self.segment_count), dtype=np.int64)
-        starts, ends = self.starts, self.ends
-        breaks = np.flatnonzero(np.any(starts[1:] != ends[:-1], axis=1)) + 1
-        return np.concatenate([np.zeros(min(1, self.segment_count), dtype=np.int64), breaks])
+        return run_starts(self.starts, self.ends)
 
     @property
     def run_count(self) -> int:
@@ -255,16 +253,7 @@ class Geometry:
         polyline continues while each segment starts exactly where the one before ended."""
         if self._every_step_draws:
             return self.vertices, self._run_starts.copy()
-        count = self.segment_count
-        is_first = np.zeros(count, dtype=bool)
-        is_first[self._run_starts] = True
-        # Segment i's end goes after i ends and as many starts as have begun by then.
-        at = np.arange(count) + np.cumsum(is_first)
-        points = np.empty((count + self._run_starts.size, 2))
-        points[at] = self.ends
-        firsts = at[self._run_starts] - 1
-        points[firsts] = self.starts[self._run_starts]
-        return points, firsts
+        return polylines(self.starts, self.ends, self._run_starts)
 
     def path(self) -> np.ndarray | None:
         """The drawing as one polyline ``(K, 2)`` if its segments join end to end, else None."""
@@ -299,6 +288,34 @@ class Geometry:
             self.colors,
             tuple(Polygon(move(p.points), p.color) for p in self.polygons),
         )
+
+
+def run_starts(starts: np.ndarray, ends: np.ndarray, cuts: np.ndarray | None = None) -> np.ndarray:
+    """The segments (``starts[i] -> ends[i]``) that begin a polyline: the first, each that
+    does not start exactly where the one before ended, and each after the first that
+    ``cuts`` (a flag for each) marks."""
+    breaks = np.any(starts[1:] != ends[:-1], axis=1)
+    if cuts is not None:
+        breaks |= cuts
+    first = np.zeros(min(1, len(starts)), dtype=np.int64)
+    return np.concatenate([first, np.flatnonzero(breaks) + 1])
+
+
+def polylines(
+    starts: np.ndarray, ends: np.ndarray, runs: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Segments laid end to end as polylines, each of the segments ``runs`` beginning one
+    (:func:`run_starts`): ``(points (P, 2), firsts)`` as :meth:`Geometry.paths` gives them."""
+    count = len(starts)
+    is_first = np.zeros(count, dtype=bool)
+    is_first[runs] = True
+    # Segment i's end goes after i ends and as many starts as have begun by then.
+    at = np.arange(count) + np.cumsum(is_first)
+    points = np.empty((count + runs.size, 2))
+    points[at] = ends
+    firsts = at[runs] - 1
+    points[firsts] = starts[runs]
+    return points, firsts
 
 
 def fingerprint(geometry: Geometry, digits: int = 6) -> str:

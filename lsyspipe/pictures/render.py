@@ -10,8 +10,9 @@ in a single ``<path>``; a drawing whose segments differ in width or colour has o
 A PNG of a drawing (:func:`png_drawing`) is drawn straight with cairo through cairocffi, the
 library cairosvg itself draws with: the same frame, the same integer coordinates, strokes and
 leaves as the SVG, so the pixels are those cairosvg makes of :func:`svg_document`, without
-writing and parsing the text. The path reaches cairo in arrays that numpy fills, a million
-points at a time, not one call per point. A strip (:func:`png_strip`) is drawn straight too,
+writing and parsing the text. The paths reach cairo as path data that numpy lays out
+(:mod:`lsyspipe.pictures.cairopath`), every stroke of a drawing at once, not one call per
+point. A strip (:func:`png_strip`) is drawn straight too,
 its panels and captions placed as cairosvg places a nested ``<svg>`` and a ``<text>``, its
 leaves as it draws an SVG arc, so that it is cairosvg's picture, byte for byte
 (:mod:`lsyspipe.pictures.strip`). The note of
@@ -31,11 +32,11 @@ from typing import Any
 
 import numpy as np
 
-from ..drawing.geometry import Bounds, Geometry, Polygon
+from ..drawing.geometry import Bounds, Geometry, Polygon, polylines, run_starts
 from ..errors import RenderError
 from ..files import write_atomic
 from ..spec.model import Style
-from . import libcairo
+from . import cairopath, libcairo
 
 __all__ = [
     "SUBPIXELS",
@@ -92,7 +93,10 @@ def fit_frame(geometry: Geometry, style: Style, bounds: Bounds | None = None) ->
     """The frame ``geometry`` fits, or ``bounds`` if given (frames that must all agree)."""
     bounds = bounds or geometry.bounds()
     size = style.size
-    widest = max((width for _, _, width in _strokes(geometry, style)), default=0.0)
+    widest = 0.0
+    if geometry.segment_count:  # the widest stroke of :func:`_strokes`
+        widths = geometry.widths
+        widest = style.stroke_width * (1.0 if widths is None else float(widths.max()))
     # A stroke wider than a quarter of the picture is drawn, but widens the frame no more.
     margin = min(max(MARGIN * size, style.stroke_width, widest, style.leaf_size), size / 4) + 1
     if bounds is None:
@@ -277,18 +281,31 @@ def _strokes(geometry: Geometry, style: Style) -> Iterator[tuple[Geometry, str, 
     """The drawing's lines by stroke: each part, its colour and its width in pixels."""
     if not geometry.segment_count:
         return
+    strokes, looks = _stroke_looks(geometry, style)
     if geometry.widths is None and geometry.colors is None:
-        yield geometry, style.stroke, style.stroke_width
+        yield geometry, *looks[0]
         return
+    for k, look in enumerate(looks):
+        part = Geometry(geometry.vertices, geometry.draws[strokes == k], geometry.leaves[:0])
+        yield part, *look
+
+
+def _stroke_looks(geometry: Geometry, style: Style) -> tuple[np.ndarray, list[tuple[str, float]]]:
+    """Each segment's stroke, and each stroke's colour and width in pixels: stroke ``k`` is
+    the ``k``-th (width, colour) the pen used, or the style's own where it set neither."""
     count = geometry.segment_count
+    if geometry.widths is None and geometry.colors is None:
+        return np.zeros(count, np.int64), [(style.stroke, style.stroke_width)]
     widths = np.ones(count) if geometry.widths is None else geometry.widths
     colors = np.zeros(count, np.int64) if geometry.colors is None else geometry.colors
     keys = np.stack([widths, colors.astype(np.float64)], axis=1)
     unique, first, which = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    for k in np.argsort(first):  # in the order the pen first used them
-        (width, color), mask = unique[k], which.ravel() == k
-        part = Geometry(geometry.vertices, geometry.draws[mask], geometry.leaves[:0])
-        yield part, _color(style, int(color)), style.stroke_width * float(width)
+    used = np.argsort(first)  # in the order the pen first used them
+    rank = np.empty_like(used)
+    rank[used] = np.arange(len(used))
+    pairs = unique[used].tolist()
+    looks = [(_color(style, int(color)), style.stroke_width * width) for width, color in pairs]
+    return rank[which.ravel()], looks
 
 
 def _color(style: Style, index: int) -> str:
@@ -464,10 +481,13 @@ def paint_marks(
     leaves: bool = True,
 ) -> None:
     """Lines, then polygons, then (with ``leaves``) leaves, as :func:`_marks` writes them."""
-    for lines, color, width in _strokes(geometry, style):
-        context.set_line_width(width * SUBPIXELS)
-        context.set_source_rgb(*rgb(color))
-        _stroke_path(cairo, context, lines, frame)
+    if geometry.path_points > _STROKE_BLOCK:  # a stroke at a time, in blocks
+        for lines, color, width in _strokes(geometry, style):
+            context.set_line_width(width * SUBPIXELS)
+            context.set_source_rgb(*rgb(color))
+            _stroke_path(cairo, context, lines, frame)
+    elif geometry.segment_count:
+        _stroke_all(cairo, context, geometry, style, frame)
     if geometry.polygons:
         _fill_polygons(cairo, context, geometry, style, frame)
     if leaves and geometry.leaves.shape[0]:
@@ -485,26 +505,15 @@ def _fill_polygons(
     cairo: Any, context: Any, geometry: Geometry, style: Style, frame: Frame
 ) -> None:
     """Fill each polygon in turn. A plant has thousands of small leaves, so the path data
-    of them all (as :func:`_stroke_path` lays them out: a move, lines, a close) are laid out
-    at once by numpy and each polygon's handed to cairo as a slice of them, its colour set
-    only where it changes, and the context's status checked once at the end (cairocffi's
-    methods check it after every call, which costs more than the call)."""
-    lib, pointer, constants = cairo.cairo, context._pointer, cairo.constants
-    polygons = geometry.polygons
+    of them all are laid out at once (:func:`~lsyspipe.pictures.cairopath.polygon_items`)
+    and each polygon's handed to cairo as a slice of them, its colour set only where it
+    changes, and the context's status checked once at the end (cairocffi's methods check it
+    after every call, which costs more than the call)."""
+    lib, pointer, polygons = cairo.cairo, context._pointer, geometry.polygons
+    units = frame.units(np.concatenate([polygon.points for polygon in polygons]))
     sizes = np.array([len(polygon.points) for polygon in polygons])
-    items = 2 * sizes + 1  # a header and a point for each point, and a close
-    starts = np.cumsum(items) - items
-    points = np.repeat(starts - 2 * (np.cumsum(sizes) - sizes), sizes) + 1
-    points += 2 * np.arange(len(points))  # each point's item, after its header
-    data = np.zeros((int(items.sum()), 2))
-    data[points] = frame.units(np.concatenate([polygon.points for polygon in polygons]))
-    headers = data.view(np.int32)  # the first two ints of each item: its kind and length
-    headers[points - 1, 0], headers[points - 1, 1] = constants.PATH_LINE_TO, 2
-    headers[starts, 0] = constants.PATH_MOVE_TO
-    headers[starts + items - 1, 0], headers[starts + items - 1, 1] = constants.PATH_CLOSE_PATH, 1
-    path = cairo.ffi.new("cairo_path_t *")
-    path.status = constants.STATUS_SUCCESS
-    first = cairo.ffi.cast("cairo_path_data_t *", cairo.ffi.from_buffer(data))
+    data, starts, items = cairopath.polygon_items(cairo, units, sizes)
+    path, first = cairopath.path_of(cairo, data)
     color = None
     for polygon, start, length in zip(polygons, starts.tolist(), items.tolist(), strict=True):
         path.data, path.num_data = first + start, length
@@ -516,29 +525,50 @@ def _fill_polygons(
     context._check_status()
 
 
+def _stroke_all(cairo: Any, context: Any, geometry: Geometry, style: Style, frame: Frame) -> None:
+    """Stroke a drawing of at most :data:`_STROKE_BLOCK` path points as :func:`_strokes`
+    parts it, each part's polylines one path: the segments ordered by stroke (in the pen's
+    order within each), laid out as polylines that also break where the stroke changes,
+    and each stroke's path handed to cairo as a slice of the path data of them all. A plant
+    has a stroke for each width, and building each part alone cost more than stroking it;
+    the context's status is checked once, at the end, as :func:`_fill_polygons` does."""
+    lib, pointer = cairo.cairo, context._pointer
+    strokes, looks = _stroke_looks(geometry, style)
+    order = np.argsort(strokes, kind="stable")
+    strokes = strokes[order]
+    starts, ends = geometry.starts[order], geometry.ends[order]
+    runs = run_starts(starts, ends, strokes[1:] != strokes[:-1])
+    points, firsts = polylines(starts, ends, runs)
+    is_first = np.zeros(len(points), dtype=bool)
+    is_first[firsts] = True
+    items = cairopath.polyline_items(cairo, frame.units(points), is_first)
+    # A stroke's first point follows the segments and the polylines of the strokes before.
+    begins = np.searchsorted(strokes, np.arange(len(looks) + 1))
+    at = (begins + np.searchsorted(runs, begins)).tolist()
+    path, first = cairopath.path_of(cairo, items)
+    for k, (color, width) in enumerate(looks):
+        lib.cairo_set_line_width(pointer, width * SUBPIXELS)
+        lib.cairo_set_source_rgb(pointer, *rgb(color))
+        path.data, path.num_data = first + 2 * at[k], 2 * (at[k + 1] - at[k])
+        lib.cairo_append_path(pointer, path)
+        lib.cairo_stroke(pointer)
+    context._check_status()
+
+
 def _stroke_path(cairo: Any, context: Any, geometry: Geometry, frame: Frame) -> None:
     """Stroke the drawing's polylines, a block of points at a time: cairo's stroker takes
     some hundred bytes a point of the path it strokes (running out of memory inside it is a
     crash), so no path it is handed is longer than :data:`_STROKE_BLOCK`. A polyline that
     goes on into the next block starts there again from its last point; round caps on both
-    sides of the cut cover what the round join would have.
-
-    cairo's path data is an array of 16-byte items, a header (kind, item count) before each
-    point, which numpy fills for the whole block."""
+    sides of the cut cover what the round join would have. Drawings of fewer points are
+    stroked by :func:`_stroke_all`."""
     last: np.ndarray | None = None
     for units, first in _blocks(geometry, frame, _STROKE_BLOCK):
         if last is not None and not first[0]:
             units = np.concatenate([last[None], units])
             first = np.concatenate([[True], first])
-        data = np.zeros((2 * len(units), 2))
-        data[1::2] = units
-        headers = data[0::2].view(np.int32)  # the first two ints of each header item
-        headers[:, 0] = np.where(first, cairo.constants.PATH_MOVE_TO, cairo.constants.PATH_LINE_TO)
-        headers[:, 1] = 2  # a header and its point
-        path = cairo.ffi.new("cairo_path_t *")
-        path.status = cairo.constants.STATUS_SUCCESS
-        path.data = cairo.ffi.cast("cairo_path_data_t *", cairo.ffi.from_buffer(data))
-        path.num_data = data.shape[0]
+        data = cairopath.polyline_items(cairo, units, first)
+        path, _ = cairopath.path_of(cairo, data)
         cairo.cairo.cairo_append_path(context._pointer, path)
         context.stroke()
         last = units[-1]

@@ -812,13 +812,18 @@ def cpu_seconds(command: list[str], repeat: int, cwd: Path | None = None, env: A
 
 
 def before_worktree(ref: str, out: Path) -> Path | None:
-    """A worktree of ``ref`` under ``out`` (None where git or the commit is not here)."""
+    """A worktree of ``ref`` under ``out`` (None where git or the commit is not here), its
+    bytecode compiled as ours is (:func:`main`), so that neither side compiles its sources
+    again in every process timed."""
     target = out / "before"
     done = subprocess.run(
         ["git", "-C", str(ROOT), "worktree", "add", "--detach", str(target), ref],
         capture_output=True,
     )
-    return target if done.returncode == 0 else None
+    if done.returncode:
+        return None
+    compileall.compile_dir(target / "lsyspipe", quiet=1)
+    return target
 
 
 _CHAR_LOOP_PROCESS = """

@@ -534,17 +534,21 @@ def _stroke_all(cairo: Any, context: Any, geometry: Geometry, style: Style, fram
     the context's status is checked once, at the end, as :func:`_fill_polygons` does."""
     lib, pointer = cairo.cairo, context._pointer
     strokes, looks = _stroke_looks(geometry, style)
-    order = np.argsort(strokes, kind="stable")
-    strokes = strokes[order]
-    starts, ends = geometry.starts[order], geometry.ends[order]
-    runs = run_starts(starts, ends, strokes[1:] != strokes[:-1])
-    points, firsts = polylines(starts, ends, runs)
+    if len(looks) == 1:  # the drawing's own polylines, as they are
+        points, firsts = geometry.paths()
+        at = [0, len(points)]
+    else:
+        order = np.argsort(strokes, kind="stable")
+        strokes = strokes[order]
+        starts, ends = geometry.starts[order], geometry.ends[order]
+        runs = run_starts(starts, ends, strokes[1:] != strokes[:-1])
+        points, firsts = polylines(starts, ends, runs)
+        # A stroke's first point follows the segments and polylines of the strokes before.
+        begins = np.searchsorted(strokes, np.arange(len(looks) + 1))
+        at = (begins + np.searchsorted(runs, begins)).tolist()
     is_first = np.zeros(len(points), dtype=bool)
     is_first[firsts] = True
     items = cairopath.polyline_items(cairo, frame.units(points), is_first)
-    # A stroke's first point follows the segments and the polylines of the strokes before.
-    begins = np.searchsorted(strokes, np.arange(len(looks) + 1))
-    at = (begins + np.searchsorted(runs, begins)).tolist()
     path, first = cairopath.path_of(cairo, items)
     for k, (color, width) in enumerate(looks):
         lib.cairo_set_line_width(pointer, width * SUBPIXELS)

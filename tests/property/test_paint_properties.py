@@ -7,7 +7,7 @@ from dataclasses import replace
 from unittest import mock
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from lsyspipe.drawing.geometry import Geometry
@@ -23,35 +23,17 @@ STYLE = replace(
 def styled_walks(draw):
     """A walk on a small grid (so that strokes meet and part), some of its steps drawn,
     each drawn step a width of three and a colour of three (or no widths, or no colours)."""
-    steps = draw(st.integers(1, 40))
-    moves = np.array(
-        draw(
-            st.lists(
-                st.sampled_from([(1, 0), (0, 1), (-1, 0), (0, 1)]), min_size=steps, max_size=steps
-            )
-        ),
-        dtype=float,
-    )
-    vertices = np.concatenate([[[0.0, 0.0]], np.cumsum(moves, axis=0)])
-    drawn = draw(st.lists(st.booleans(), min_size=steps, max_size=steps))
+    steps = draw(st.lists(st.sampled_from([(1, 0), (0, 1), (-1, 0), (0, -1)]), min_size=1))
+    vertices = np.concatenate([[[0.0, 0.0]], np.cumsum(np.array(steps, dtype=float), axis=0)])
+    drawn = draw(st.lists(st.booleans(), min_size=len(steps), max_size=len(steps)))
     draws = np.flatnonzero(drawn) + 1
-    count = len(draws)
-    widths = draw(
-        st.none()
-        | st.just(
-            np.array(
-                draw(st.lists(st.sampled_from([1.0, 0.5, 2.25]), min_size=count, max_size=count))
-            )
-        )
-    )
-    colors = draw(
-        st.none()
-        | st.just(
-            np.array(
-                draw(st.lists(st.integers(0, 2), min_size=count, max_size=count)), dtype=np.int64
-            )
-        )
-    )
+
+    def each(values):  # a value for each drawn step, or none at all
+        if not draw(st.booleans()):
+            return None
+        return np.array(draw(st.lists(values, min_size=len(draws), max_size=len(draws))))
+
+    widths, colors = each(st.sampled_from([1.0, 0.5, 2.25])), each(st.integers(0, 2))
     return Geometry(vertices, draws, np.zeros((0, 2)), widths=widths, colors=colors)
 
 
@@ -62,8 +44,7 @@ def test_strokes_painted_at_once_are_the_strokes_painted_one_at_a_time(geometry)
     # Past the block, each stroke is painted alone: with the block as long as the longest
     # stroke's path, no stroke is cut into blocks, which would overlap their round caps.
     longest = max((part.path_points for part, _, _ in render._strokes(geometry, STYLE)), default=0)
-    if longest >= geometry.path_points:
-        return  # one stroke: nothing to part
+    assume(longest < geometry.path_points)  # more than one stroke
     with mock.patch.object(render, "_STROKE_BLOCK", longest):
         assert render.png_drawing(geometry, STYLE) == at_once
 

@@ -408,29 +408,6 @@ def _first_arguments(word: bytes | ModuleWord, codes: np.ndarray) -> np.ndarray:
     return firsts
 
 
-def _colors(codes: np.ndarray) -> np.ndarray | None:
-    """The colour index at each module: how many ``'`` come before it; None without any."""
-    counted = (codes == NEXT_COLOR).astype(np.int64)
-    if not counted.any():
-        return None
-    colors: np.ndarray = np.cumsum(counted) - counted
-    return colors
-
-
-def _widths(
-    codes: np.ndarray, arguments: np.ndarray, own: np.ndarray, draws: np.ndarray
-) -> np.ndarray | None:
-    """Each drawn segment's width, the one the last ``!`` before it set (1 before any);
-    None where all are 1, as the pen's."""
-    sets = np.flatnonzero(codes == WIDTH)
-    if not sets.size:
-        return None
-    values = np.where(np.isnan(arguments[sets]), own[sets], arguments[sets])
-    last = np.searchsorted(sets, draws) - 1
-    widths = np.where(last >= 0, values[np.maximum(last, 0)], 1.0)
-    return None if bool((widths == 1.0).all()) else widths
-
-
 def _polygons(
     codes: np.ndarray, vertices: np.ndarray, colors: np.ndarray | None
 ) -> tuple[Polygon, ...] | None:

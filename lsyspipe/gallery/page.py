@@ -88,11 +88,6 @@ def page_differences(before: dict[str, Any], after: dict[str, Any]) -> list[str]
     return fields or ["the page"]
 
 
-def _compared(metrics: dict[str, Any]) -> dict[str, Any]:
-    """``metrics`` less the fields the check leaves out."""
-    return {k: v for k, v in metrics.items() if k not in UNCOMPARED_FIELDS}
-
-
 def compiled_templates() -> None:
     """Compile the page's templates now (jinja2 keeps them) rather than when first used."""
     _page_template().environment.get_template("spec.html")
